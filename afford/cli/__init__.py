@@ -3,3 +3,5 @@
 from afford.cli.app import app, main
 
 __all__ = ["app", "main"]
+
+from afford.cli import plan as _plan  # noqa: F401,E402

@@ -1,0 +1,26 @@
+"""The samplers by method name: the one place `--method hand|learned` is resolved."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from afford.affordances.base import AffordanceSampler
+from afford.config import ConfigError, WorldConfig
+
+METHODS = ("hand", "learned")
+
+
+def make_sampler(method: str, *, world: WorldConfig, models_dir: Path | str | None = None) -> AffordanceSampler:
+    if method == "hand":
+        from afford.affordances.hand import HandSampler
+
+        return HandSampler(world)
+    if method == "learned":
+        from afford.affordances.learned import LearnedSampler
+        from afford.affordances.models import load_models
+        from afford.config import load_catalogue
+
+        if models_dir is None:
+            raise ConfigError("the learned method needs a models directory")
+        return LearnedSampler(load_models(Path(models_dir), load_catalogue()), world)
+    raise ConfigError(f"unknown method {method!r} (choose from: {', '.join(METHODS)})")

@@ -1,0 +1,133 @@
+"""`afford plan`: build one task scene, plan, execute every step in physics, report."""
+
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from afford.cli.app import app
+from afford.config import ConfigError
+
+console = Console()
+err_console = Console(stderr=True)
+
+
+def fail(message: str) -> typer.Exit:
+    err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
+    return typer.Exit(2)
+
+
+@app.command()
+def plan(
+    task: int | None = typer.Option(None, "--task", "-t", help="Task 1, 2 or 3 (shorthand for --config configs/tasks/taskN.yaml)."),
+    config: Path | None = typer.Option(None, "--config", "-c", help="A task config YAML file."),
+    seed: int = typer.Option(0, "--seed", "-s", help="Scene seed: the same seed gives the same episode."),
+    distractors: int | None = typer.Option(None, "--distractors", "-d", help="Extra objects scattered in the room (default: the config's)."),
+    method: str = typer.Option("hand", "--method", "-m", help="Affordance samplers: hand or learned."),
+    models: Path | None = typer.Option(None, "--models", help="Models directory for --method learned (default: models/, learned on first use)."),
+    algorithm: str | None = typer.Option(None, "--algorithm", help="Planner algorithm: focused or incremental (default: the config's)."),
+    max_planning_time: float | None = typer.Option(None, "--max-planning-time", help="Planning time limit in seconds."),
+    render: Path | None = typer.Option(None, "--render", help="Write a storyboard PNG: the scene, then one panel per executed step."),
+    as_json: bool = typer.Option(False, "--json", help="Print one JSON object instead of tables."),
+    verbose: bool = typer.Option(False, "--verbose", "-v", help="Log the planner's progress."),
+) -> None:
+    """Plan and execute one episode of a task, and say whether the goal holds in physics.
+
+    Exit code 0 whether or not the episode succeeds; 2 for bad input.
+    """
+    from afford.affordances.registry import METHODS
+    from afford.domain.tasks import TaskConfig, task_config_path
+    from afford.experiments.types import EpisodeSpec
+
+    if verbose:
+        logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
+    if (task is None) == (config is None):
+        raise fail("give exactly one of --task N or --config FILE")
+    if task is not None and task not in (1, 2, 3):
+        raise fail(f"--task must be 1, 2 or 3, not {task}")
+    if method not in METHODS:
+        raise fail(f"--method must be one of {', '.join(METHODS)}, not {method!r}")
+    if algorithm is not None and algorithm not in ("focused", "incremental"):
+        raise fail(f"--algorithm must be focused or incremental, not {algorithm!r}")
+    if distractors is not None and distractors < 0:
+        raise fail("--distractors must be 0 or more")
+    if max_planning_time is not None and max_planning_time <= 0:
+        raise fail("--max-planning-time must be positive")
+    path = config or task_config_path(task)
+    try:
+        from afford.config import load_catalogue
+        from afford.domain.tasks import load_task
+
+        task_config: TaskConfig = load_task(path, load_catalogue())
+        models_dir = None
+        if method == "learned":
+            from afford.affordances.models import ensure_models
+
+            models_dir = str(ensure_models(models, console=err_console))
+        spec = EpisodeSpec(
+            task=task_config.task,
+            distractors=task_config.distractors if distractors is None else distractors,
+            method=method, run=0, seed=seed, models_dir=models_dir,
+            max_planning_time=max_planning_time or task_config.max_planning_time,
+        )
+        trace = _play(spec, path, algorithm, render, as_json)
+    except ConfigError as exc:
+        raise fail(str(exc)) from None
+    result = trace.result
+    if as_json:
+        typer.echo(json.dumps({
+            "task": result.task, "seed": result.seed, "distractors": result.distractors,
+            "method": result.method, "success": result.success, "plan": list(result.plan),
+            "failed_step": result.failed_step, "failed_action": result.failed_action,
+            "reason": result.reason, "planning_time_s": result.planning_time_s,
+            "execution_time_s": result.execution_time_s,
+        }))
+        return
+    verdict = "[bold green]SUCCESS[/]" if result.success else "[bold red]FAILURE[/]"
+    console.print(f"{verdict}: {result.reason}", highlight=False)
+    if result.failed_step is not None:
+        console.print(f"failed at step {result.failed_step} ({result.failed_action})", highlight=False)
+    console.print(
+        f"planning {result.planning_time_s:.2f} s ({result.iterations} iterations, "
+        f"{result.search_calls} searches), execution {result.execution_time_s:.2f} s",
+        highlight=False,
+    )
+    if render is not None:
+        console.print(f"storyboard: {render}")
+
+
+def _play(spec, path: Path, algorithm: str | None, render: Path | None, quiet: bool):
+    from afford.experiments.episode import play_episode
+
+    frames: list | None = [] if render is not None else None
+    if not quiet:
+        console.print(
+            f"task {spec.task}, seed {spec.seed}, {spec.distractors} distractors, method {spec.method}: planning...",
+            highlight=False,
+        )
+    table = Table("step", "action", "outcome", title="execution")
+
+    def on_step(record) -> None:
+        outcome = "[green]ok[/]" if record.ok else f"[red]failed[/]: {record.reason}"
+        if record.drop_error_m is not None:
+            outcome += f" (rests {record.drop_error_m * 100:.1f} cm from the planned pose)"
+        table.add_row(str(record.index), record.summary, outcome)
+
+    trace = play_episode(spec, config_path=path, on_step=None if quiet else on_step,
+                         frames=frames, algorithm=algorithm)
+    if not quiet:
+        if trace.plan is None:
+            console.print("no plan found")
+        else:
+            console.print(table)
+    if render is not None:
+        from afford.sim.render import storyboard
+
+        render.parent.mkdir(parents=True, exist_ok=True)
+        storyboard([f for _, f in frames], [t for t, _ in frames], render)
+    return trace

@@ -1,0 +1,107 @@
+"""Execute a plan step by step in the physical world, and judge the goal from physics alone."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+from afford.domain.tasks import TaskInstance
+from afford.geometry.poses import Pose
+from afford.scene import Outcome
+
+
+@dataclass(frozen=True)
+class StepRecord:
+    index: int  # 1-based
+    action: str
+    summary: str
+    ok: bool
+    reason: str = ""
+    drop_error_m: float | None = None  # for drops: how far (x-y) it came to rest from the planned pose
+
+
+@dataclass(frozen=True)
+class Execution:
+    steps: tuple[StepRecord, ...]
+
+    @property
+    def failed(self) -> StepRecord | None:
+        return next((s for s in self.steps if not s.ok), None)
+
+
+def describe(action) -> str:
+    name, args = action.name, action.args
+    if name == "move":
+        return f"move along {args[1]!r} to {args[2]!r}"
+    if name == "pick":
+        return f"pick {args[0]}"
+    if name == "drop":
+        return f"drop {args[0]} at {args[1]!r} from hand height {args[3]:.2f} m"
+    return f"{name} {args}"
+
+
+def execute_plan(world, plan: Sequence, *, on_step: Callable[[StepRecord], None] | None = None) -> Execution:
+    """Run each action in physics; stop at the first action the world refuses."""
+    records: list[StepRecord] = []
+    for i, action in enumerate(plan, start=1):
+        name, args = action.name, action.args
+        error = None
+        if name == "move":
+            outcome: Outcome = world.move_agent(list(args[1].waypoints))
+        elif name == "pick":
+            outcome = world.pickup(args[0])
+        elif name == "drop":
+            outcome = world.drop(float(args[3]))
+            if outcome.ok:
+                error = planar_distance(world.object_pose(args[0]), args[1])
+        else:
+            outcome = Outcome.failure(f"unknown action {name!r}")
+        record = StepRecord(i, name, describe(action), outcome.ok, outcome.reason, error)
+        records.append(record)
+        if on_step is not None:
+            on_step(record)
+        if not outcome.ok:
+            break
+    return Execution(tuple(records))
+
+
+def planar_distance(a: Pose, b: Pose) -> float:
+    return math.hypot(a.x - b.x, a.y - b.y)
+
+
+@dataclass(frozen=True)
+class Verdict:
+    success: bool
+    reason: str
+
+
+def judge(world, task: TaskInstance) -> Verdict:
+    """Is the goal true in the final physical state?"""
+    cfg = task.config
+    if task.task == 1:
+        pose = world.object_pose(task.target)
+        region = task.goal_region
+        dx, dy = abs(pose.x - region.center[0]), abs(pose.y - region.center[1])
+        inside = dx <= region.half_size[0] and dy <= region.half_size[1]
+        if world.holding == task.target:
+            return Verdict(False, "target still held")
+        if not inside:
+            return Verdict(False, f"target rests outside the goal region ({_cm(dx, dy, region)})")
+        return Verdict(True, "target rests in the goal region")
+    if task.task == 2:
+        if world.holding == task.target:
+            return Verdict(True, "holding the target")
+        return Verdict(False, f"holding {world.holding or 'nothing'}, not the target")
+    pose, goal = world.object_pose(task.target), task.goal_pose
+    dxy, dz = planar_distance(pose, goal), abs(pose.z - goal.z)
+    if world.holding == task.target:
+        return Verdict(False, "target still held")
+    if dxy <= cfg.tolerance_xy and dz <= cfg.tolerance_z:
+        return Verdict(True, f"target rests {dxy * 100:.1f} cm (x-y), {dz * 100:.1f} cm (z) from the goal")
+    return Verdict(False, f"target rests {dxy * 100:.1f} cm (x-y), {dz * 100:.1f} cm (z) from the goal pose")
+
+
+def _cm(dx: float, dy: float, region) -> str:
+    ox, oy = max(0.0, dx - region.half_size[0]), max(0.0, dy - region.half_size[1])
+    return f"{math.hypot(ox, oy) * 100:.1f} cm beyond its edge"

@@ -1,0 +1,60 @@
+"""Turn a perceived scene and a task into a PDDLStream-style problem for afford.planner."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from afford.affordances.base import AffordanceSampler
+from afford.config import WorldConfig
+from afford.domain.streams import StreamContext
+from afford.domain.tasks import TaskInstance
+from afford.planner import PDDLProblem, from_fn, from_gen_fn, from_test
+from afford.scene import Observation
+
+DOMAIN_DIR = Path(__file__).resolve().parent
+DOMAIN_PDDL = DOMAIN_DIR / "domain.pddl"
+STREAM_PDDL = DOMAIN_DIR / "stream.pddl"
+
+
+def initial_facts(task: TaskInstance, obs: Observation) -> list[tuple]:
+    q0 = obs.agent
+    init: list[tuple] = [("HandEmpty",), ("Conf", q0), ("AtConf", q0)]
+    for obj in obs.movable:
+        init += [("Obj", obj.name), ("Pose", obj.name, obj.pose), ("AtPose", obj.name, obj.pose),
+                 ("Resting", obj.name, obj.pose)]
+        if obj.pickupable:
+            init.append(("Graspable", obj.name))
+    if task.goal_region is not None:
+        init += [("Region", task.goal_region.name), ("Placeable", task.target, task.goal_region.name)]
+    if task.interior is not None:
+        init += [("Region", task.interior.name), ("Placeable", task.blocker, task.interior.name)]
+    if task.goal_pose is not None:
+        init += [("Support", task.support), ("MidAir", task.target, task.goal_pose),
+                 ("Pose", task.target, task.goal_pose)]
+    return init
+
+
+def goal_formula(task: TaskInstance) -> tuple:
+    if task.task == 1:
+        return ("In", task.target, task.goal_region.name)
+    if task.task == 2:
+        return ("Holding", task.target)
+    return ("AtPose", task.target, task.goal_pose)
+
+
+def build_problem(task: TaskInstance, obs: Observation, sampler: AffordanceSampler,
+                  world: WorldConfig, *, rng: np.random.Generator) -> PDDLProblem:
+    regions = {r.name: r for r in (task.goal_region, task.interior) if r is not None}
+    ctx = StreamContext(obs=obs, sampler=sampler, world=world, regions=regions, rng=rng)
+    stream_map = {
+        "sample-pose-in-region": from_gen_fn(ctx.sample_pose_in_region),
+        "sample-support-pose": from_fn(ctx.sample_support_pose),
+        "sample-pickable-position": from_gen_fn(ctx.sample_pickable_position),
+        "sample-droppable-position": from_gen_fn(ctx.sample_droppable_position),
+        "plan-motion": from_gen_fn(ctx.plan_motion),
+        "test-cfree-traj-pose": from_test(ctx.test_cfree_traj_pose),
+        "test-cfree-pose-pose": from_test(ctx.test_cfree_pose_pose),
+    }
+    return PDDLProblem(DOMAIN_PDDL, {}, STREAM_PDDL, stream_map, initial_facts(task, obs), goal_formula(task))

@@ -1,0 +1,134 @@
+"""The Python side of stream.pddl: every stream reads only the Observation taken when planning
+started (plus values made by other streams), never the simulator.
+
+The affordance streams delegate their proposals to a sampler (hand or learned); every candidate
+then passes the same geometric filter, so the methods differ in the proposals alone.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from afford.affordances.base import AffordanceSampler
+from afford.config import WorldConfig
+from afford.geometry.boxes import boxes_overlap
+from afford.geometry.collision import agent_collides, object_collides, path_collides
+from afford.geometry.motion import OccupancyGrid
+from afford.geometry.placement import Region, sample_placement, support_pose
+from afford.geometry.poses import AgentPose, Pose
+from afford.scene import ObjectState, Observation
+
+POSE_MARGIN = -0.005  # boxes may touch (a target resting on its support) but not interpenetrate
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A collision-free path of the agent (w.r.t. static furniture, and possibly the movables'
+    perceived poses); collisions with movables where they are when it runs are derived."""
+
+    waypoints: tuple[AgentPose, ...]
+
+    @property
+    def length(self) -> float:
+        pts = np.array([(w.x, w.y) for w in self.waypoints])
+        return float(np.linalg.norm(np.diff(pts, axis=0), axis=1).sum()) if len(pts) > 1 else 0.0
+
+    def __repr__(self) -> str:
+        return f"Trajectory({len(self.waypoints)} waypoints, {self.length:.2f} m)"
+
+
+@dataclass
+class StreamContext:
+    obs: Observation
+    sampler: AffordanceSampler
+    world: WorldConfig
+    regions: dict[str, Region]
+    rng: np.random.Generator
+    max_draws: int = 25  # candidates drawn per stream call before the call reports nothing
+    _grids: dict = field(default_factory=dict)
+
+    def state(self, name: str, pose: Pose | None = None) -> ObjectState:
+        obj = self.obs.object(name)
+        return obj if pose is None else dataclasses.replace(obj, pose=pose)
+
+    def others(self, name: str) -> list[ObjectState]:
+        """Everything perceived except `name`: furniture and the other movables where they were."""
+        return [o for o in self.obs.objects if o.name != name]
+
+    @cached_property
+    def static(self) -> list[ObjectState]:
+        return list(self.obs.static)
+
+    def grid(self, with_movables: bool) -> OccupancyGrid:
+        if with_movables not in self._grids:
+            obstacles = list(self.obs.objects) if with_movables else self.static
+            self._grids[with_movables] = OccupancyGrid(
+                obstacles, room_size=self.obs.room_size, radius=self.world.agent_radius
+            )
+        return self._grids[with_movables]
+
+    def conf_free(self, q: AgentPose, obstacles: list[ObjectState]) -> bool:
+        return not agent_collides(q, obstacles, radius=self.world.agent_radius, room_size=self.obs.room_size)
+
+    # ---- streams -------------------------------------------------------------------------
+
+    def sample_pose_in_region(self, o: str, r: str):
+        obj, region = self.state(o), self.regions[r]
+        obstacles = self.others(o)
+        while True:
+            pose = sample_placement(region, obj.half_extents, obstacles, rng=self.rng)
+            yield None if pose is None else (pose,)
+
+    def sample_support_pose(self, s: str, o: str, p: Pose):
+        support, target = self.state(s), self.state(o)
+        ps = support_pose(p, target.half_extents, support.half_extents)
+        if object_collides(ps, support.half_extents, self.static, margin=POSE_MARGIN):
+            return None
+        return (ps,)
+
+    def sample_pickable_position(self, o: str, p: Pose):
+        obj = self.state(o, p)
+        if not self.sampler.can(obj, "pickup"):
+            return
+        obstacles = self.others(o) + [obj]
+        candidates = self.sampler.pick_positions(obj, self.obs, rng=self.rng)
+        while True:
+            yield self._first_free(((q,) for q in candidates), obstacles)
+
+    def sample_droppable_position(self, o: str, p: Pose):
+        obj = self.state(o, p)
+        if not self.sampler.can(obj, "drop"):
+            return
+        obstacles = self.others(o) + [obj]
+        lo, hi = self.world.min_hand_height, self.world.max_hand_height
+        candidates = ((q, h) for q, h in self.sampler.drop_positions(obj, p, self.obs, rng=self.rng)
+                      if lo <= h <= hi)
+        while True:
+            yield self._first_free(candidates, obstacles)
+
+    def _first_free(self, candidates, obstacles):
+        for _, value in zip(range(self.max_draws), candidates, strict=False):
+            if self.conf_free(value[0], obstacles):
+                return value
+        return None
+
+    def plan_motion(self, q1: AgentPose, q2: AgentPose):
+        # First a path around everything where it was perceived, then one around furniture only
+        # (which is safe once the movables in its way have been moved: UnsafeTraj decides).
+        seen = set()
+        for with_movables in (True, False):
+            path = self.grid(with_movables).plan(q1, q2)
+            if path is not None and tuple(path) not in seen:
+                seen.add(tuple(path))
+                yield (Trajectory(tuple(path)),)
+
+    def test_cfree_traj_pose(self, t: Trajectory, o: str, p: Pose) -> bool:
+        return not path_collides(t.waypoints, self.state(o, p), radius=self.world.agent_radius)
+
+    def test_cfree_pose_pose(self, o: str, p: Pose, o2: str, p2: Pose) -> bool:
+        return not boxes_overlap(p, self.state(o).half_extents, p2, self.state(o2).half_extents,
+                                 margin=POSE_MARGIN)

@@ -1,0 +1,129 @@
+"""One episode: generate the scene, perceive, plan, execute in physics, judge from physics."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from afford.affordances.registry import make_sampler
+from afford.config import load_catalogue
+from afford.domain.execution import Execution, StepRecord, describe, execute_plan, judge
+from afford.domain.problem import build_problem
+from afford.domain.scenes import generate
+from afford.domain.tasks import TaskInstance, load_task, task_config_path
+from afford.experiments.types import EpisodeResult, EpisodeSpec
+
+
+@dataclass(frozen=True)
+class EpisodeTrace:
+    """Everything `afford plan` shows about one episode, beyond the EpisodeResult."""
+
+    result: EpisodeResult
+    instance: TaskInstance
+    plan: tuple | None
+    execution: Execution | None
+
+
+def episode_rngs(spec: EpisodeSpec) -> tuple[np.random.Generator, np.random.Generator]:
+    """(world, sampler) generators from the scene seed alone, so both methods meet the same
+    release noise in the same scene: the comparison is paired."""
+    world_seq, sampler_seq = np.random.SeedSequence([spec.seed, spec.task, 1]).spawn(2)
+    return np.random.Generator(np.random.PCG64(world_seq)), np.random.Generator(np.random.PCG64(sampler_seq))
+
+
+def run_episode(spec: EpisodeSpec) -> EpisodeResult:
+    return play_episode(spec).result
+
+
+def play_episode(
+    spec: EpisodeSpec,
+    *,
+    config_path: Path | None = None,
+    on_step: Callable[[StepRecord], None] | None = None,
+    frames: list | None = None,
+    algorithm: str | None = None,
+) -> EpisodeTrace:
+    """Run one episode. With `frames` a list, an RGB frame is appended before the first and after
+    every step (for storyboards)."""
+    from afford.planner import solve
+    from afford.sim import World
+
+    t0 = time.perf_counter()
+    catalogue = load_catalogue()
+    config = load_task(config_path or task_config_path(spec.task), catalogue)
+    config = config.model_copy(update={"distractors": spec.distractors})
+    instance = generate(config, catalogue, seed=spec.seed)
+    world_rng, sampler_rng = episode_rngs(spec)
+    sampler = make_sampler(spec.method, world=config.world, models_dir=spec.models_dir)
+    with World(instance.scene, catalogue, config.world, rng=world_rng) as world:
+        obs = world.perceive()
+        scene_time = time.perf_counter() - t0
+        if frames is not None:
+            frames.append(("start", world.frame()))
+        problem = build_problem(instance, obs, sampler, config.world, rng=sampler_rng)
+        t1 = time.perf_counter()
+        solution = solve(problem, algorithm=algorithm or config.algorithm, max_time=spec.max_planning_time)
+        planning_time = time.perf_counter() - t1
+        stats = _stats(solution)
+        if solution.plan is None:
+            result = EpisodeResult.from_spec(
+                spec, success=False, failed_action="plan", reason=f"no plan found ({_status(solution)})",
+                planning_time_s=planning_time, execution_time_s=0.0, scene_time_s=scene_time, **stats,
+            )
+            return EpisodeTrace(result, instance, None, None)
+
+        def step_hook(record: StepRecord) -> None:
+            if frames is not None:
+                frames.append((f"{record.index}. {record.summary}", world.frame()))
+            if on_step is not None:
+                on_step(record)
+
+        t2 = time.perf_counter()
+        execution = execute_plan(world, solution.plan, on_step=step_hook)
+        verdict = judge(world, instance)
+        execution_time = time.perf_counter() - t2
+    failed_step, failed_action, reason = _failure(execution, verdict)
+    result = EpisodeResult.from_spec(
+        spec, success=verdict.success, failed_step=failed_step, failed_action=failed_action,
+        reason=reason, plan=tuple(describe(a) for a in solution.plan), planning_time_s=planning_time,
+        execution_time_s=execution_time, scene_time_s=scene_time, **stats,
+    )
+    return EpisodeTrace(result, instance, tuple(solution.plan), execution)
+
+
+def _failure(execution: Execution, verdict) -> tuple[int | None, str | None, str]:
+    """Which step failed and why: the action the world refused, else the first drop that came to
+    rest away from its planned pose, else the goal check itself."""
+    if verdict.success:
+        return None, None, verdict.reason
+    refused = execution.failed
+    if refused is not None:
+        return refused.index, refused.action, refused.reason
+    for step in execution.steps:
+        if step.drop_error_m is not None and step.drop_error_m > 0.05:
+            return step.index, step.action, (
+                f"drop came to rest {step.drop_error_m * 100:.0f} cm from its planned pose; {verdict.reason}"
+            )
+    last = execution.steps[-1] if execution.steps else None
+    return (last.index if last else None), (last.action if last else None), verdict.reason
+
+
+def _status(solution) -> str:
+    status = getattr(solution.stats, "status", None)
+    return getattr(status, "value", str(status)).lower() if status is not None else "unknown"
+
+
+def _stats(solution) -> dict:
+    stats = solution.stats
+    calls = getattr(stats, "stream_calls", None) or {}
+    if not isinstance(calls, dict):
+        calls = {}
+    return {
+        "search_calls": int(getattr(stats, "search_calls", 0) or 0),
+        "stream_calls": {str(k): int(getattr(v, "calls", v)) for k, v in calls.items()},
+        "iterations": int(getattr(stats, "iterations", 0) or 0),
+    }
