@@ -1,0 +1,193 @@
+"""Building the world's bodies from primitives: floor, walls, furniture, movable objects, agent.
+
+No files are loaded: every body is a box or a cylinder made with createCollisionShape +
+createVisualShape + createMultiBody on the World's own client.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+
+from afford.config import FurnitureType, ObjectType, WorldConfig
+from afford.geometry.poses import Pose, Vec3
+from afford.sim.quiet import pybullet as p
+
+FLOOR_THICKNESS = 0.1
+WALL_THICKNESS = 0.1
+FLOOR_COLOR = (0.82, 0.82, 0.78, 1.0)
+WALL_COLOR = (0.92, 0.9, 0.85, 1.0)
+AGENT_COLOR = (0.25, 0.3, 0.35, 1.0)
+HAND_COLOR = (1.0, 0.85, 0.1, 1.0)
+# Bullet multiplies the friction and the restitution of the two bodies in contact. Static bodies
+# get 1.0 for both, so an object's catalogue values are what it shows against the floor.
+STATIC_FRICTION = 1.0
+STATIC_RESTITUTION = 1.0
+ROUND_FRICTION = 0.002
+AGENT_GROUP = 2  # collision filter group of the agent; every other body keeps the default group 1
+RAY_MASK = 0xFFFF & ~AGENT_GROUP  # rays from the agent's eye ignore the agent  # rolling and spinning friction of cylinders, or they never settle
+
+
+class BodyKind(Enum):
+    FLOOR = "floor"
+    WALL = "wall"
+    FURNITURE = "furniture"
+    OBJECT = "object"
+    AGENT = "agent"
+
+
+@dataclass(frozen=True)
+class Body:
+    """One body of the world and what the World needs to know about it."""
+
+    name: str
+    type: str
+    kind: BodyKind
+    body_id: int
+    shape_id: int  # its collision shape, reused for queries at hypothetical poses
+    half_extents: Vec3
+    shape: str = "box"
+    grip: Vec3 = (0.0, 0.0, 0.0)
+    pickupable: bool = False
+
+    @property
+    def movable(self) -> bool:
+        return self.kind is BodyKind.OBJECT
+
+
+def box_shapes(client: int, half_extents: Vec3, color) -> tuple[int, int]:
+    col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half_extents, physicsClientId=client)
+    vis = p.createVisualShape(
+        p.GEOM_BOX, halfExtents=half_extents, rgbaColor=color, physicsClientId=client
+    )
+    return col, vis
+
+
+def cylinder_shapes(client: int, radius: float, height: float, color) -> tuple[int, int]:
+    col = p.createCollisionShape(
+        p.GEOM_CYLINDER, radius=radius, height=height, physicsClientId=client
+    )
+    vis = p.createVisualShape(
+        p.GEOM_CYLINDER, radius=radius, length=height, rgbaColor=color, physicsClientId=client
+    )
+    return col, vis
+
+
+def _static(client: int, body: int) -> None:
+    p.changeDynamics(
+        body,
+        -1,
+        lateralFriction=STATIC_FRICTION,
+        restitution=STATIC_RESTITUTION,
+        physicsClientId=client,
+    )
+
+
+def build_room(client: int, room_size: float, wall_height: float) -> list[Body]:
+    """A floor whose top is z = 0 and four walls around the square [-s/2, s/2]^2."""
+    half = room_size / 2
+    bodies = []
+    floor_half = (half + WALL_THICKNESS, half + WALL_THICKNESS, FLOOR_THICKNESS / 2)
+    col, vis = box_shapes(client, floor_half, FLOOR_COLOR)
+    fid = p.createMultiBody(0, col, vis, (0, 0, -FLOOR_THICKNESS / 2), physicsClientId=client)
+    _static(client, fid)
+    bodies.append(Body("floor", "floor", BodyKind.FLOOR, fid, col, floor_half))
+    t = WALL_THICKNESS / 2
+    long_half = (half + WALL_THICKNESS, t, wall_height / 2)
+    short_half = (t, half + WALL_THICKNESS, wall_height / 2)
+    walls = [
+        ("wall_north", long_half, (0.0, half + t)),
+        ("wall_south", long_half, (0.0, -half - t)),
+        ("wall_east", short_half, (half + t, 0.0)),
+        ("wall_west", short_half, (-half - t, 0.0)),
+    ]
+    for name, he, (x, y) in walls:
+        col, vis = box_shapes(client, he, WALL_COLOR)
+        wid = p.createMultiBody(0, col, vis, (x, y, wall_height / 2), physicsClientId=client)
+        _static(client, wid)
+        bodies.append(Body(name, "wall", BodyKind.WALL, wid, col, he))
+    return bodies
+
+
+def build_furniture(client: int, name: str, type_name: str, kind: FurnitureType, pose: Pose) -> Body:
+    he = tuple(float(s) / 2 for s in kind.size)
+    col, vis = box_shapes(client, he, kind.color)
+    bid = p.createMultiBody(0, col, vis, pose.position, pose.orientation, physicsClientId=client)
+    _static(client, bid)
+    return Body(name, type_name, BodyKind.FURNITURE, bid, col, he)
+
+
+def build_object(
+    client: int, name: str, type_name: str, kind: ObjectType, pose: Pose, shape_id: int, visual_id: int
+) -> Body:
+    """A movable object with its catalogue mass, friction and restitution; sleeping enabled."""
+    bid = p.createMultiBody(
+        kind.mass, shape_id, visual_id, pose.position, pose.orientation, physicsClientId=client
+    )
+    extra = {}
+    if kind.shape == "cylinder":
+        extra = {"rollingFriction": ROUND_FRICTION, "spinningFriction": ROUND_FRICTION}
+    p.changeDynamics(
+        bid,
+        -1,
+        lateralFriction=kind.friction,
+        restitution=kind.restitution,
+        activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING,
+        physicsClientId=client,
+        **extra,
+    )
+    return Body(
+        name, type_name, BodyKind.OBJECT, bid, shape_id, kind.half_extents, kind.shape,
+        kind.grip, kind.pickupable,
+    )
+
+
+def object_shapes(client: int, kind: ObjectType) -> tuple[int, int]:
+    """Collision and visual shapes of an object type (shared by every body of that type)."""
+    if kind.shape == "cylinder":
+        return cylinder_shapes(client, kind.size[0] / 2, kind.size[2], kind.color)
+    return box_shapes(client, kind.half_extents, kind.color)
+
+
+def build_agent(client: int, config: WorldConfig) -> Body:
+    """A static cylinder standing on the floor, with visual-only markers (no collision shape) for
+    its heading (a nose at eye height) and its hand (a small sphere at the default hand height)."""
+    r, h = config.agent_radius, config.agent_height
+    col, vis = cylinder_shapes(client, r, h, AGENT_COLOR)
+    nose = p.createVisualShape(
+        p.GEOM_BOX, halfExtents=(0.06, 0.03, 0.03), rgbaColor=HAND_COLOR, physicsClientId=client
+    )
+    hand = p.createVisualShape(
+        p.GEOM_SPHERE, radius=0.03, rgbaColor=HAND_COLOR, physicsClientId=client
+    )
+    nose_z = min(config.eye_height, h) - h / 2 - 0.08
+    links = [(nose, (r, 0.0, nose_z)), (hand, (config.hand_reach, 0.0, config.default_hand_height - h / 2))]
+    bid = p.createMultiBody(
+        0,
+        col,
+        vis,
+        (0.0, 0.0, h / 2),
+        linkMasses=[0.0] * len(links),
+        linkCollisionShapeIndices=[-1] * len(links),
+        linkVisualShapeIndices=[v for v, _ in links],
+        linkPositions=[pos for _, pos in links],
+        linkOrientations=[(0, 0, 0, 1)] * len(links),
+        linkInertialFramePositions=[(0, 0, 0)] * len(links),
+        linkInertialFrameOrientations=[(0, 0, 0, 1)] * len(links),
+        linkParentIndices=[0] * len(links),
+        linkJointTypes=[p.JOINT_FIXED] * len(links),
+        linkJointAxis=[(0, 0, 0)] * len(links),
+        physicsClientId=client,
+    )
+    # Its own collision group, so the eye's rays (mask RAY_MASK) pass through its body.
+    p.setCollisionFilterGroupMask(bid, -1, AGENT_GROUP, -1, physicsClientId=client)
+    return Body("agent", "agent", BodyKind.AGENT, bid, col, (r, r, h / 2), "cylinder")
+
+
+def aabb_of(half_extents: Vec3, pose: Pose) -> tuple[np.ndarray, np.ndarray]:
+    """Axis-aligned bounds of a box (or a cylinder's bounding box) at a pose."""
+    centre = np.asarray(pose.position, dtype=float)
+    reach = np.abs(pose.rotation()) @ np.asarray(half_extents, dtype=float)
+    return centre - reach, centre + reach
