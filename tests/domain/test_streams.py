@@ -1,0 +1,78 @@
+import math
+
+import numpy as np
+import pytest
+
+from afford.affordances.hand import HandSampler
+from afford.config import WorldConfig, load_catalogue
+from afford.domain.scenes import generate
+from afford.domain.streams import StreamContext
+from afford.domain.tasks import load_task, task_config_path
+from afford.geometry.agent import hand_point
+from afford.geometry.collision import agent_collides
+from afford.sim import World
+
+CATALOGUE = load_catalogue()
+WORLD = WorldConfig()
+
+
+@pytest.fixture(scope="module")
+def task1():
+    config = load_task(task_config_path(1), CATALOGUE).model_copy(update={"distractors": 20})
+    inst = generate(config, CATALOGUE, seed=5)
+    with World(inst.scene, CATALOGUE, config.world, rng=np.random.default_rng(0)) as world:
+        obs = world.perceive()
+    ctx = StreamContext(obs=obs, sampler=HandSampler(WORLD), world=WORLD,
+                        regions={"goal": inst.goal_region}, rng=np.random.default_rng(1))
+    return inst, obs, ctx
+
+
+def test_region_placements_rest_inside_the_region(task1):
+    inst, obs, ctx = task1
+    gen = ctx.sample_pose_in_region(inst.target, "goal")
+    poses = [out[0] for out in (next(gen) for _ in range(10)) if out is not None]
+    assert len(poses) >= 5
+    half = obs.object(inst.target).half_extents
+    for p in poses:
+        assert inst.goal_region.contains_footprint(p, half)
+        assert p.z == pytest.approx(half[2])
+
+
+def test_pick_positions_are_free_and_face_the_object_within_range(task1):
+    inst, obs, ctx = task1
+    target = obs.object(inst.target)
+    gen = ctx.sample_pickable_position(inst.target, target.pose)
+    confs = [out[0] for out in (next(gen) for _ in range(10)) if out is not None]
+    assert confs
+    for q in confs:
+        assert not agent_collides(q, obs.objects, radius=WORLD.agent_radius, room_size=obs.room_size)
+        dx, dy = target.pose.x - q.x, target.pose.y - q.y
+        assert math.hypot(dx, dy) <= WORLD.visibility_range
+        assert abs(math.remainder(math.atan2(dy, dx) - q.yaw, 2 * math.pi)) < 1e-6
+
+
+def test_hand_drop_puts_the_hand_straight_above_the_target(task1):
+    inst, obs, ctx = task1
+    target = next(out[0] for out in ctx.sample_pose_in_region(inst.target, "goal") if out)
+    q, h = next(out for out in ctx.sample_droppable_position(inst.target, target) if out)
+    hand = hand_point(q, WORLD.hand_reach, h)
+    assert hand[:2] == pytest.approx([target.x, target.y], abs=1e-9)
+    assert h > target.z
+
+
+def test_motion_is_free_of_furniture_and_ends_at_the_goal(task1):
+    inst, obs, ctx = task1
+    target = obs.object(inst.target)
+    q2 = next(out[0] for out in ctx.sample_pickable_position(inst.target, target.pose) if out)
+    (traj,) = next(ctx.plan_motion(obs.agent, q2))
+    assert traj.waypoints[0] == obs.agent and traj.waypoints[-1] == q2
+    for w in traj.waypoints:
+        assert not agent_collides(w, obs.static, radius=WORLD.agent_radius, room_size=obs.room_size)
+
+
+def test_collision_tests_see_overlaps_and_allow_touching(task1):
+    inst, obs, ctx = task1
+    target = obs.object(inst.target)
+    assert not ctx.test_cfree_pose_pose(inst.target, target.pose, inst.target, target.pose)
+    other = next(o for o in obs.movable if o.name != inst.target)
+    assert ctx.test_cfree_pose_pose(inst.target, target.pose, other.name, other.pose)
