@@ -1,0 +1,375 @@
+"""Motion of the agent's disc: an occupancy grid with exact clearances, shortest paths on it, and
+shortcut smoothing, with the final path validated exactly against the obstacles.
+
+The grid stores, for every cell centre, the exact distance to the nearest obstacle footprint or
+wall (capped a little above the inflated radius). Since that distance is 1-Lipschitz, a point
+anywhere in a cell is certainly free when the centre's clearance minus half the cell diagonal
+exceeds the radius, and certainly in collision when the clearance plus half the diagonal is below
+it; only points in between are tested exactly. The graph search is scipy's Dijkstra on the free
+cells with 8-connectivity (no corner cutting).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections import OrderedDict
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import connected_components, dijkstra
+
+from afford.geometry.boxes import footprint
+from afford.geometry.collision import (
+    _points_in_polygon,
+    _segment_distances_sq,
+    discs_hit_obstacles,
+    path_collides_any,
+)
+from afford.geometry.poses import AgentPose
+from afford.scene import ObjectState
+
+log = logging.getLogger(__name__)
+
+_TREE_CACHE = 16  # shortest-path trees kept per grid
+_CONNECT_CELLS = 8  # at most this many nearby free cells are tried to connect start or goal
+_CONNECT_WINDOW = 0.6  # metres searched around start or goal for a free cell
+
+
+@dataclass(frozen=True, eq=False)
+class OccupancyGrid:
+    """The room's floor as square cells, free where the agent's disc (radius + margin) fits.
+
+    Built once per obstacle set; `plan` may then be called many times.
+    """
+
+    obstacles: Sequence[ObjectState]
+    room_size: float
+    radius: float
+    resolution: float = 0.05
+    margin: float = 0.02
+    n: int = field(init=False, repr=False)
+    clearance: np.ndarray = field(init=False, repr=False)  # (n, n) indexed [ix, iy]
+    free: np.ndarray = field(init=False, repr=False)
+    graph: csr_matrix = field(init=False, repr=False)
+    labels: np.ndarray = field(init=False, repr=False)  # connected component per cell
+    _trees: OrderedDict = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "obstacles", tuple(self.obstacles))
+        n = int(math.ceil(self.room_size / self.resolution - 1e-9))
+        object.__setattr__(self, "n", n)
+        clearance = self._clearance_field(n)
+        free = clearance >= self.radius + self.margin
+        object.__setattr__(self, "clearance", clearance)
+        object.__setattr__(self, "free", free)
+        graph = self._graph(free)
+        object.__setattr__(self, "graph", graph)
+        _, labels = connected_components(graph, directed=False)
+        labels = np.where(free.ravel(), labels, -1)
+        object.__setattr__(self, "labels", labels)
+        object.__setattr__(self, "_trees", OrderedDict())
+
+    # -- construction ---------------------------------------------------------------------------
+
+    @property
+    def origin(self) -> float:
+        return -0.5 * self.room_size
+
+    @property
+    def half_diagonal(self) -> float:
+        return self.resolution * math.sqrt(0.5)
+
+    def cell_centers(self, ix: np.ndarray, iy: np.ndarray) -> np.ndarray:
+        res = self.resolution
+        return np.stack([self.origin + (ix + 0.5) * res, self.origin + (iy + 0.5) * res], axis=-1)
+
+    def _clearance_field(self, n: int) -> np.ndarray:
+        res, half = self.resolution, 0.5 * self.room_size
+        cap = self.radius + self.margin + 2.0 * self.resolution
+        coords = self.origin + (np.arange(n) + 0.5) * res
+        wall_x = half - np.abs(coords)
+        clearance = np.minimum(wall_x[:, None], wall_x[None, :])
+        np.minimum(clearance, cap, out=clearance)
+        for obstacle in self.obstacles:
+            poly = footprint(obstacle.pose, obstacle.half_extents)
+            lo = np.floor((poly.min(axis=0) - cap - self.origin) / res).astype(int)
+            hi = np.ceil((poly.max(axis=0) + cap - self.origin) / res).astype(int)
+            lo, hi = np.clip(lo, 0, n), np.clip(hi, 0, n)
+            if np.any(hi <= lo):
+                continue
+            ix, iy = np.meshgrid(np.arange(lo[0], hi[0]), np.arange(lo[1], hi[1]), indexing="ij")
+            pts = self.cell_centers(ix.ravel(), iy.ravel())
+            dist = np.sqrt(_segment_distances_sq(pts, poly).min(axis=1))
+            dist[_points_in_polygon(pts, poly)] = 0.0
+            block = clearance[lo[0] : hi[0], lo[1] : hi[1]]
+            np.minimum(block, dist.reshape(block.shape), out=block)
+        return clearance
+
+    def _graph(self, free: np.ndarray) -> csr_matrix:
+        n, res = self.n, self.resolution
+        ids = np.arange(n * n).reshape(n, n)
+        rows, cols, weights = [], [], []
+
+        def add(a: np.ndarray, b: np.ndarray, mask: np.ndarray, weight: float) -> None:
+            rows.append(a[mask])
+            cols.append(b[mask])
+            weights.append(np.full(int(mask.sum()), weight))
+
+        add(ids[:-1, :], ids[1:, :], free[:-1, :] & free[1:, :], res)
+        add(ids[:, :-1], ids[:, 1:], free[:, :-1] & free[:, 1:], res)
+        side = free[:-1, :-1] & free[1:, 1:] & free[1:, :-1] & free[:-1, 1:]  # no corner cutting
+        add(ids[:-1, :-1], ids[1:, 1:], side, res * math.sqrt(2.0))
+        add(ids[1:, :-1], ids[:-1, 1:], side, res * math.sqrt(2.0))
+        r, c, w = np.concatenate(rows), np.concatenate(cols), np.concatenate(weights)
+        return csr_matrix(
+            (np.concatenate([w, w]), (np.concatenate([r, c]), np.concatenate([c, r]))),
+            shape=(n * n, n * n),
+        )
+
+    # -- queries --------------------------------------------------------------------------------
+
+    def cell_of(self, xy: np.ndarray) -> np.ndarray:
+        """Integer cell indices (.., 2) of points (.., 2), clipped to the grid."""
+        idx = np.floor((np.asarray(xy, dtype=float) - self.origin) / self.resolution).astype(int)
+        return np.clip(idx, 0, self.n - 1)
+
+    def exact_clearance(self, xy: np.ndarray) -> float:
+        """Distance from a point to the nearest obstacle footprint or wall (0 inside one)."""
+        p = np.asarray(xy, dtype=float).reshape(1, 2)
+        best = 0.5 * self.room_size - float(np.abs(p).max())
+        for obstacle in self.obstacles:
+            poly = footprint(obstacle.pose, obstacle.half_extents)
+            if _points_in_polygon(p, poly)[0]:
+                return 0.0
+            best = min(best, math.sqrt(float(_segment_distances_sq(p, poly).min())))
+        return max(best, 0.0)
+
+    def points_free(self, pts: np.ndarray, radius: float) -> bool:
+        """Whether discs of `radius` at all points (n, 2) are collision-free (exact)."""
+        cells = self.cell_of(pts)
+        clear = self.clearance[cells[:, 0], cells[:, 1]]
+        hd = self.half_diagonal
+        if np.any(clear + hd < radius):
+            return False  # certainly in collision (clearance is 1-Lipschitz)
+        unsure = clear - hd < radius
+        if not unsure.any():
+            return True
+        hits = discs_hit_obstacles(
+            pts[unsure], self.obstacles, radius=radius, room_size=self.room_size
+        )
+        return not hits.any()
+
+    def segment_free(self, a: np.ndarray, b: np.ndarray, radius: float) -> bool:
+        """Whether the disc moving straight from a to b is free at points <= resolution/2 apart."""
+        length = float(np.hypot(*(b - a)))
+        count = max(int(math.ceil(length / (0.5 * self.resolution))), 1)
+        t = np.linspace(0.0, 1.0, count + 1)[:, None]
+        return self.points_free(a + t * (b - a), radius)
+
+    def _tree(self, source: int) -> np.ndarray:
+        tree = self._trees.get(source)
+        if tree is None:
+            _, tree = dijkstra(self.graph, directed=False, indices=source, return_predecessors=True)
+            self._trees[source] = tree
+            if len(self._trees) > _TREE_CACHE:
+                self._trees.popitem(last=False)
+        else:
+            self._trees.move_to_end(source)
+        return tree
+
+    def cell_path(self, source: int, target: int) -> list[int] | None:
+        """Cell ids of a shortest path on the free cells, or None if they are not connected."""
+        if self.labels[source] < 0 or self.labels[source] != self.labels[target]:
+            return None
+        reverse = target in self._trees and source not in self._trees
+        root, leaf = (target, source) if reverse else (source, target)
+        tree = self._tree(root)
+        path = [leaf]
+        while path[-1] != root:
+            prev = int(tree[path[-1]])
+            if prev < 0:
+                return None
+            path.append(prev)
+        if not reverse:
+            path.reverse()
+        return path
+
+    def _connections(self, xy: np.ndarray, radius: float) -> list[int]:
+        """Free cells near xy reachable from it in a straight line, nearest first."""
+        window = int(math.ceil(_CONNECT_WINDOW / self.resolution))
+        c = self.cell_of(xy)
+        lo, hi = np.maximum(c - window, 0), np.minimum(c + window + 1, self.n)
+        sub = self.free[lo[0] : hi[0], lo[1] : hi[1]]
+        ix, iy = np.nonzero(sub)
+        if len(ix) == 0:
+            return []
+        ix, iy = ix + lo[0], iy + lo[1]
+        centers = self.cell_centers(ix, iy)
+        order = np.argsort(np.einsum("ij,ij->i", centers - xy, centers - xy), kind="stable")
+        found: list[int] = []
+        seen_labels: set[int] = set()
+        for k in order:
+            cell = int(ix[k] * self.n + iy[k])
+            label = int(self.labels[cell])
+            if label in seen_labels:
+                continue  # one (the nearest) connection per component is enough
+            if self.segment_free(xy, centers[k], radius):
+                found.append(cell)
+                seen_labels.add(label)
+                if len(found) >= _CONNECT_CELLS:
+                    break
+        return found
+
+    def plan(self, start: AgentPose, goal: AgentPose) -> list[AgentPose] | None:
+        """A collision-free path from start to goal, or None when start or goal is in collision or
+        no path exists. The first waypoint is `start`, the last is at the goal with `goal.yaw`,
+        and the ones in between face along the direction of travel. The path is validated with
+        the exact disc test at points <= 5 cm apart."""
+        s, g = np.array([start.x, start.y]), np.array([goal.x, goal.y])
+        r = self.radius
+        if discs_hit_obstacles(
+            np.stack([s, g]), self.obstacles, radius=r, room_size=self.room_size
+        ).any():
+            return None
+        inner = r + 0.5 * self.margin
+        # Segments touching start or goal may come as close to obstacles as those do.
+        r_start = min(inner, self.exact_clearance(s) - 1e-6)
+        r_goal = min(inner, self.exact_clearance(g) - 1e-6)
+        r_both = min(r_start, r_goal)
+        if self.segment_free(s, g, r_both):
+            return self._finish([s, g], start, goal)
+        waypoints = self._grid_waypoints(s, g, r_start, r_goal)
+        if waypoints is None:
+            return None
+        points = self._shortcut(waypoints, inner, r_start, r_goal)
+        return self._finish(points, start, goal)
+
+    def _grid_waypoints(
+        self, s: np.ndarray, g: np.ndarray, r_start: float, r_goal: float
+    ) -> list[np.ndarray] | None:
+        starts = self._connections(s, r_start)
+        if not starts:
+            return None
+        goal_cells = self._connections(g, r_goal)
+        by_label = {int(self.labels[c]): c for c in reversed(goal_cells)}  # nearest wins
+        for sc in starts:
+            gc = by_label.get(int(self.labels[sc]))
+            if gc is None:
+                continue
+            cells = self.cell_path(sc, gc)
+            if cells is None:
+                continue
+            ids = np.array(cells)
+            centers = self.cell_centers(ids // self.n, ids % self.n)
+            return [s, *_corners_of(centers), g]
+        return None
+
+    def _shortcut(
+        self, points: list[np.ndarray], inner: float, r_start: float, r_goal: float
+    ) -> list[np.ndarray]:
+        last = len(points) - 1
+        out, i = [points[0]], 0
+        while i < last:
+            j = last
+            while j > i + 1:
+                radius = inner
+                if i == 0:
+                    radius = min(radius, r_start)
+                if j == last:
+                    radius = min(radius, r_goal)
+                if self.segment_free(points[i], points[j], radius):
+                    break
+                j -= 1
+            out.append(points[j])
+            i = j
+        return out
+
+    def _finish(
+        self, points: list[np.ndarray], start: AgentPose, goal: AgentPose
+    ) -> list[AgentPose] | None:
+        path = [start]
+        for prev, cur in zip(points[:-2], points[1:-1], strict=True):
+            yaw = math.atan2(cur[1] - prev[1], cur[0] - prev[0])
+            path.append(AgentPose(float(cur[0]), float(cur[1]), yaw))
+        path.append(AgentPose(goal.x, goal.y, goal.yaw))
+        if path_collides_any(
+            path, self.obstacles, radius=self.radius, room_size=self.room_size, step=0.05
+        ):
+            log.debug("planned path failed exact validation: %s", path)
+            return None
+        return path
+
+
+def _corners_of(centers: np.ndarray) -> list[np.ndarray]:
+    """The cells' centres where the direction of travel changes (straight runs collapsed)."""
+    if len(centers) <= 2:
+        return list(centers)
+    steps = np.round(np.diff(centers, axis=0), 9)
+    turn = np.any(steps[1:] != steps[:-1], axis=1)
+    keep = np.concatenate([[True], turn, [True]])
+    return list(centers[keep])
+
+
+_GRIDS: OrderedDict = OrderedDict()
+_GRID_CACHE = 16
+
+
+def _obstacle_key(obstacles: Sequence[ObjectState]) -> tuple:
+    return tuple(
+        sorted(
+            (
+                tuple(float(v) for v in o.pose.position),
+                tuple(float(v) for v in o.pose.orientation),
+                tuple(float(v) for v in o.half_extents),
+            )
+            for o in obstacles
+        )
+    )
+
+
+def occupancy_grid(
+    obstacles: Sequence[ObjectState],
+    *,
+    room_size: float,
+    radius: float,
+    resolution: float = 0.05,
+    margin: float = 0.02,
+) -> OccupancyGrid:
+    """The grid for this obstacle set, built once and kept in a small LRU cache (keyed by the
+    obstacles' boxes, not their names, and by the other arguments)."""
+    key = (
+        _obstacle_key(obstacles),
+        float(room_size),
+        float(radius),
+        float(resolution),
+        float(margin),
+    )
+    grid = _GRIDS.get(key)
+    if grid is None:
+        grid = OccupancyGrid(obstacles, room_size, radius, resolution, margin)
+        _GRIDS[key] = grid
+        if len(_GRIDS) > _GRID_CACHE:
+            _GRIDS.popitem(last=False)
+    else:
+        _GRIDS.move_to_end(key)
+    return grid
+
+
+def plan_path(
+    start: AgentPose,
+    goal: AgentPose,
+    obstacles: Sequence[ObjectState],
+    *,
+    room_size: float,
+    radius: float,
+    resolution: float = 0.05,
+    margin: float = 0.02,
+) -> list[AgentPose] | None:
+    """`OccupancyGrid.plan` on the (cached) grid of this obstacle set."""
+    grid = occupancy_grid(
+        obstacles, room_size=room_size, radius=radius, resolution=resolution, margin=margin
+    )
+    return grid.plan(start, goal)
