@@ -91,7 +91,9 @@ class EpisodeResult:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "plan", tuple(str(a) for a in self.plan))
-        object.__setattr__(self, "stream_calls", {str(k): int(v) for k, v in self.stream_calls.items()})
+        object.__setattr__(
+            self, "stream_calls", {str(k): int(v) for k, v in self.stream_calls.items()}
+        )
         object.__setattr__(self, "error", EpisodeError(self.error))
         object.__setattr__(self, "success", bool(self.success))
 

@@ -1,0 +1,88 @@
+"""The experiment config: which cells (tasks x distractors x methods) and how many runs of each.
+
+Loaded from `configs/experiments/*.yaml` through :func:`afford.config.load_model`, so a typo, a
+wrong type or a non-positive count fails at load time with a one-line :class:`ConfigError`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import ConfigDict, Field, field_validator, model_validator
+
+from afford.config import CONFIG_DIR, ConfigError, Strict, load_model, validate
+
+EXPERIMENTS_DIR = CONFIG_DIR / "experiments"
+DEFAULT_CONFIG = EXPERIMENTS_DIR / "paper.yaml"
+
+Method = Literal["hand", "learned"]
+Task = Literal[1, 2, 3]
+
+EPISODE_FIELDS = ("seed", "max_planning_time")
+"""Config fields that change what an episode does: a run directory recorded with other values
+cannot be resumed. (`runs`, `tasks`, ... only extend or filter the set of episodes.)"""
+
+
+class ExperimentConfig(Strict):
+    """One sweep. Strict types: `runs: "10"` or `runs: true` is an error, not a coercion."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
+
+    name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")
+    tasks: list[Task] = Field(default=[1, 2, 3], min_length=1)
+    distractors: list[int] = Field(default=[0, 20], min_length=1)
+    methods: list[Method] = Field(default=["hand", "learned"], min_length=1)
+    runs: int = Field(default=10, gt=0)
+    seed: int = Field(default=0, ge=0)
+    max_planning_time: float = Field(default=30.0, gt=0)  # seconds, the planner's budget
+    episode_timeout: float = Field(default=120.0, gt=0)  # seconds, hard limit per episode
+    workers: int = Field(default=2, gt=0)
+
+    @field_validator("tasks", "distractors", "methods")
+    @classmethod
+    def _unique(cls, values: list) -> list:
+        if len(set(values)) != len(values):
+            raise ValueError("values must be distinct")
+        return values
+
+    @field_validator("distractors")
+    @classmethod
+    def _non_negative(cls, values: list[int]) -> list[int]:
+        if any(v < 0 for v in values):
+            raise ValueError("distractor counts must be >= 0")
+        return values
+
+    @model_validator(mode="after")
+    def _timeout_covers_planning(self) -> ExperimentConfig:
+        if self.episode_timeout <= self.max_planning_time:
+            raise ValueError(
+                f"episode_timeout ({self.episode_timeout} s) must exceed max_planning_time "
+                f"({self.max_planning_time} s)"
+            )
+        return self
+
+    def with_overrides(self, source: str = "command line", **overrides: Any) -> ExperimentConfig:
+        """A validated copy with the given fields replaced (None means "keep")."""
+        updates = {k: v for k, v in overrides.items() if v is not None}
+        if not updates:
+            return self
+        return validate(ExperimentConfig, {**self.model_dump(), **updates}, source)
+
+    def episode_fields(self) -> dict[str, Any]:
+        return {name: getattr(self, name) for name in EPISODE_FIELDS}
+
+
+def load_experiment_config(path: Path | str | None = None) -> ExperimentConfig:
+    """Load and validate an experiment config (default: the paper's setting)."""
+    return load_model(ExperimentConfig, path if path is not None else DEFAULT_CONFIG)
+
+
+__all__ = [
+    "DEFAULT_CONFIG",
+    "EPISODE_FIELDS",
+    "EXPERIMENTS_DIR",
+    "ConfigError",
+    "ExperimentConfig",
+    "load_experiment_config",
+]

@@ -1,0 +1,12 @@
+# The paper's setting (Table 1): every task, with 0 and 20 extra objects, both samplers,
+# 10 runs per cell. Run r of a cell uses the same scene seed for both methods (paired).
+#   afford evaluate --task all            # -> runs/paper/
+name: paper
+tasks: [1, 2, 3]
+distractors: [0, 20]
+methods: [hand, learned]
+runs: 10
+seed: 0
+max_planning_time: 30.0   # s, the planner's budget per episode
+episode_timeout: 120.0    # s, hard limit per episode (the worker is killed beyond it)
+workers: 2

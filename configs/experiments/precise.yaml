@@ -1,0 +1,11 @@
+# The paper's cells with 100 runs each: Wilson intervals of about +-9 points instead of +-30.
+#   afford evaluate --config configs/experiments/precise.yaml
+name: precise
+tasks: [1, 2, 3]
+distractors: [0, 20]
+methods: [hand, learned]
+runs: 100
+seed: 0
+max_planning_time: 30.0
+episode_timeout: 120.0
+workers: 2
