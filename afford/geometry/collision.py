@@ -19,7 +19,7 @@ from afford.scene import ObjectState
 def _segment_distances_sq(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
     """Squared distance of each point (n, 2) to each edge of a closed polygon (k, 2): (n, k)."""
     a = polygon
-    b = np.roll(polygon, -1, axis=0)
+    b = np.concatenate([polygon[1:], polygon[:1]])
     ab = b - a  # (k, 2)
     len_sq = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
     ap = points[:, None, :] - a[None, :, :]  # (n, k, 2)
@@ -32,7 +32,7 @@ def _points_in_polygon(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
     """Even-odd point-in-polygon test for any simple polygon, vectorised over points (n, 2)."""
     x, y = points[:, 0:1], points[:, 1:2]
     ax, ay = polygon[:, 0], polygon[:, 1]
-    bx, by = np.roll(ax, -1), np.roll(ay, -1)
+    bx, by = np.concatenate([ax[1:], ax[:1]]), np.concatenate([ay[1:], ay[:1]])
     straddles = (ay > y) != (by > y)
     with np.errstate(divide="ignore", invalid="ignore"):
         x_cross = ax + (y - ay) * (bx - ax) / (by - ay)

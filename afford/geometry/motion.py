@@ -21,12 +21,13 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components, dijkstra
 
-from afford.geometry.boxes import footprint
+from afford.geometry.boxes import bounding_radius, footprint
 from afford.geometry.collision import (
     _points_in_polygon,
     _segment_distances_sq,
-    discs_hit_obstacles,
-    path_collides_any,
+    discs_hit_polygon,
+    discs_hit_walls,
+    interpolate_path,
 )
 from afford.geometry.poses import AgentPose
 from afford.scene import ObjectState
@@ -50,15 +51,27 @@ class OccupancyGrid:
     radius: float
     resolution: float = 0.05
     margin: float = 0.02
+    refine: bool = True  # retry a failed query once on a finer, tighter grid
     n: int = field(init=False, repr=False)
     clearance: np.ndarray = field(init=False, repr=False)  # (n, n) indexed [ix, iy]
     free: np.ndarray = field(init=False, repr=False)
     graph: csr_matrix = field(init=False, repr=False)
     labels: np.ndarray = field(init=False, repr=False)  # connected component per cell
     _trees: OrderedDict = field(init=False, repr=False)
+    _finer: list = field(init=False, repr=False)  # the refined grid, built on first need
+    _polys: tuple = field(init=False, repr=False)  # obstacle footprints
+    _centers: np.ndarray = field(init=False, repr=False)  # their boxes' centres (m, 2)
+    _reach: np.ndarray = field(init=False, repr=False)  # radii of circles bounding the footprints
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "obstacles", tuple(self.obstacles))
+        polys = tuple(footprint(o.pose, o.half_extents) for o in self.obstacles)
+        object.__setattr__(self, "_polys", polys)
+        centers = np.array([o.pose.position[:2] for o in self.obstacles], dtype=float)
+        object.__setattr__(self, "_centers", centers.reshape(-1, 2))
+        object.__setattr__(
+            self, "_reach", np.array([bounding_radius(o.half_extents) for o in self.obstacles])
+        )
         n = int(math.ceil(self.room_size / self.resolution - 1e-9))
         object.__setattr__(self, "n", n)
         clearance = self._clearance_field(n)
@@ -71,6 +84,7 @@ class OccupancyGrid:
         labels = np.where(free.ravel(), labels, -1)
         object.__setattr__(self, "labels", labels)
         object.__setattr__(self, "_trees", OrderedDict())
+        object.__setattr__(self, "_finer", [])
 
     # -- construction ---------------------------------------------------------------------------
 
@@ -93,8 +107,7 @@ class OccupancyGrid:
         wall_x = half - np.abs(coords)
         clearance = np.minimum(wall_x[:, None], wall_x[None, :])
         np.minimum(clearance, cap, out=clearance)
-        for obstacle in self.obstacles:
-            poly = footprint(obstacle.pose, obstacle.half_extents)
+        for poly in self._polys:
             lo = np.floor((poly.min(axis=0) - cap - self.origin) / res).astype(int)
             hi = np.ceil((poly.max(axis=0) + cap - self.origin) / res).astype(int)
             lo, hi = np.clip(lo, 0, n), np.clip(hi, 0, n)
@@ -136,16 +149,33 @@ class OccupancyGrid:
         idx = np.floor((np.asarray(xy, dtype=float) - self.origin) / self.resolution).astype(int)
         return np.clip(idx, 0, self.n - 1)
 
-    def exact_clearance(self, xy: np.ndarray) -> float:
-        """Distance from a point to the nearest obstacle footprint or wall (0 inside one)."""
+    def exact_clearance(self, xy: np.ndarray, cap: float = math.inf) -> float:
+        """Distance from a point to the nearest obstacle footprint or wall (0 inside one), or
+        `cap` if that is smaller."""
         p = np.asarray(xy, dtype=float).reshape(1, 2)
-        best = 0.5 * self.room_size - float(np.abs(p).max())
-        for obstacle in self.obstacles:
-            poly = footprint(obstacle.pose, obstacle.half_extents)
+        best = min(cap, 0.5 * self.room_size - float(np.abs(p).max()))
+        if best <= 0.0:
+            return 0.0
+        lower = np.hypot(*(self._centers - p).T) - self._reach  # bounds each footprint's distance
+        for i in np.flatnonzero(lower < best):
+            poly = self._polys[i]
             if _points_in_polygon(p, poly)[0]:
                 return 0.0
             best = min(best, math.sqrt(float(_segment_distances_sq(p, poly).min())))
-        return max(best, 0.0)
+        return best
+
+    def hits(self, pts: np.ndarray, radius: float) -> np.ndarray:
+        """For each point (n, 2), whether a disc of `radius` there hits an obstacle or a wall."""
+        hit = discs_hit_walls(pts, radius, self.room_size)
+        if len(self._polys) == 0:
+            return hit
+        d_sq = ((pts[:, None, :] - self._centers[None, :, :]) ** 2).sum(axis=2)  # (n, m)
+        near = d_sq < (self._reach + radius) ** 2
+        for i in np.flatnonzero(near.any(axis=0)):
+            idx = np.flatnonzero(near[:, i] & ~hit)
+            if len(idx):
+                hit[idx] = discs_hit_polygon(pts[idx], radius, self._polys[i])
+        return hit
 
     def points_free(self, pts: np.ndarray, radius: float) -> bool:
         """Whether discs of `radius` at all points (n, 2) are collision-free (exact)."""
@@ -157,10 +187,7 @@ class OccupancyGrid:
         unsure = clear - hd < radius
         if not unsure.any():
             return True
-        hits = discs_hit_obstacles(
-            pts[unsure], self.obstacles, radius=radius, room_size=self.room_size
-        )
-        return not hits.any()
+        return not self.hits(pts[unsure], radius).any()
 
     def segment_free(self, a: np.ndarray, b: np.ndarray, radius: float) -> bool:
         """Whether the disc moving straight from a to b is free at points <= resolution/2 apart."""
@@ -227,19 +254,44 @@ class OccupancyGrid:
         """A collision-free path from start to goal, or None when start or goal is in collision or
         no path exists. The first waypoint is `start`, the last is at the goal with `goal.yaw`,
         and the ones in between face along the direction of travel. The path is validated with
-        the exact disc test at points <= 5 cm apart."""
+        the exact disc test at points <= 5 cm apart.
+
+        Away from start and goal the path keeps radius + margin / 2 from everything when it can.
+        If this grid finds no path and `refine` is set, the query is retried once on a grid of
+        half the resolution and a quarter of the margin (built on first need, then kept), so
+        passages only a little wider than the agent are found too.
+        """
         s, g = np.array([start.x, start.y]), np.array([goal.x, goal.y])
-        r = self.radius
-        if discs_hit_obstacles(
-            np.stack([s, g]), self.obstacles, radius=r, room_size=self.room_size
-        ).any():
+        if self.hits(np.stack([s, g]), self.radius).any():
             return None
-        inner = r + 0.5 * self.margin
+        path = self._plan_free(start, goal, s, g)
+        if path is None and self.refine:
+            path = self.finer()._plan_free(start, goal, s, g)
+        return path
+
+    def finer(self) -> OccupancyGrid:
+        """The grid of half the resolution and a quarter of the margin used to retry queries."""
+        if not self._finer:
+            self._finer.append(
+                OccupancyGrid(
+                    self.obstacles,
+                    self.room_size,
+                    self.radius,
+                    0.5 * self.resolution,
+                    0.25 * self.margin,
+                    refine=False,
+                )
+            )
+        return self._finer[0]
+
+    def _plan_free(
+        self, start: AgentPose, goal: AgentPose, s: np.ndarray, g: np.ndarray
+    ) -> list[AgentPose] | None:
+        inner = self.radius + 0.5 * self.margin
         # Segments touching start or goal may come as close to obstacles as those do.
-        r_start = min(inner, self.exact_clearance(s) - 1e-6)
-        r_goal = min(inner, self.exact_clearance(g) - 1e-6)
-        r_both = min(r_start, r_goal)
-        if self.segment_free(s, g, r_both):
+        r_start = min(inner, self.exact_clearance(s, cap=inner + 1.0) - 1e-6)
+        r_goal = min(inner, self.exact_clearance(g, cap=inner + 1.0) - 1e-6)
+        if self.segment_free(s, g, min(r_start, r_goal)):
             return self._finish([s, g], start, goal)
         waypoints = self._grid_waypoints(s, g, r_start, r_goal)
         if waypoints is None:
@@ -295,9 +347,7 @@ class OccupancyGrid:
             yaw = math.atan2(cur[1] - prev[1], cur[0] - prev[0])
             path.append(AgentPose(float(cur[0]), float(cur[1]), yaw))
         path.append(AgentPose(goal.x, goal.y, goal.yaw))
-        if path_collides_any(
-            path, self.obstacles, radius=self.radius, room_size=self.room_size, step=0.05
-        ):
+        if self.hits(interpolate_path(path, 0.05), self.radius).any():
             log.debug("planned path failed exact validation: %s", path)
             return None
         return path

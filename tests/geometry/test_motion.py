@@ -112,3 +112,26 @@ def test_grid_cache_returns_the_same_grid_for_the_same_boxes():
     g1 = occupancy_grid(a, room_size=ROOM, radius=RADIUS)
     assert occupancy_grid(renamed, room_size=ROOM, radius=RADIUS) is g1
     assert occupancy_grid(a[:1], room_size=ROOM, radius=RADIUS) is not g1
+
+
+def test_gap_only_slightly_wider_than_agent_is_found_on_the_refined_grid():
+    walls = gap_walls(2 * RADIUS + 0.03)  # 1.5 cm each side: inside the coarse grid's margin
+    start, goal = AgentPose(-1, 0.2), AgentPose(1, -0.2)
+    assert OccupancyGrid(walls, ROOM, RADIUS, refine=False).plan(start, goal) is None
+    path = OccupancyGrid(walls, ROOM, RADIUS).plan(start, goal)
+    assert path is not None
+    assert_exactly_free(path, walls)
+
+
+def test_grid_is_reusable_across_many_queries():
+    wall = [box("wall", 0.0, -0.5, 0.05, 2.5)]
+    grid = OccupancyGrid(wall, ROOM, RADIUS)
+    start = AgentPose(-1.0, -1.0)
+    goals = [AgentPose(1.0, y) for y in np.linspace(-2.5, 2.5, 7)]
+    for goal in goals + goals[::-1]:
+        path = grid.plan(start, goal)
+        assert path is not None and path[-1] == goal
+        assert_exactly_free(path, wall)
+        back = grid.plan(goal, start)  # reuses the cached shortest-path tree in reverse
+        assert back is not None and back[-1] == start
+        assert_exactly_free(back, wall)
