@@ -259,7 +259,8 @@ class OccupancyGrid:
         Away from start and goal the path keeps radius + margin / 2 from everything when it can.
         If this grid finds no path and `refine` is set, the query is retried once on a grid of
         half the resolution and a quarter of the margin (built on first need, then kept), so
-        passages only a little wider than the agent are found too.
+        passages only a little wider than the agent are found too: with the defaults, any
+        passage wider than 2 * radius + 3.5 cm (2 * (radius + margin / 4) + resolution / 2).
         """
         s, g = np.array([start.x, start.y]), np.array([goal.x, goal.y])
         if self.hits(np.stack([s, g]), self.radius).any():

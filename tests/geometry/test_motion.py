@@ -115,7 +115,8 @@ def test_grid_cache_returns_the_same_grid_for_the_same_boxes():
 
 
 def test_gap_only_slightly_wider_than_agent_is_found_on_the_refined_grid():
-    walls = gap_walls(2 * RADIUS + 0.03)  # 1.5 cm each side: inside the coarse grid's margin
+    # 2 cm each side: inside the coarse grid's margin, wider than 2 r + margin / 2 + resolution / 2
+    walls = gap_walls(2 * RADIUS + 0.04)
     start, goal = AgentPose(-1, 0.2), AgentPose(1, -0.2)
     assert OccupancyGrid(walls, ROOM, RADIUS, refine=False).plan(start, goal) is None
     path = OccupancyGrid(walls, ROOM, RADIUS).plan(start, goal)
