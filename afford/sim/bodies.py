@@ -25,9 +25,9 @@ HAND_COLOR = (1.0, 0.85, 0.1, 1.0)
 # get 1.0 for both, so an object's catalogue values are what it shows against the floor.
 STATIC_FRICTION = 1.0
 STATIC_RESTITUTION = 1.0
-ROUND_FRICTION = 0.002
-AGENT_GROUP = 2  # collision filter group of the agent; every other body keeps the default group 1
-RAY_MASK = 0xFFFF & ~AGENT_GROUP  # rays from the agent's eye ignore the agent  # rolling and spinning friction of cylinders, or they never settle
+ROUND_FRICTION = 0.002  # rolling and spinning friction of cylinders, or they never settle
+AGENT_GROUP = 0x40  # the agent's collision filter group (pybullet uses 1 for dynamic, 2 for static)
+RAY_MASK = 0xFFFF & ~AGENT_GROUP  # rays from the agent's eye ignore the agent
 
 
 class BodyKind(Enum):

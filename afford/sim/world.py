@@ -50,6 +50,7 @@ class Snapshot:
     agent: AgentPose
     holding: str | None
     hand_height: float
+    awake: frozenset[int]  # body ids possibly awake (pybullet's restoreState keeps the current ones)
     _finalizer: weakref.finalize | None = field(default=None, repr=False)
 
 
@@ -77,6 +78,9 @@ class World:
         self._held: str | None = None
         self._hand_height = config.default_hand_height
         self._constraint: int | None = None
+        # Bodies that may be awake. restoreState does not restore activation states, and a body
+        # woken at rest replays differently, so snapshots record this and restore re-applies it.
+        self._awake: set[int] = set()
         try:
             self._build(scene)
         except Exception:
@@ -111,6 +115,8 @@ class World:
                 shapes[spec.type] = B.object_shapes(c, kind)
             col, vis = shapes[spec.type]
             self._register(B.build_object(c, spec.name, spec.type, kind, spec.pose, col, vis))
+        # Objects start asleep at their spec poses (a SceneSpec places them at rest).
+        self._sleep([b.body_id for b in self._bodies.values() if b.movable])
         self._agent_body = B.build_agent(c, self.config)
         self._register(self._agent_body)
         self._agent = scene.agent
@@ -271,7 +277,7 @@ class World:
         self._hand_height = height
         self._move_held()
         c, bid = self._client, body.body_id
-        p.changeDynamics(bid, -1, activationState=p.ACTIVATION_STATE_WAKE_UP, physicsClientId=c)
+        self._wake(bid)
         p.stepSimulation(physicsClientId=c)  # still held: this step zeroes the woken velocity
         self._release()
         noise = cfg.release_noise
@@ -380,11 +386,26 @@ class World:
                     break
             calm = 0 if moving else calm + 1
             if calm >= REST_STEPS:
+                self._sleep(ids)
                 return step
         log.debug("settle: still moving after %d steps", limit)
+        self._awake = {b.body_id for b in self._bodies.values() if b.movable}
         return limit
 
+    def _sleep(self, ids: list[int]) -> None:
+        """Put bodies at rest to sleep now rather than after Bullet's 2 s timeout: resting bodies
+        then cost nothing per step and do not creep. Any contact with a moving body wakes them."""
+        for bid in ids:
+            p.changeDynamics(bid, -1, activationState=p.ACTIVATION_STATE_SLEEP, physicsClientId=self._client)
+            self._awake.discard(bid)
+
+    def _wake(self, bid: int) -> None:
+        p.changeDynamics(bid, -1, activationState=p.ACTIVATION_STATE_WAKE_UP, physicsClientId=self._client)
+        self._awake.add(bid)
+
     def step(self, steps: int = 1) -> None:
+        """Raw physics steps (tests, diagnostics). Contacts made here may wake bodies unseen by
+        the snapshot bookkeeping, so a snapshot taken right after may replay inexactly."""
         for _ in range(steps):
             p.stepSimulation(physicsClientId=self._client)
 
@@ -398,13 +419,13 @@ class World:
         for other, _ in p.getOverlappingObjects(lo, hi, physicsClientId=c) or ():
             body = self._by_id.get(other)
             if body is not None and body.movable:
-                p.changeDynamics(other, -1, activationState=p.ACTIVATION_STATE_WAKE_UP, physicsClientId=c)
+                self._wake(other)
 
     # ---- snapshots ----------------------------------------------------------------------
     def snapshot(self) -> Snapshot:
         """Save the physics state (saveState, a few ms) and the hold/agent kept in Python."""
         state = p.saveState(physicsClientId=self._client)
-        snap = Snapshot(state, self._agent, self._held, self._hand_height)
+        snap = Snapshot(state, self._agent, self._held, self._hand_height, frozenset(self._awake))
         fin = weakref.finalize(snap, _remove_state, weakref.ref(self), state)
         object.__setattr__(snap, "_finalizer", fin)
         return snap
@@ -417,6 +438,12 @@ class World:
             self._constraint = None
         self._held = None
         p.restoreState(snap.state_id, physicsClientId=self._client)
+        for body in self._bodies.values():
+            if body.movable:
+                if body.body_id in snap.awake:
+                    self._wake(body.body_id)
+                else:
+                    self._sleep([body.body_id])
         self._place_agent(snap.agent)
         if snap.holding is not None:
             self._held = snap.holding
