@@ -136,3 +136,9 @@ def test_grid_is_reusable_across_many_queries():
         back = grid.plan(goal, start)  # reuses the cached shortest-path tree in reverse
         assert back is not None and back[-1] == start
         assert_exactly_free(back, wall)
+
+
+def test_plan_to_the_same_place_only_turns():
+    start = AgentPose(0.5, 0.5, 0.0)
+    path = plan_path(start, AgentPose(0.5, 0.5, 2.0), [], room_size=ROOM, radius=RADIUS)
+    assert path == [start, AgentPose(0.5, 0.5, 2.0)]

@@ -44,11 +44,14 @@ def test_placement_lands_inside_region_clear_of_obstacles():
 
 def test_placement_is_deterministic_for_a_seed():
     region = Region("floor", (1.0, -1.0), (0.6, 0.6))
-    draws = [
-        [sample_placement(region, HALF, [], rng=np.random.default_rng(5)) for _ in range(1)]
-        for _ in range(2)
-    ]
-    assert draws[0] == draws[1]
+    crate = box("crate", 1.0, -1.0, 0.15, 0.15, 0.125)
+
+    def draws(seed: int) -> list:
+        rng = np.random.default_rng(seed)
+        return [sample_placement(region, HALF, [crate], rng=rng) for _ in range(5)]
+
+    assert draws(5) == draws(5)
+    assert draws(5) != draws(6)
 
 
 def test_placement_fails_when_region_is_too_small_or_full():
