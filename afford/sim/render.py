@@ -30,7 +30,7 @@ class Camera:
     @classmethod
     def overview(cls, room_size: float) -> Camera:
         """The whole room, from above at an angle."""
-        return cls((0.0, 0.0, 0.0), 1.45 * room_size, yaw_deg=20.0, pitch_deg=-60.0)
+        return cls((0.0, -0.1 * room_size, 0.0), 1.25 * room_size, yaw_deg=20.0, pitch_deg=-60.0)
 
     @classmethod
     def framing(cls, point, distance: float = 1.6, *, yaw_deg: float = 30.0, pitch_deg: float = -40.0) -> Camera:
@@ -83,15 +83,15 @@ def storyboard(
     columns = max(1, min(columns, len(frames)))
     rows = -(-len(frames) // columns)
     h, w = frames[0].shape[:2]
-    scale = 3.2 / w * dpi / 100
-    fig = Figure(figsize=(columns * w * scale / dpi * 100 / 100, rows * (h * scale / dpi * 100 / 100 + 0.35)), dpi=dpi)
+    title_in = 0.3  # inches above each frame for its title
+    fig = Figure(figsize=(columns * w / dpi, rows * (h / dpi + title_in)), dpi=dpi)
     FigureCanvasAgg(fig)
     for i, (img, title) in enumerate(zip(frames, titles, strict=True)):
         ax = fig.add_subplot(rows, columns, i + 1)
         ax.imshow(img)
         ax.set_title(title, fontsize=9)
         ax.set_axis_off()
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.01, right=0.99, bottom=0.01, top=1 - 0.05 / rows, wspace=0.03, hspace=0.15)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path)
