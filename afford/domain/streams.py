@@ -18,7 +18,7 @@ from afford.config import WorldConfig
 from afford.geometry.boxes import boxes_overlap
 from afford.geometry.collision import agent_collides, object_collides, path_collides
 from afford.geometry.motion import OccupancyGrid
-from afford.geometry.placement import Region, sample_placement, support_pose
+from afford.geometry.placement import Region, sample_placement, support_bottom_gap, support_pose
 from afford.geometry.poses import AgentPose, Pose
 from afford.scene import ObjectState, Observation
 
@@ -85,6 +85,8 @@ class StreamContext:
 
     def sample_support_pose(self, s: str, o: str, p: Pose):
         support, target = self.state(s), self.state(o)
+        if abs(support_bottom_gap(p, target.half_extents, support.half_extents)) > 0.005:
+            return None  # this support would float under the goal, or not fit beneath it
         ps = support_pose(p, target.half_extents, support.half_extents)
         if object_collides(ps, support.half_extents, self.static, margin=POSE_MARGIN):
             return None
