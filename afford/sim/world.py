@@ -81,6 +81,7 @@ class World:
         # Bodies that may be awake. restoreState does not restore activation states, and a body
         # woken at rest replays differently, so snapshots record this and restore re-applies it.
         self._awake: set[int] = set()
+        self.last_settle_steps = 0  # physics steps the last drop took to come to rest
         try:
             self._build(scene)
         except Exception:
@@ -287,6 +288,7 @@ class World:
             bid, (float(linear[0]), float(linear[1]), 0.0), angular.tolist(), physicsClientId=c
         )
         steps = self.settle()
+        self.last_settle_steps = steps
         log.debug("dropped %s from %.2f m: settled in %d steps", body.name, height, steps)
         return Outcome.success()
 
