@@ -9,7 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import ConfigDict, Field, field_validator, model_validator
+from pydantic import ConfigDict, Field, ValidationInfo, field_validator
 
 from afford.config import CONFIG_DIR, ConfigError, Strict, load_model, validate
 
@@ -53,14 +53,13 @@ class ExperimentConfig(Strict):
             raise ValueError("distractor counts must be >= 0")
         return values
 
-    @model_validator(mode="after")
-    def _timeout_covers_planning(self) -> ExperimentConfig:
-        if self.episode_timeout <= self.max_planning_time:
-            raise ValueError(
-                f"episode_timeout ({self.episode_timeout} s) must exceed max_planning_time "
-                f"({self.max_planning_time} s)"
-            )
-        return self
+    @field_validator("episode_timeout")
+    @classmethod
+    def _timeout_covers_planning(cls, value: float, info: ValidationInfo) -> float:
+        planning = info.data.get("max_planning_time")
+        if planning is not None and value <= planning:
+            raise ValueError(f"must exceed max_planning_time ({planning:g} s), got {value:g} s")
+        return value
 
     def with_overrides(self, source: str = "command line", **overrides: Any) -> ExperimentConfig:
         """A validated copy with the given fields replaced (None means "keep")."""

@@ -1,0 +1,106 @@
+"""`afford evaluate`: run the paper's table (or any experiment config) into a run directory."""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import typer
+from rich.console import Console
+from rich.markdown import Markdown
+
+from afford.cli.app import app
+from afford.config import ConfigError
+
+console = Console()
+err_console = Console(stderr=True)
+
+TASK_CHOICES = {"1": [1], "2": [2], "3": [3], "all": [1, 2, 3]}
+
+
+def fail(message: str, code: int = 2) -> typer.Exit:
+    err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True, markup=True)
+    return typer.Exit(code)
+
+
+def _positive(flag: str, value: float | None) -> None:
+    if value is not None and value <= 0:
+        raise fail(f"{flag} must be positive, got {value:g}")
+
+
+@app.command()
+def evaluate(
+    config: Path | None = typer.Option(None, "--config", "-c", help="Experiment config YAML (default: configs/experiments/paper.yaml)."),
+    task: str | None = typer.Option(None, "--task", "-t", help="1, 2, 3 or all (default: the config's tasks)."),
+    runs: int | None = typer.Option(None, "--runs", "-n", help="Runs per cell (default: the config's)."),
+    workers: int | None = typer.Option(None, "--workers", "-w", help="Worker processes (default: the config's)."),
+    models: Path | None = typer.Option(None, "--models", help="Affordance models directory for the learned method (default: models/, learned on first use)."),
+    out: Path | None = typer.Option(None, "--out", "-o", help="Run directory (default: runs/<config name>). Rerunning with the same directory resumes."),
+    max_planning_time: float | None = typer.Option(None, "--max-planning-time", help="Planner time budget per episode, in seconds."),
+    verbose: bool = typer.Option(False, "--verbose", "-v", help="Log the sweep's progress."),
+) -> None:
+    """Run every cell (task x extra objects x method) x runs, then write the results table.
+
+    Run r of a cell uses the same scene seed for both methods, so the comparison is paired. Flags override the config's values.
+
+    Writes to the run directory: episodes.jsonl (one line per finished episode), table.csv, table.md, failures.csv, timing.csv, success.png, planning_time.png, config.yaml and run.json. Rerunning with the same --out skips recorded episodes.
+
+    Exit code 0 when the sweep finishes (whatever the success rates); 2 for bad input.
+    """
+    from afford.experiments.config import DEFAULT_CONFIG, load_experiment_config
+    from afford.experiments.executor import ExecutorError
+    from afford.experiments.sweep import SweepError, check_run_dir, run_sweep
+
+    if verbose:
+        logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
+    if task is not None and task.strip().lower() not in TASK_CHOICES:
+        raise fail(f"--task must be 1, 2, 3 or all, not {task!r}")
+    _positive("--runs", runs)
+    _positive("--workers", workers)
+    _positive("--max-planning-time", max_planning_time)
+    try:
+        experiment = load_experiment_config(config if config is not None else DEFAULT_CONFIG)
+        if max_planning_time is not None and max_planning_time >= experiment.episode_timeout:
+            raise fail(
+                f"--max-planning-time ({max_planning_time:g} s) must be below the config's "
+                f"episode_timeout ({experiment.episode_timeout:g} s)"
+            )
+        experiment = experiment.with_overrides(
+            "command line",
+            tasks=TASK_CHOICES[task.strip().lower()] if task is not None else None,
+            runs=runs,
+            workers=workers,
+            max_planning_time=max_planning_time,
+        )
+        out_dir = out if out is not None else Path("runs") / experiment.name
+        check_run_dir(experiment, out_dir)  # before learning models: refuse early
+        models_dir: Path | None = models
+        if "learned" in experiment.methods:
+            from afford.affordances.models import ensure_models
+
+            models_dir = ensure_models(models, console=err_console)
+        summary = run_sweep(
+            experiment,
+            out_dir,
+            progress=True,
+            console=err_console,
+            models_dir=models_dir.resolve() if models_dir is not None else None,
+        )
+    except ConfigError as exc:
+        raise fail(str(exc)) from None
+    except (SweepError, ExecutorError) as exc:
+        raise fail(str(exc), code=1) from None
+    except KeyboardInterrupt:
+        raise fail("interrupted; rerun the same command to resume", code=130) from None
+
+    console.print(Markdown(summary.table_md))
+    console.print(
+        f"\n{summary.planned} episodes ({summary.skipped} already recorded, {summary.ran} run now), "
+        f"{summary.successes} succeeded"
+        + (f"; {summary.harness_failures} raised, timed out or crashed" if summary.harness_failures else ""),
+        highlight=False,
+    )
+    console.print(f"run directory: {summary.out_dir}", highlight=False, soft_wrap=True)
+    for name in ("table_md", "table_csv", "failures_csv", "timing_csv", "success_png",
+                 "planning_time_png", "episodes", "run_json"):  # fmt: skip
+        console.print(f"  {summary.files[name]}", highlight=False, soft_wrap=True)

@@ -1,0 +1,195 @@
+"""`afford evaluate` in-process, with a fake episode function and a fake `ensure_models`."""
+
+import importlib
+import json
+import sys
+import types
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from afford.cli import app
+from afford.experiments import sweep
+
+REPO = Path(__file__).resolve().parents[2]
+runner = CliRunner()
+
+SMALL = """\
+name: small
+tasks: [1, 2]
+distractors: [0]
+methods: [hand, learned]
+runs: 2
+seed: 3
+max_planning_time: 1.0
+episode_timeout: 20.0
+workers: 2
+"""
+
+
+@pytest.fixture
+def fakes(monkeypatch):
+    """Episodes from tests/experiments/fakes.py (importable by worker processes)."""
+    monkeypatch.syspath_prepend(str(REPO))
+    module = importlib.import_module("tests.experiments.fakes")
+    monkeypatch.setattr(sweep, "default_episode_fn", lambda: module.seeded)
+    return module
+
+
+@pytest.fixture
+def models(monkeypatch, tmp_path):
+    """A stand-in for afford.affordances.models.ensure_models that records its calls."""
+    calls = []
+    models_dir = tmp_path / "models"
+
+    def ensure_models(path, *, console=None):
+        calls.append(path)
+        models_dir.mkdir(exist_ok=True)
+        return Path(path) if path is not None else models_dir
+
+    fake = types.ModuleType("afford.affordances.models")
+    fake.ensure_models = ensure_models
+    monkeypatch.setitem(sys.modules, "afford.affordances.models", fake)
+    return calls
+
+
+@pytest.fixture
+def small(tmp_path) -> Path:
+    path = tmp_path / "small.yaml"
+    path.write_text(SMALL)
+    return path
+
+
+def test_evaluate_writes_the_run_directory_and_prints_the_table(tmp_path, small, fakes, models):
+    out = tmp_path / "run"
+    result = runner.invoke(app, ["evaluate", "--config", str(small), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert "Task 1" in result.output and "Task 2" in result.output
+    assert str(out / "table.md") in result.output
+    for name in ("episodes.jsonl", "table.csv", "table.md", "failures.csv", "timing.csv",
+                 "success.png", "planning_time.png", "config.yaml", "run.json"):  # fmt: skip
+        assert (out / name).is_file(), name
+    assert len((out / "episodes.jsonl").read_text().splitlines()) == 2 * 1 * 2 * 2
+    assert models == [None]  # learned is among the methods: models made sure of first
+    episode = json.loads((out / "episodes.jsonl").read_text().splitlines()[0])
+    assert episode["models_dir"] == str((tmp_path / "models").resolve())
+
+    again = runner.invoke(app, ["evaluate", "--config", str(small), "--out", str(out)])
+    assert again.exit_code == 0
+    assert "8 already recorded, 0 run now" in again.output
+
+
+def test_flags_override_the_config(tmp_path, small, fakes, models):
+    out = tmp_path / "run"
+    given = tmp_path / "given-models"
+    result = runner.invoke(app, ["evaluate", "--config", str(small), "--out", str(out), "--task", "2",
+                                 "--runs", "3", "--workers", "1", "--max-planning-time", "0.5",
+                                 "--models", str(given)])  # fmt: skip
+    assert result.exit_code == 0, result.output
+    record = json.loads((out / "run.json").read_text())
+    assert record["config"]["tasks"] == [2] and record["config"]["runs"] == 3
+    assert record["config"]["workers"] == 1 and record["config"]["max_planning_time"] == 0.5
+    assert models == [given]
+    episodes = [json.loads(x) for x in (out / "episodes.jsonl").read_text().splitlines()]
+    assert len(episodes) == 2 * 3 and {e["task"] for e in episodes} == {2}
+
+
+def test_hand_only_config_does_not_touch_models(tmp_path, fakes, models):
+    path = tmp_path / "hand.yaml"
+    path.write_text(SMALL.replace("methods: [hand, learned]", "methods: [hand]"))
+    result = runner.invoke(app, ["evaluate", "--config", str(path), "--out", str(tmp_path / "r")])
+    assert result.exit_code == 0, result.output
+    assert models == []
+
+
+def _bad_config(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    return path
+
+
+BAD_CONFIGS = {
+    "malformed": ("name: [oops\n", "not valid YAML"),
+    "not a mapping": ("- 1\n- 2\n", "expected a mapping"),
+    "unknown key": (SMALL + "colour: blue\n", "unknown key"),
+    "wrong type": (SMALL.replace("runs: 2", "runs: many"), "runs"),
+    "zero count": (SMALL.replace("runs: 2", "runs: 0"), "runs"),
+    "negative count": (SMALL.replace("workers: 2", "workers: -2"), "workers"),
+}
+
+
+def _assert_one_line_error(result, needle: str) -> None:
+    assert result.exit_code == 2, result.output
+    assert "Traceback" not in result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit)
+    lines = [line for line in result.output.splitlines() if line.strip()]
+    assert len(lines) == 1, result.output
+    assert needle in lines[0]
+
+
+@pytest.mark.parametrize("case", list(BAD_CONFIGS))
+def test_bad_config_exits_2_with_one_line_and_writes_nothing(tmp_path, models, case):
+    text, needle = BAD_CONFIGS[case]
+    out = tmp_path / "run"
+    result = runner.invoke(app, ["evaluate", "--config", str(_bad_config(tmp_path, text)),
+                                 "--out", str(out)])  # fmt: skip
+    _assert_one_line_error(result, needle)
+    assert not out.exists()
+    assert models == []
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--config", "no/such/file.yaml"], "no such file"),
+        (["--task", "5"], "--task"),
+        (["--runs", "0"], "--runs"),
+        (["--runs", "-3"], "--runs"),
+        (["--workers", "0"], "--workers"),
+        (["--max-planning-time", "0"], "--max-planning-time"),
+    ],
+)
+def test_bad_flags_exit_2_with_one_line_and_write_nothing(tmp_path, small, models, args, needle):
+    out = tmp_path / "run"
+    base = ["evaluate", "--out", str(out)] + (
+        [] if "--config" in args else ["--config", str(small)]
+    )
+    result = runner.invoke(app, base + args)
+    _assert_one_line_error(result, needle)
+    assert not out.exists()
+
+
+def test_out_that_is_a_file_exits_2(tmp_path, small, models):
+    taken = tmp_path / "taken"
+    taken.write_text("keep me")
+    result = runner.invoke(app, ["evaluate", "--config", str(small), "--out", str(taken)])
+    _assert_one_line_error(result, "not a directory")
+    assert taken.read_text() == "keep me"
+
+
+def test_resume_with_another_seed_is_refused(tmp_path, small, fakes, models):
+    out = tmp_path / "run"
+    assert (
+        runner.invoke(app, ["evaluate", "--config", str(small), "--out", str(out)]).exit_code == 0
+    )
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    other = _bad_config(tmp_path, SMALL.replace("seed: 3", "seed: 4"))
+    result = runner.invoke(app, ["evaluate", "--config", str(other), "--out", str(out)])
+    _assert_one_line_error(result, "seed")
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+def test_corrupt_models_exit_2(tmp_path, small, monkeypatch):
+    from afford.config import ConfigError
+
+    def ensure_models(path, *, console=None):
+        raise ConfigError("models/mug-drop.npz: not a model file")
+
+    fake = types.ModuleType("afford.affordances.models")
+    fake.ensure_models = ensure_models
+    monkeypatch.setitem(sys.modules, "afford.affordances.models", fake)
+    out = tmp_path / "run"
+    result = runner.invoke(app, ["evaluate", "--config", str(small), "--out", str(out)])
+    _assert_one_line_error(result, "not a model file")
+    assert not out.exists()
