@@ -74,8 +74,12 @@ def step_costs(cat: Catalogue, steps: int) -> tuple[float, float]:
     return asleep, awake
 
 
-def drop_trials(cat: Catalogue, object_type: str, trials: int, noise: float, *, true_grip: bool, seed: int):
-    """Drop `object_type` over a target on the floor; returns (offsets, settle steps, toppled)."""
+def drop_trials(
+    cat: Catalogue, object_type: str, trials: int, noise: float, *, true_grip: bool, seed: int,
+    lift: float = 0.0,
+):
+    """Drop `object_type` over a target on the floor, its bottom CLEARANCE + lift above it (for the
+    hand-designed rule, assuming a centre grip). Returns (offsets, settle steps, toppled)."""
     kind = cat.objects[object_type]
     hz = kind.half_extents[2]
     config = WorldConfig(release_noise=noise)
@@ -89,10 +93,10 @@ def drop_trials(cat: Catalogue, object_type: str, trials: int, noise: float, *, 
                 c, s = math.cos(yaw), math.sin(yaw)
                 gx, gy, gz = kind.grip
                 hand_xy = target + np.array((c * gx - s * gy, s * gx + c * gy))
-                height = hz + CLEARANCE + gz
+                height = hz + CLEARANCE + lift + gz
             else:  # hand-designed: the hand over the target, grip assumed at the centre
                 hand_xy = target
-                height = 2 * hz + CLEARANCE
+                height = 2 * hz + CLEARANCE + lift
             height = min(max(height, config.min_hand_height), config.max_hand_height)
             agent = agent_for_hand(hand_xy, yaw, config.hand_reach)
             w.set_object_pose("o", Pose.from_xyz_yaw(3.0 - 0.5, 3.0 - 0.5, hz))
@@ -106,6 +110,18 @@ def drop_trials(cat: Catalogue, object_type: str, trials: int, noise: float, *, 
             toppled.append(rest.upright_cosine() < 0.9)
             steps.append(w.last_settle_steps)
     return offsets, steps, toppled
+
+
+def snapshot_costs(cat: Catalogue, n: int) -> tuple[float, float]:
+    with World(cluttered_scene(cat), cat, rng=np.random.default_rng(0)) as w:
+        t = time.perf_counter()
+        snaps = [w.snapshot() for _ in range(n)]
+        save = (time.perf_counter() - t) / n
+        t = time.perf_counter()
+        for snap in snaps:
+            w.restore(snap)
+        restore = (time.perf_counter() - t) / n
+    return save, restore
 
 
 def attempt_rates(cat: Catalogue, n: int) -> tuple[float, float]:
@@ -178,9 +194,15 @@ def main(argv: list[str] | None = None) -> None:
                 f"median {np.median(off) * 100:5.1f} cm  p90 {np.percentile(off, 90) * 100:5.1f} cm  topple {np.mean(top) * 100:3.0f}%"
             )
         print(f"{t:<9} {cells[0]:>40} {cells[1]:>40}")
+    for lift in (0.5, 1.0):
+        off, _, top = drop_trials(cat, "tallbox", trials, args.noise, true_grip=True, seed=7, lift=lift)
+        print(f"tallbox released {lift + CLEARANCE:.2f} m above the floor (true grip): "
+              f"median {np.median(off) * 100:.1f} cm, topple {np.mean(top) * 100:.0f}%")
     print(f"steps to settle after a drop: median {np.median(all_steps):.0f}, p90 {np.percentile(all_steps, 90):.0f}, max {max(all_steps)}")
+    save, restore = snapshot_costs(cat, 50)
+    print(f"\nsnapshot {_ms(save)}, restore {restore * 1e6:.0f} us (25-object scene)")
     pick, drop = attempt_rates(cat, 300 if quick else 2000)
-    print(f"\nattempts per second with snapshot/restore (cube, empty room): pickup {pick:.0f}/s, drop {drop:.0f}/s")
+    print(f"attempts per second with snapshot/restore (cube, empty room): pickup {pick:.0f}/s, drop {drop:.0f}/s")
     before, after = memory_cycles(cat, 50 if quick else 200)
     print(f"RSS over {50 if quick else 200} build/close cycles: {before:.1f} MB -> {after:.1f} MB")
     print(f"render 640x480: {_ms(render_time(cat, 640, 480))}; 320x240: {_ms(render_time(cat, 320, 240))}")
