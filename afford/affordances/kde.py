@@ -1,0 +1,222 @@
+"""Kernel density estimates of affordance parameters, and how their bandwidth is chosen.
+
+One :class:`AffordanceKDE` wraps a ``scipy.stats.gaussian_kde`` fitted on the parameters of the
+successful attempts of one (object type, action).
+
+Angles. A parameter marked angular (the agent's heading relative to the object, ``dyaw``) lives on
+a circle. Before fitting it is re-expressed relative to the data's circular mean and wrapped to
+[-pi, pi): ``u = wrap(dyaw - mean)``. Drawing from the KDE in ``u`` and wrapping the draw back,
+``dyaw = wrap(u + mean)``, is exactly drawing from a KDE whose kernels are *wrapped* Gaussians, so
+a kernel that straddles the cut at +-pi puts its mass on both sides as it should. The density
+(used to select the bandwidth) is the wrapped density too: the linear KDE summed over the images
+``u + 2 pi k`` for k in {-1, 0, 1} (enough while the kernel's width is below about 2 rad). Centring
+on the circular mean keeps a concentrated angle (the drop's heading, which follows the object's
+resting yaw) far from the cut, where the linear covariance that gaussian_kde uses is not
+inflated by points split across it. We chose this over a (cos, sin) embedding because it keeps the
+dimension equal to the number of parameters and never makes the data covariance near-singular
+(a concentrated heading makes var(cos) ~ var(dyaw)^2).
+
+Bandwidth. gaussian_kde's kernel covariance is the data covariance times ``factor**2``; Scott's
+rule is ``factor = n ** (-1 / (d + 4))``. :func:`select_bandwidth` scores multipliers of Scott's
+factor by k-fold held-out log-likelihood (mean log density of each held-out point under the KDE
+fitted on the other folds, with the fold's own Scott factor times the multiplier) and keeps the
+best. The prototype found a factor below Scott's clearly better; the scores are kept in the model
+file so the choice can be checked.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.special import logsumexp
+from scipy.stats import gaussian_kde
+
+DEFAULT_MULTIPLIERS: tuple[float, ...] = (
+    0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.7, 0.85, 1.0, 1.25, 1.5,
+)
+DEFAULT_FOLDS = 5
+TWO_PI = 2.0 * math.pi
+
+
+class KDEError(ValueError):
+    """The data cannot support a KDE (too few points, or a degenerate spread)."""
+
+
+def scott_factor(n: int, d: int) -> float:
+    return float(n ** (-1.0 / (d + 4)))
+
+
+def min_points(d: int) -> int:
+    """Fewest successes a d-dimensional KDE is fitted on (fewer: the action counts as impossible)."""
+    return d + 2
+
+
+def _wrap(a: np.ndarray) -> np.ndarray:
+    return (a + math.pi) % TWO_PI - math.pi
+
+
+def circular_mean(a: np.ndarray) -> float:
+    return float(math.atan2(float(np.mean(np.sin(a))), float(np.mean(np.cos(a)))))
+
+
+class AffordanceKDE:
+    """A Gaussian KDE over parameter vectors, some of whose components may be angles."""
+
+    def __init__(self, data: np.ndarray, angular: Sequence[bool], factor: float):
+        data = np.asarray(data, dtype=float)
+        if data.ndim != 2 or data.shape[1] != len(angular):
+            raise KDEError(f"expected an (n, {len(angular)}) array, got shape {data.shape}")
+        n, d = data.shape
+        if n < min_points(d):
+            raise KDEError(f"{n} points cannot support a {d}-D KDE (need {min_points(d)})")
+        self.angular = np.array(angular, dtype=bool)
+        self.factor = float(factor)
+        self.centre = np.zeros(d)
+        for i in np.flatnonzero(self.angular):
+            self.centre[i] = circular_mean(data[:, i])
+        try:
+            self._kde = gaussian_kde(self._to_linear(data).T, bw_method=self.factor)
+        except np.linalg.LinAlgError as exc:
+            raise KDEError(f"the data's covariance is singular ({exc})") from None
+        images = [(-TWO_PI, 0.0, TWO_PI) if a else (0.0,) for a in self.angular]
+        self._shifts = np.array(list(itertools.product(*images)))  # (m, d)
+
+    @property
+    def dimension(self) -> int:
+        return int(self.angular.size)
+
+    def _to_linear(self, x: np.ndarray) -> np.ndarray:
+        u = np.array(x, dtype=float, copy=True)
+        a = self.angular
+        u[:, a] = _wrap(u[:, a] - self.centre[a])
+        return u
+
+    def sample(self, n: int, *, rng: np.random.Generator) -> np.ndarray:
+        """n draws, shape (n, d), angles wrapped to [-pi, pi)."""
+        u = self._kde.resample(n, seed=rng).T
+        a = self.angular
+        u[:, a] = _wrap(u[:, a] + self.centre[a])
+        return u
+
+    def logpdf(self, x: np.ndarray) -> np.ndarray:
+        """Log density of each row of x (the wrapped density along the angular components)."""
+        u = self._to_linear(np.atleast_2d(np.asarray(x, dtype=float)))
+        logs = np.stack([self._kde.logpdf((u + s).T) for s in self._shifts])
+        return logsumexp(logs, axis=0)
+
+
+@dataclass(frozen=True)
+class BandwidthSelection:
+    """The chosen kernel factor, with the scores every candidate got."""
+
+    factor: float  # the absolute gaussian_kde factor used on all the data
+    multiplier: float  # factor / Scott's factor
+    scott_factor: float
+    criterion: str
+    multipliers: tuple[float, ...]
+    scores: tuple[float, ...]  # the criterion's score of each multiplier (higher is better)
+    loglik: tuple[float, ...] = ()  # k-fold mean held-out log-likelihood per point, each multiplier
+
+    @property
+    def scott_score(self) -> float | None:
+        """The criterion's score of Scott's factor (multiplier 1), if it was a candidate."""
+        for m, s in zip(self.multipliers, self.scores, strict=False):
+            if m == 1.0:
+                return s
+        return None
+
+    def to_json(self) -> dict:
+        return {
+            "factor": self.factor,
+            "multiplier": self.multiplier,
+            "scott_factor": self.scott_factor,
+            "criterion": self.criterion,
+            "multipliers": list(self.multipliers),
+            # JSON has no infinities: a candidate whose KDE could not be fitted scores null.
+            "scores": [s if math.isfinite(s) else None for s in self.scores],
+            "loglik": [s if math.isfinite(s) else None for s in self.loglik],
+        }
+
+    @classmethod
+    def from_json(cls, data: dict) -> BandwidthSelection:
+        return cls(
+            factor=float(data["factor"]),
+            multiplier=float(data["multiplier"]),
+            scott_factor=float(data["scott_factor"]),
+            criterion=str(data["criterion"]),
+            multipliers=tuple(float(m) for m in data["multipliers"]),
+            scores=tuple(-math.inf if s is None else float(s) for s in data["scores"]),
+            loglik=tuple(-math.inf if s is None else float(s) for s in data.get("loglik", ())),
+        )
+
+
+def _folds(n: int, k: int) -> list[np.ndarray]:
+    # Interleaved folds: the attempts are already in random order, so no shuffle (and no rng).
+    idx = np.arange(n)
+    return [idx[i::k] for i in range(k)]
+
+
+def loglik_scores(
+    data: np.ndarray, angular: Sequence[bool], multipliers: Sequence[float], folds: int = DEFAULT_FOLDS
+) -> tuple[int, tuple[float, ...]]:
+    """(k, mean k-fold held-out log-likelihood per point for each multiplier of Scott's factor);
+    k = 0 and no scores when there are too few points for every training fold to fit a KDE."""
+    data = np.asarray(data, dtype=float)
+    n, d = data.shape
+    k = min(folds, n)
+    parts = _folds(n, k) if k >= 2 else []
+    if not parts or n - max(len(p) for p in parts) < min_points(d) + 1:
+        return 0, ()
+    scores = []
+    for m in multipliers:
+        total = 0.0
+        for test in parts:
+            train = np.delete(data, test, axis=0)
+            try:
+                kde = AffordanceKDE(train, angular, m * scott_factor(len(train), d))
+                total += float(np.sum(kde.logpdf(data[test])))
+            except KDEError:
+                total = -math.inf
+                break
+        scores.append(total / n if math.isfinite(total) else -math.inf)
+    return k, tuple(float(s) for s in scores)
+
+
+def select_bandwidth(
+    data: np.ndarray,
+    angular: Sequence[bool],
+    *,
+    multipliers: Sequence[float] = DEFAULT_MULTIPLIERS,
+    folds: int = DEFAULT_FOLDS,
+    success: Callable[[float], float] | None = None,
+    success_name: str = "validation success rate",
+) -> BandwidthSelection:
+    """Pick a multiplier of Scott's factor by a measured criterion.
+
+    Without `success`: the best k-fold held-out log-likelihood. With it: the best
+    ``success(factor)`` (a held-out success rate measured by the caller, e.g. in simulation),
+    ties going to the better log-likelihood. The log-likelihood scores are computed and kept in
+    both cases. With too few points for cross-validation and no `success`, Scott's rule is used
+    and ``criterion`` says so.
+    """
+    data = np.asarray(data, dtype=float)
+    n, d = data.shape
+    scott = scott_factor(n, d)
+    mults = tuple(float(m) for m in multipliers)
+    k, loglik = loglik_scores(data, angular, mults, folds)
+    if success is None:
+        if not loglik:
+            return BandwidthSelection(scott, 1.0, scott, "scott (too few points for cross-validation)",
+                                      (), (), ())
+        best = int(np.argmax(loglik))
+        return BandwidthSelection(mults[best] * scott, mults[best], scott,
+                                  f"{k}-fold held-out log-likelihood", mults, loglik, loglik)
+    rates = tuple(float(success(m * scott)) for m in mults)
+    tie = loglik if loglik else tuple(-abs(math.log(m)) for m in mults)  # else: nearest to Scott
+    best = max(range(len(mults)), key=lambda i: (rates[i], tie[i]))
+    return BandwidthSelection(mults[best] * scott, mults[best], scott, success_name, mults, rates,
+                              loglik)

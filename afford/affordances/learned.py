@@ -1,0 +1,69 @@
+"""The learned samplers: draws from each (object type, action) KDE, mapped to the world.
+
+Each draw is a parameter vector in the object's own planar frame (see ``models.SPACES``). It is
+mapped to the world through the object's pose as perceived now (pickup) or through the target
+pose (drop; hand height = target z + dz). The sampler sees only the Observation and ObjectState it
+is given: never the simulator, never the catalogue's grip.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from afford.affordances.models import AffordanceModel
+from afford.config import WorldConfig
+from afford.geometry.poses import AgentPose, Pose, planar_to_world
+from afford.scene import ObjectState, Observation
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class LearnedSampler:
+    models: Mapping[tuple[str, str], AffordanceModel]
+    world: WorldConfig = WorldConfig()
+    batch: int = 16  # KDE draws per resample call (drawn lazily, consumed one at a time)
+    name: str = "learned"
+    _warned: set = field(default_factory=set, init=False, repr=False, compare=False)
+
+    def _model(self, object_type: str, action: str) -> AffordanceModel | None:
+        model = self.models.get((object_type, action))
+        if model is None and (object_type, action) not in self._warned:
+            self._warned.add((object_type, action))
+            log.warning("no learned %s model for %r: the learned sampler treats it as impossible",
+                        action, object_type)
+        return model
+
+    def can(self, obj: ObjectState, action: str) -> bool:
+        model = self._model(obj.type, action)
+        return obj.pickupable and model is not None and model.possible
+
+    def _draws(self, obj: ObjectState, action: str, rng: np.random.Generator) -> Iterator[np.ndarray]:
+        model = self._model(obj.type, action)
+        if model is None or not model.possible:
+            raise ValueError(f"the learned sampler cannot {action} {obj.type!r} (check can() first)")
+        while True:
+            yield from model.sample(self.batch, rng=rng)
+
+    def pick_positions(
+        self, obj: ObjectState, obs: Observation, *, rng: np.random.Generator
+    ) -> Iterator[AgentPose]:
+        frame_xy, frame_yaw = obj.pose.xy, obj.pose.yaw
+        for dx, dy, dyaw in self._draws(obj, "pickup", rng):
+            yield planar_to_world(AgentPose(float(dx), float(dy), float(dyaw)), frame_xy, frame_yaw)
+
+    def drop_positions(
+        self, obj: ObjectState, target: Pose, obs: Observation, *, rng: np.random.Generator
+    ) -> Iterator[tuple[AgentPose, float]]:
+        frame_xy, frame_yaw = target.xy, target.yaw
+        lo, hi = self.world.min_hand_height, self.world.max_hand_height
+        for dx, dy, dyaw, dz in self._draws(obj, "drop", rng):
+            hand_height = target.z + float(dz)
+            if not lo <= hand_height <= hi:  # the body cannot reach it: draw again
+                continue
+            agent = planar_to_world(AgentPose(float(dx), float(dy), float(dyaw)), frame_xy, frame_yaw)
+            yield agent, hand_height

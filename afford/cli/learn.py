@@ -1,0 +1,210 @@
+"""`afford learn`: collect interaction data, fit the KDE affordance models, save, evaluate."""
+
+from __future__ import annotations
+
+import csv
+import time
+from pathlib import Path
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from afford.affordances.models import (
+    ACTIONS,
+    CRITERIA,
+    DEFAULT_ATTEMPTS,
+    DEFAULT_CRITERION,
+    DEFAULT_SELECT_TRIALS,
+)
+from afford.cli.app import app
+from afford.config import ConfigError
+
+console = Console()
+err_console = Console(stderr=True)
+
+SUMMARY_FIELDS = (
+    "object_type", "action", "attempts", "successes", "proposal_success", "status",
+    "bandwidth_criterion", "bandwidth_multiplier", "bandwidth_factor", "scott_factor",
+    "criterion_score", "criterion_score_scott", "learned_success", "hand_success", "eval_trials",
+)
+
+
+def fail(message: str) -> typer.Exit:
+    err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
+    return typer.Exit(2)
+
+
+def _sizes(text: str) -> tuple[int, ...]:
+    try:
+        sizes = tuple(sorted({int(s) for s in text.split(",") if s.strip()}))
+    except ValueError:
+        raise fail(f"--curve-sizes must be comma-separated integers, not {text!r}") from None
+    if not sizes or sizes[0] <= 0:
+        raise fail("--curve-sizes must be positive integers")
+    return sizes
+
+
+@app.command()
+def learn(
+    catalogue: Path | None = typer.Option(None, "--catalogue", help="Object catalogue YAML (default: configs/objects.yaml)."),
+    objects: str | None = typer.Option(None, "--objects", help="Comma-separated object types (default: all in the catalogue)."),
+    attempts: int = typer.Option(DEFAULT_ATTEMPTS, "--attempts", "-n", help="Random attempts per (type, action)."),
+    out: Path | None = typer.Option(None, "--out", "-o", help="Models directory (default: $AFFORD_MODELS or models/)."),
+    seed: int = typer.Option(0, "--seed", "-s", help="Seed of the collection, the selection and the evaluation."),
+    eval_trials: int = typer.Option(200, "--eval-trials", help="Held-out trials per sampler, type and action (0: skip)."),
+    bandwidth: str = typer.Option(DEFAULT_CRITERION, "--bandwidth", help="Bandwidth criterion: success (simulated validation trials) or loglik (k-fold held-out log-likelihood)."),
+    select_trials: int = typer.Option(DEFAULT_SELECT_TRIALS, "--select-trials", help="Validation trials per bandwidth candidate (--bandwidth success)."),
+    curve: bool = typer.Option(False, "--curve", help="Also write OUT/learning_curve.png and .csv: held-out success against training attempts."),
+    curve_sizes: str = typer.Option("25,50,100,200,400,800", "--curve-sizes", help="Training attempts of the learning curve's points."),
+) -> None:
+    """Learn the affordance models: try each action on each object type alone in an empty room,
+    fit one KDE per (type, action) on the successes, save them, and report held-out success of the
+    learned and hand-designed samplers. Exit code 2 for bad input."""
+    from afford.affordances.models import default_models_dir
+
+    if attempts <= 0:
+        raise fail(f"--attempts must be positive, not {attempts}")
+    if eval_trials < 0:
+        raise fail(f"--eval-trials must be 0 or more, not {eval_trials}")
+    if bandwidth not in CRITERIA:
+        raise fail(f"--bandwidth must be one of {', '.join(CRITERIA)}, not {bandwidth!r}")
+    if select_trials <= 0:
+        raise fail(f"--select-trials must be positive, not {select_trials}")
+    sizes = _sizes(curve_sizes) if curve else ()
+    try:
+        from afford.config import load_catalogue
+
+        cat = load_catalogue(catalogue)
+    except ConfigError as exc:
+        raise fail(str(exc)) from None
+    types = list(cat.objects)
+    if objects is not None:
+        types = [t.strip() for t in objects.split(",") if t.strip()]
+        unknown = [t for t in types if t not in cat.objects]
+        if unknown or not types:
+            raise fail(
+                f"unknown object type(s) {', '.join(unknown) or '(none given)'} "
+                f"(catalogue has: {', '.join(cat.objects)})"
+            )
+        types = list(dict.fromkeys(types))
+    out = out or default_models_dir()
+    if out.exists() and not out.is_dir():
+        raise fail(f"--out {out} exists and is not a directory")
+    try:
+        _run(cat, types, attempts, out, seed, eval_trials, bandwidth, select_trials, sizes)
+    except ConfigError as exc:
+        raise fail(str(exc)) from None
+
+
+def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials, sizes) -> None:
+    from afford.affordances.collection import collect
+    from afford.affordances.evaluation import held_out_success
+    from afford.affordances.hand import HandSampler
+    from afford.affordances.learned import LearnedSampler
+    from afford.affordances.models import learn_model, save_model
+    from afford.config import WorldConfig
+
+    world = WorldConfig()
+    hand = HandSampler(world)
+    start = time.perf_counter()
+    rows = []
+    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+    with Progress(*columns, console=err_console, transient=False) as progress:
+        task = progress.add_task("collecting", total=len(types) * len(ACTIONS) * attempts)
+        for object_type in types:
+            for action in ACTIONS:
+                progress.update(task, description=f"{object_type} {action}: collecting")
+                data = collect(cat, object_type, action, attempts, seed=seed, world=world,
+                               on_attempt=lambda: progress.advance(task))
+                progress.update(task, description=f"{object_type} {action}: fitting")
+                model = learn_model(cat, object_type, action, attempts=attempts, seed=seed,
+                                    world=world, criterion=criterion, select_trials=select_trials,
+                                    collection=data)
+                save_model(model, out)
+                learned = hand_rate = None
+                if eval_trials:
+                    progress.update(task, description=f"{object_type} {action}: evaluating")
+                    sampler = LearnedSampler({(object_type, action): model}, world)
+                    learned = held_out_success(sampler, cat, object_type, action,
+                                               trials=eval_trials, seed=seed, world=world)
+                    hand_rate = held_out_success(hand, cat, object_type, action,
+                                                 trials=eval_trials, seed=seed, world=world)
+                rows.append(_row(model, learned, hand_rate, eval_trials))
+    elapsed = time.perf_counter() - start
+    summary = out / "summary.csv"
+    with open(summary, "w", newline="") as fh:
+        w = csv.DictWriter(fh, SUMMARY_FIELDS, lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+    console.print(_table(rows, attempts, eval_trials))
+    console.print(f"models and summary.csv written to {out} in {elapsed:.1f} s "
+                  f"(seed {seed}, bandwidth by {criterion})", highlight=False)
+    if sizes:
+        _curve(cat, types, sizes, out, seed, eval_trials or 200, criterion, select_trials)
+
+
+def _fmt(x, spec=".2f") -> str:
+    return "" if x is None else format(x, spec)
+
+
+def _num(text: str) -> float | None:
+    return float(text) if text not in ("", None) else None
+
+
+def _row(model, learned, hand, trials) -> dict:
+    bw = model.bandwidth
+    return {
+        "object_type": model.object_type,
+        "action": model.action,
+        "attempts": model.attempts,
+        "successes": model.n_successes,
+        "proposal_success": f"{model.success_rate:.3f}",
+        "status": model.status.value,
+        "bandwidth_criterion": bw.criterion if bw else "",
+        "bandwidth_multiplier": _fmt(bw.multiplier if bw else None, "g"),
+        "bandwidth_factor": _fmt(bw.factor if bw else None, ".4f"),
+        "scott_factor": _fmt(bw.scott_factor if bw else None, ".4f"),
+        "criterion_score": _fmt(max(bw.scores) if bw and bw.scores else None, ".4f"),
+        "criterion_score_scott": _fmt(bw.scott_score if bw else None, ".4f"),
+        "learned_success": _fmt(learned.rate if learned else None, ".3f"),
+        "hand_success": _fmt(hand.rate if hand else None, ".3f"),
+        "eval_trials": trials,
+    }
+
+
+def _table(rows, attempts, trials) -> Table:
+    t = Table(
+        title=f"Affordance models: {attempts} attempts each, held-out success over {trials} trials",
+        caption="random: success rate of the random proposal; bw/Scott: chosen bandwidth over "
+        "Scott's; score: the criterion's score of the chosen bandwidth and of Scott's",
+    )
+    for col in ("type", "action", "random", "bw/Scott", "score", "Scott's", "learned", "hand"):
+        t.add_column(col, justify="left" if col in ("type", "action") else "right")
+    for r in rows:
+        impossible = r["status"] == "impossible"
+        t.add_row(
+            r["object_type"], r["action"],
+            f"{float(r['proposal_success']):.2f}",
+            "impossible" if impossible else r["bandwidth_multiplier"],
+            _fmt(_num(r["criterion_score"])), _fmt(_num(r["criterion_score_scott"])),
+            _fmt(_num(r["learned_success"])), _fmt(_num(r["hand_success"])),
+        )
+    return t
+
+
+def _curve(cat, types, sizes, out, seed, trials, criterion, select_trials) -> None:
+    from afford.affordances.curve import learning_curve, plot_curve, write_curve_csv
+
+    start = time.perf_counter()
+    columns = (TextColumn("learning curve"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+    with Progress(*columns, console=err_console) as progress:
+        task = progress.add_task("curve", total=len(types) * len(ACTIONS) * len(sizes))
+        points = learning_curve(cat, types, sizes=sizes, seed=seed, eval_trials=trials,
+                                criterion=criterion, select_trials=select_trials,
+                                on_step=lambda: progress.advance(task))
+    csv_path = write_curve_csv(points, out / "learning_curve.csv")
+    png = plot_curve(points, out / "learning_curve.png")
+    console.print(f"learning curve written to {png} and {csv_path.name} "
+                  f"in {time.perf_counter() - start:.1f} s", highlight=False)

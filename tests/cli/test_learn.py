@@ -1,0 +1,50 @@
+import csv
+
+from typer.testing import CliRunner
+
+from afford.cli import app
+
+runner = CliRunner()
+
+
+def test_learn_writes_models_and_a_summary_table(tmp_path):
+    out = tmp_path / "models"
+    result = runner.invoke(app, ["learn", "--objects", "cube", "--attempts", "40", "--out", str(out),
+                                 "--eval-trials", "20", "--select-trials", "10"])
+    assert result.exit_code == 0, result.output
+    assert "cube" in result.output and "learned" in result.output
+    names = sorted(p.name for p in out.iterdir())
+    assert names == ["cube.drop.json", "cube.drop.npz", "cube.pickup.json", "cube.pickup.npz",
+                     "summary.csv"]
+    rows = list(csv.DictReader(open(out / "summary.csv")))
+    assert [(r["object_type"], r["action"]) for r in rows] == [("cube", "pickup"), ("cube", "drop")]
+    for r in rows:
+        assert 0 <= float(r["learned_success"]) <= 1 and 0 <= float(r["hand_success"]) <= 1
+        assert r["attempts"] == "40" and r["eval_trials"] == "20"
+
+
+def _fails_cleanly(args, fragment):
+    result = runner.invoke(app, ["learn", *args])
+    assert result.exit_code == 2, result.output
+    assert fragment in result.output
+    assert "Traceback" not in result.output
+    assert len(result.output.strip().splitlines()) <= 2
+
+
+def test_an_unknown_object_type_is_a_one_line_error(tmp_path):
+    _fails_cleanly(["--objects", "cube,teapot", "--out", str(tmp_path)], "unknown object type(s) teapot")
+
+
+def test_non_positive_attempts_are_a_one_line_error(tmp_path):
+    _fails_cleanly(["--attempts", "0", "--out", str(tmp_path)], "--attempts must be positive")
+
+
+def test_a_bad_catalogue_is_a_one_line_error(tmp_path):
+    bad = tmp_path / "objects.yaml"
+    bad.write_text("objects:\n  cube: {size: [0.1, 0.1], mass: 1}\nfurniture: {}\n")
+    _fails_cleanly(["--catalogue", str(bad), "--out", str(tmp_path)], "objects.yaml")
+    _fails_cleanly(["--catalogue", str(tmp_path / "none.yaml"), "--out", str(tmp_path)], "no such file")
+
+
+def test_an_unknown_bandwidth_criterion_is_a_one_line_error(tmp_path):
+    _fails_cleanly(["--bandwidth", "silverman", "--out", str(tmp_path)], "--bandwidth must be one of")
