@@ -32,7 +32,9 @@ def episode_rngs(spec: EpisodeSpec) -> tuple[np.random.Generator, np.random.Gene
     """(world, sampler) generators from the scene seed alone, so both methods meet the same
     release noise in the same scene: the comparison is paired."""
     world_seq, sampler_seq = np.random.SeedSequence([spec.seed, spec.task, 1]).spawn(2)
-    return np.random.Generator(np.random.PCG64(world_seq)), np.random.Generator(np.random.PCG64(sampler_seq))
+    return np.random.Generator(np.random.PCG64(world_seq)), np.random.Generator(
+        np.random.PCG64(sampler_seq)
+    )
 
 
 def run_episode(spec: EpisodeSpec) -> EpisodeResult:
@@ -63,16 +65,25 @@ def play_episode(
         obs = world.perceive()
         scene_time = time.perf_counter() - t0
         if frames is not None:
+            _draw_goal(world, instance, obs)
             frames.append(("start", world.frame()))
         problem = build_problem(instance, obs, sampler, config.world, rng=sampler_rng)
         t1 = time.perf_counter()
-        solution = solve(problem, algorithm=algorithm or config.algorithm, max_time=spec.max_planning_time)
+        solution = solve(
+            problem, algorithm=algorithm or config.algorithm, max_time=spec.max_planning_time
+        )
         planning_time = time.perf_counter() - t1
         stats = _stats(solution)
         if solution.plan is None:
             result = EpisodeResult.from_spec(
-                spec, success=False, failed_action="plan", reason=f"no plan found ({_status(solution)})",
-                planning_time_s=planning_time, execution_time_s=0.0, scene_time_s=scene_time, **stats,
+                spec,
+                success=False,
+                failed_action="plan",
+                reason=f"no plan found ({_status(solution)})",
+                planning_time_s=planning_time,
+                execution_time_s=0.0,
+                scene_time_s=scene_time,
+                **stats,
             )
             return EpisodeTrace(result, instance, None, None)
 
@@ -88,11 +99,29 @@ def play_episode(
         execution_time = time.perf_counter() - t2
     failed_step, failed_action, reason = _failure(execution, verdict)
     result = EpisodeResult.from_spec(
-        spec, success=verdict.success, failed_step=failed_step, failed_action=failed_action,
-        reason=reason, plan=tuple(describe(a) for a in solution.plan), planning_time_s=planning_time,
-        execution_time_s=execution_time, scene_time_s=scene_time, **stats,
+        spec,
+        success=verdict.success,
+        failed_step=failed_step,
+        failed_action=failed_action,
+        reason=reason,
+        plan=tuple(describe(a) for a in solution.plan),
+        planning_time_s=planning_time,
+        execution_time_s=execution_time,
+        scene_time_s=scene_time,
+        **stats,
     )
     return EpisodeTrace(result, instance, tuple(solution.plan), execution)
+
+
+def _draw_goal(world, instance: TaskInstance, obs) -> None:
+    """Translucent markers for renders: the goal region (task 1) or the mid-air goal pose (task 3)."""
+    from afford.geometry.poses import Pose
+
+    if instance.goal_region is not None:
+        r = instance.goal_region
+        world.add_marker(Pose((r.center[0], r.center[1], r.z + 0.002)), (*r.half_size, 0.002))
+    if instance.goal_pose is not None:
+        world.add_marker(instance.goal_pose, obs.object(instance.target).half_extents, (0.2, 0.8, 0.3, 0.45))
 
 
 def _failure(execution: Execution, verdict) -> tuple[int | None, str | None, str]:
@@ -105,8 +134,12 @@ def _failure(execution: Execution, verdict) -> tuple[int | None, str | None, str
         return refused.index, refused.action, refused.reason
     for step in execution.steps:
         if step.drop_error_m is not None and step.drop_error_m > 0.05:
-            return step.index, step.action, (
-                f"drop came to rest {step.drop_error_m * 100:.0f} cm from its planned pose; {verdict.reason}"
+            return (
+                step.index,
+                step.action,
+                (
+                    f"drop came to rest {step.drop_error_m * 100:.0f} cm from its planned pose; {verdict.reason}"
+                ),
             )
     last = execution.steps[-1] if execution.steps else None
     return (last.index if last else None), (last.action if last else None), verdict.reason

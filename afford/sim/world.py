@@ -461,6 +461,15 @@ class World:
             self._hand_height = snap.hand_height
 
     # ---- rendering ----------------------------------------------------------------------
+    def add_marker(self, pose: Pose, half_extents, rgba=(0.2, 0.8, 0.3, 0.5)) -> int:
+        """A visual-only box (no collision shape) for renders: a goal region or a goal pose.
+        Rays and contacts ignore it, and perceive() does not report it."""
+        vis = p.createVisualShape(p.GEOM_BOX, halfExtents=list(half_extents), rgbaColor=list(rgba),
+                                  physicsClientId=self._client)
+        return p.createMultiBody(baseMass=0, baseCollisionShapeIndex=-1, baseVisualShapeIndex=vis,
+                                 basePosition=pose.position, baseOrientation=pose.orientation,
+                                 physicsClientId=self._client)
+
     def frame(self, *, width: int = 320, height: int = 240, camera=None) -> np.ndarray:
         """An RGB image (height x width x 3, uint8) from the TinyRenderer."""
         from afford.sim.render import render_frame
