@@ -268,12 +268,12 @@ class Executor:
             )
             return replace(result, wall_time_s=wall)
         if worker.process.is_alive():  # past its deadline
-            log.warning("episode %s exceeded %.1f s; killing its worker", spec.key, self.timeout)
+            log.info("episode %s exceeded %.1f s; killing its worker", spec.key, self.timeout)
             reason = f"timeout: no result after {self.timeout:g} s (worker killed)"
             error = EpisodeError.TIMEOUT
         else:
             status = _exit_description(worker.process.exitcode)
-            log.warning("the worker running episode %s died (%s)", spec.key, status)
+            log.info("the worker running episode %s died (%s)", spec.key, status)
             reason = f"crash: worker process died ({status})"
             error = EpisodeError.CRASH
         self._discard(worker)
