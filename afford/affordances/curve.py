@@ -90,6 +90,23 @@ def write_curve_csv(points: Sequence[CurvePoint], path: Path) -> Path:
     return path
 
 
+def read_curve_csv(path: Path) -> list[CurvePoint]:
+    """The points of a curve CSV written by :func:`write_curve_csv` (to re-plot it)."""
+    points = []
+    with open(path, newline="") as fh:
+        for r in csv.DictReader(fh):
+            n = int(r["eval_trials"])
+            mult = float(r["bandwidth_multiplier"]) if r["bandwidth_multiplier"] else None
+
+            def held(name: str, rate: str, r=r, n=n) -> HeldOut:
+                return HeldOut(name, r["object_type"], r["action"], round(float(rate) * n), n)
+
+            points.append(CurvePoint(r["object_type"], r["action"], int(r["attempts"]),
+                                     int(r["train_successes"]), r["possible"] == "True", mult,
+                                     held("learned", r["learned_success"]), held("hand", r["hand_success"])))
+    return points
+
+
 def plot_curve(points: Sequence[CurvePoint], path: Path) -> Path:
     """One panel per object type: learned success vs attempts per action (solid), the hand
     sampler's rate (dashed, same colour)."""
@@ -97,6 +114,7 @@ def plot_curve(points: Sequence[CurvePoint], path: Path) -> Path:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullLocator
 
     types = list(dict.fromkeys(p.object_type for p in points))
     actions = list(dict.fromkeys(p.action for p in points))
@@ -111,11 +129,19 @@ def plot_curve(points: Sequence[CurvePoint], path: Path) -> Path:
             if not pts:
                 continue
             c = colours.get(action, "tab:gray")
-            ax.plot([p.attempts for p in pts], [p.learned.rate for p in pts], "o-", color=c,
+            ax.plot([p.attempts for p in pts], [p.learned.rate for p in pts], "-", color=c,
                     label=f"{action} learned")
+            ok = [p for p in pts if p.possible]
+            ax.plot([p.attempts for p in ok], [p.learned.rate for p in ok], "o", color=c)
+            bad = [p for p in pts if not p.possible]
+            ax.plot([p.attempts for p in bad], [p.learned.rate for p in bad], "x", color=c, ms=9,
+                    mew=2, label=f"{action}: < d+2 successes (impossible)" if bad else None)
             ax.axhline(pts[0].hand.rate, color=c, ls="--", lw=1.2, label=f"{action} hand")
         ax.set_title(object_type)
         ax.set_xscale("log")
+        sizes = sorted({p.attempts for p in points})
+        ax.set_xticks(sizes, [str(n) for n in sizes])
+        ax.xaxis.set_minor_locator(NullLocator())
         ax.set_ylim(-0.03, 1.03)
         ax.grid(alpha=0.3)
     for ax in axes.flat[len(types):]:
@@ -125,10 +151,14 @@ def plot_curve(points: Sequence[CurvePoint], path: Path) -> Path:
     for ax in axes[:, 0]:
         ax.set_ylabel("held-out success")
     trials = points[0].learned.trials if points else 0
-    handles, labels = axes.flat[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=len(labels), frameon=False)
+    legend: dict[str, object] = {}
+    for ax in axes.flat:
+        for h, label in zip(*ax.get_legend_handles_labels(), strict=True):
+            legend.setdefault(label, h)
+    fig.legend(list(legend.values()), list(legend), loc="lower center", ncol=min(3, len(legend)),
+               frameon=False)
     fig.suptitle(f"Learned vs hand-designed samplers ({trials} held-out trials per point)")
-    fig.tight_layout(rect=(0, 0.05, 1, 0.97))
+    fig.tight_layout(rect=(0, 0.08, 1, 0.97))
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path

@@ -18,10 +18,19 @@ dimension equal to the number of parameters and never makes the data covariance 
 
 Bandwidth. gaussian_kde's kernel covariance is the data covariance times ``factor**2``; Scott's
 rule is ``factor = n ** (-1 / (d + 4))``. :func:`select_bandwidth` scores multipliers of Scott's
-factor by k-fold held-out log-likelihood (mean log density of each held-out point under the KDE
-fitted on the other folds, with the fold's own Scott factor times the multiplier) and keeps the
-best. The prototype found a factor below Scott's clearly better; the scores are kept in the model
-file so the choice can be checked.
+factor by a measured criterion and keeps the best:
+
+- "loglik": k-fold held-out log-likelihood (mean log density of each held-out point under the
+  KDE fitted on the other folds, with the fold's own Scott factor times the multiplier);
+- "success": a success rate the caller measures for each candidate (``afford learn`` runs the
+  learned sampler on simulated validation trials), ties going to the better log-likelihood.
+
+The log-likelihood scores are kept in both cases. They favour factors near Scott's (a good
+*density*), while success favours much smaller ones: a success region has hard edges (the field
+of view, the drop height at which a tall box starts to topple) and a wide kernel spills over them.
+Measured with 400 attempts (seed 0): held-out pickup success 0.64-0.81 at the log-likelihood's
+choice (0.85-1 x Scott), 0.91-0.99 at the success criterion's (0.1-0.2 x Scott); rubber-block drop
+0.36 against 0.66. Hence "success" is the default of ``afford learn``.
 """
 
 from __future__ import annotations

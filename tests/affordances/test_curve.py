@@ -1,0 +1,14 @@
+from afford.affordances.curve import learning_curve, plot_curve, read_curve_csv, write_curve_csv
+
+
+def test_the_learning_curve_is_written_read_back_and_plotted(tmp_path, catalogue, world):
+    points = learning_curve(catalogue, ["cube"], actions=("drop",), sizes=(10, 20), seed=0,
+                            eval_trials=10, world=world, select_trials=5)
+    assert [(p.attempts, p.hand.trials) for p in points] == [(10, 10), (20, 10)]
+    csv_path = write_curve_csv(points, tmp_path / "curve.csv")
+    back = read_curve_csv(csv_path)
+    assert [(p.attempts, p.learned.rate, p.hand.rate) for p in back] == [
+        (p.attempts, p.learned.rate, p.hand.rate) for p in points
+    ]
+    png = plot_curve(back, tmp_path / "learning_curve.png")
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
