@@ -1,0 +1,355 @@
+"""The two algorithms: incremental (Algorithm 1) and focused (optimistic, adaptive)."""
+
+from __future__ import annotations
+
+import logging
+from collections import deque
+from dataclasses import dataclass
+
+from afford.planner.backend import SearchStatus
+from afford.planner.engine import Check, Engine, GroundPlan, TimeUp
+from afford.planner.evaluate import Evaluator, FactIndex, _typed
+from afford.planner.logic import Fact
+from afford.planner.solution import Status
+from afford.planner.streams import StreamInstance, StreamSpec
+
+log = logging.getLogger("afford.planner")
+
+
+@dataclass(frozen=True)
+class Outcome:
+    status: Status
+    plan: GroundPlan | None = None
+    check: Check | None = None
+    message: str = ""
+
+
+class IterationLimit(Exception):
+    pass
+
+
+def _tick(engine: Engine, max_iterations: int | None) -> None:
+    engine.check_time()
+    if max_iterations is not None and engine.stats.iterations >= max_iterations:
+        raise IterationLimit
+    engine.stats.iterations += 1
+
+
+# -- incremental ----------------------------------------------------------------------------
+def incremental(engine: Engine, *, max_iterations: int | None = None) -> Outcome:
+    """Call every stream instance up to a complexity level, search over all facts, raise the level."""
+    level = 1
+    known: dict[tuple, StreamInstance] = {}
+    cursor = 0
+    while True:
+        _tick(engine, max_iterations)
+        engine.stats.complexity = level
+        cursor, more = _expand(engine, known, cursor, level)
+        result = engine.search(engine.real)
+        if result.status is SearchStatus.OUT_OF_MEMORY:
+            return Outcome(Status.OUT_OF_MEMORY, message="the search ran out of memory")
+        if result.status is SearchStatus.SOLVED:
+            plan = list(result.plan or ())
+            check = engine.check_plan(plan, engine.real, lazy_tests=True)
+            if check.ok:
+                return Outcome(Status.SOLVED, plan, check)
+            log.warning("search returned a plan that fails on the real facts at step %s", check.failed_step)
+        elif not more:
+            return Outcome(Status.UNSOLVABLE, message="no plan, and every stream is exhausted")
+        level += 1
+
+
+def _expand(engine: Engine, known: dict, cursor: int, level: int) -> tuple[int, bool]:
+    """Call instances (repeatedly) while their complexity <= level; True if more remain."""
+    while True:
+        while cursor < len(engine.log):
+            fact = engine.log[cursor]
+            cursor += 1
+            for spec, inputs in list(engine.triggered(engine.real, fact)):
+                if (spec.name, inputs) not in known:
+                    known[(spec.name, inputs)] = engine.instance(spec, inputs)
+        called = False
+        for inst in list(known.values()):
+            while not inst.exhausted and inst.next_complexity <= level:
+                engine.call(inst)
+                called = True
+        if not called and cursor == len(engine.log):
+            return cursor, any(not i.exhausted for i in known.values())
+
+
+# -- focused --------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class OptNode:
+    """An optimistic stream result: a stream applied to (possibly placeholder) inputs."""
+
+    spec: StreamSpec
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    domain: tuple[Fact, ...]
+    call_index: int | None  # for real inputs: which call of the real instance this stands for
+
+
+@dataclass
+class Closure:
+    facts: FactIndex
+    producer: dict[Fact, OptNode]
+    capped: bool
+    placeholders: int
+
+
+class Focused:
+    """Optimistic planning: plan with placeholders, evaluate only the streams the plan needs."""
+
+    def __init__(self, engine: Engine, *, max_iterations: int | None = None, max_level: int = 64):
+        self.engine = engine
+        self.max_iterations = max_iterations
+        self.max_level = max_level
+        self.disabled: set[tuple[str, tuple[str, ...]]] = set()
+        self._ph: dict[tuple, tuple[str, ...]] = {}
+        self.focus: set[str] | None = None  # None: every value
+
+    # facts handed to the search: real facts whose values are all in focus
+    def in_focus(self, name: str) -> bool:
+        if self.focus is None:
+            return True
+        return self.engine.roots.get(name, frozenset()) <= self.focus
+
+    def real_view(self) -> FactIndex:
+        if self.focus is None:
+            return FactIndex(self.engine.real)
+        return FactIndex(f for f in self.engine.real if all(self.in_focus(a) for a in f.args))
+
+    def run(self) -> Outcome:
+        engine = self.engine
+        level = 1
+        while True:
+            _tick(engine, self.max_iterations)
+            closure = self.closure(level)
+            while not self.relaxed_reachable(closure.facts) and closure.capped and level < self.max_level:
+                level += 1
+                closure = self.closure(level)
+            engine.stats.complexity = level
+            log.debug("focused: level %d, %d facts, %d placeholders", level, len(closure.facts),
+                      closure.placeholders)  # fmt: skip
+            engine.stats.focus_values = -1 if self.focus is None else len(self.focus)
+            result = engine.search(closure.facts)
+            if result.status is SearchStatus.OUT_OF_MEMORY:
+                return Outcome(Status.OUT_OF_MEMORY, message="the search ran out of memory")
+            if result.status is not SearchStatus.SOLVED:
+                if self.disabled:
+                    log.debug("focused: no optimistic plan; re-enabling %d instance(s)", len(self.disabled))
+                    self.disabled.clear()
+                elif self.focus is not None:
+                    log.debug("focused: no optimistic plan within focus; widening to all values")
+                    self.focus = None
+                elif not closure.capped and closure.placeholders == 0:
+                    return Outcome(Status.UNSOLVABLE, message="no plan, and every stream is exhausted")
+                else:
+                    level += 1
+                continue
+            plan = list(result.plan or ())
+            outcome = self.refine(plan, closure)
+            if outcome is not None:
+                return outcome
+
+    def refine(self, plan: GroundPlan, closure: Closure) -> Outcome | None:
+        """Evaluate the streams an optimistic plan needs; return an outcome if the plan is real."""
+        engine = self.engine
+        opt_check = engine.check_plan(plan, closure.facts, lazy_tests=False, optimistic=True)
+        if not opt_check.ok:
+            log.warning("focused: search plan fails our own check at step %s", opt_check.failed_step)
+            return None
+        order = self.stream_plan(opt_check.support, closure.producer)
+        mapping: dict[str, str] = {}
+        failed = False
+        if order:
+            log.debug("focused: evaluating %d stream result(s)", len(order))
+            failed = not self.evaluate(order, mapping)
+            if failed:
+                log.debug("focused: a stream of the plan failed; %d instance(s) disabled", len(self.disabled))
+                return None
+        bound = [(name, tuple(mapping.get(a, a) for a in args)) for name, args in plan]
+        check = engine.check_plan(bound, engine.real, lazy_tests=True)
+        if check.ok:
+            return Outcome(Status.SOLVED, bound, check)
+        log.debug("focused: bound plan fails at step %s (%s); culprits %s", check.failed_step,
+                  bound[check.failed_step][0] if check.failed_step < len(bound) else "goal",
+                  [f.pddl() for f in check.culprits])  # fmt: skip
+        culprits = {r for f in check.culprits for a in f.args for r in engine.roots.get(a, frozenset())}
+        if self.focus is not None and not culprits <= self.focus:
+            log.debug("focused: plan blocked by values outside the focus; adding %d", len(culprits - self.focus))
+            self.focus |= culprits
+        return None
+
+    def stream_plan(self, support: tuple[Fact, ...], producer: dict[Fact, OptNode]) -> list[OptNode]:
+        order: list[OptNode] = []
+        seen: set[int] = set()
+
+        def visit(fact: Fact) -> None:
+            node = producer.get(fact)
+            if node is None or id(node) in seen:
+                return
+            seen.add(id(node))
+            for dep in node.domain:
+                visit(dep)
+            order.append(node)
+
+        for fact in support:
+            visit(fact)
+        return order
+
+    def evaluate(self, order: list[OptNode], mapping: dict[str, str]) -> bool:
+        engine = self.engine
+        table = engine.task.table
+        ok = True
+        for node in order:
+            inputs = tuple(mapping.get(x, x) for x in node.inputs)
+            if any(table.is_placeholder(x) for x in inputs):
+                ok = False
+                continue
+            inst = engine.instance(node.spec, inputs)
+            dom = [Fact(f.predicate, tuple(mapping.get(x, x) for x in f.args)) for f in node.domain]
+            if not all(f in engine.real for f in dom):
+                ok = False
+                continue
+            if node.spec.is_test:
+                if inst.calls == 0:
+                    engine.call(inst)
+                if not inst.results:
+                    self.disabled.add(inst.key)
+                    ok = False
+                continue
+            if node.call_index is not None and node.call_index < len(inst.results):
+                outs = inst.results[node.call_index]
+            elif inst.exhausted:
+                if not inst.results:
+                    ok = False
+                    continue
+                outs = inst.results[0]
+            else:
+                new = engine.call(inst)
+                if not new:
+                    self.disabled.add(inst.key)
+                    ok = False
+                    continue
+                outs = new[0]
+            mapping.update(zip(node.outputs, outs, strict=True))
+        return ok
+
+    def closure(self, level: int) -> Closure:
+        """Real facts in focus, eager test results, and optimistic results up to ``level``."""
+        engine = self.engine
+        table = engine.task.table
+        db = self.real_view()
+        comp: dict[Fact, int] = {}
+        producer: dict[Fact, OptNode] = {}
+        seen: set[tuple[str, tuple[str, ...]]] = set()
+        capped = False
+        placeholders = 0
+        real_db = FactIndex(db)  # tests are grounded on real values only
+        queue = deque(db)
+        while queue:
+            fact = queue.popleft()
+            if len(queue) % 256 == 0:
+                engine.check_time()
+            is_real = not any(table.is_placeholder(a) for a in fact.args)
+            if is_real:
+                real_db.add(fact)
+            found = list(engine.triggered(db, fact, tests=False))
+            if is_real:
+                found += list(engine.triggered(real_db, fact, tests=True))
+            for spec, inputs in found:
+                key = (spec.name, inputs)
+                if key in seen:
+                    continue
+                seen.add(key)
+                binding = dict(zip(spec.inputs, inputs, strict=True))
+                dom = tuple(Fact(a.predicate, tuple(binding[x] if x in binding else x for x in a.args))
+                            for a in spec.domain)  # fmt: skip
+                real_inputs = not any(table.is_placeholder(x) for x in inputs)
+                call_index = None
+                if real_inputs:
+                    inst = engine.instance(spec, inputs)
+                    if spec.is_test:
+                        if inst.calls == 0:
+                            engine.call(inst)
+                            for out in inst.results:
+                                queue.extend(self._add_real(db, spec, inputs, out))
+                        continue
+                    if inst.exhausted or key in self.disabled:
+                        continue
+                    c = inst.next_complexity
+                    call_index = inst.calls
+                elif spec.is_test:
+                    continue  # optimistic: the search domain treats it as passing
+                else:
+                    c = 1 + sum(comp.get(f, engine.complexity.get(f, 0)) for f in dom)
+                if c > level:
+                    capped = True
+                    continue
+                ph_key = (key, call_index)
+                outputs = self._ph.get(ph_key)
+                if outputs is None:
+                    outputs = tuple(table.placeholder(spec.name) for _ in spec.outputs)
+                    self._ph[ph_key] = outputs
+                    in_roots = frozenset().union(*(engine.roots.get(n, frozenset()) for n in inputs))
+                    for o in outputs:
+                        engine.roots[o] = in_roots
+                placeholders += len(outputs)
+                node = OptNode(spec, inputs, outputs, dom, call_index)
+                binding.update(zip(spec.outputs, outputs, strict=True))
+                for atom in spec.certified:
+                    args = tuple(binding.get(x, x) for x in atom.args)
+                    new = engine.task.add_fact(atom.predicate, args, f"stream {spec.name}")
+                    if db.add(new):
+                        comp[new] = c
+                        producer[new] = node
+                        queue.append(new)
+        return Closure(db, producer, capped, placeholders)
+
+    def _add_real(self, db: FactIndex, spec: StreamSpec, inputs, outputs) -> list[Fact]:
+        binding = dict(zip(spec.inputs, inputs, strict=True))
+        binding.update(zip(spec.outputs, outputs, strict=True))
+        added = []
+        for atom in spec.certified:
+            fact = Fact(atom.predicate, tuple(binding.get(x, x) for x in atom.args))
+            if db.add(fact):
+                added.append(fact)
+        return added
+
+    def relaxed_reachable(self, facts: FactIndex) -> bool:
+        """Delete-relaxed reachability of the goal (negations assumed true), in Python."""
+        engine = self.engine
+        domain = engine.task.domain
+        db = FactIndex(facts)
+        fluent = FactIndex()
+        while True:
+            engine.check_time()
+            ev = Evaluator(domain, [db, fluent], engine.task.object_types, relaxed=True,
+                           optimistic_args=engine.task.table.is_placeholder,
+                           optimistic=engine.test_predicates)  # fmt: skip
+            if ev.holds(engine.task.goal):
+                return True
+            new = []
+            for schema in domain.actions.values():
+                pre = _typed(schema.parameters, schema.precondition)
+                for b, _ in ev.solutions(pre):
+                    for a in schema.add:
+                        f = Fact(a.predicate, tuple(b.get(x, x) for x in a.args))
+                        if f not in db and f not in fluent:
+                            new.append(f)
+            if not new:
+                return False
+            for f in new:
+                fluent.add(f)
+
+
+def run_algorithm(name: str, engine: Engine, *, max_iterations: int | None) -> Outcome:
+    try:
+        if name == "incremental":
+            return incremental(engine, max_iterations=max_iterations)
+        return Focused(engine, max_iterations=max_iterations).run()
+    except TimeUp:
+        return Outcome(Status.TIMEOUT, message="max_time reached")
+    except IterationLimit:
+        return Outcome(Status.ITERATION_LIMIT, message="max_iterations reached")

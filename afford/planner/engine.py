@@ -1,0 +1,265 @@
+"""State shared by the algorithms: real facts, stream instances, calling streams, searching,
+and checking plans against the real facts (the planner never trusts the search)."""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+from afford.planner.backend import SearchBackend, SearchResult, SearchStatus
+from afford.planner.evaluate import Evaluator, FactIndex, _typed, _unify
+from afford.planner.logic import And, Atom, Fact, Formula, to_pddl
+from afford.planner.problem import Task
+from afford.planner.solution import Stats, StreamStats
+from afford.planner.streams import StreamInstance, StreamSpec
+from afford.planner.writer import PLACEHOLDER, domain_text
+
+log = logging.getLogger("afford.planner")
+
+GroundPlan = list[tuple[str, tuple[str, ...]]]
+
+
+@dataclass(frozen=True)
+class Check:
+    """The outcome of replaying a plan on facts."""
+
+    ok: bool
+    failed_step: int | None
+    support: tuple[Fact, ...]  # positive facts the plan relies on (when ok)
+    culprits: tuple[Fact, ...]  # facts that made a precondition false (when not ok)
+
+
+class TimeUp(Exception):
+    """Raised inside the engine when the deadline passes."""
+
+
+class Engine:
+    def __init__(self, task: Task, backend: SearchBackend, deadline: float, stats: Stats):
+        self.task = task
+        self.backend = backend
+        self.deadline = deadline
+        self.stats = stats
+        self.real = FactIndex(task.init)
+        self.complexity: dict[Fact, int] = {f: 0 for f in task.init}
+        self.instances: dict[tuple[str, tuple[str, ...]], StreamInstance] = {}
+        self.roots: dict[str, frozenset[str]] = {}
+        for fact in task.init:
+            for a in fact.args:
+                self.roots.setdefault(a, frozenset() if a in task.table.constants else frozenset((a,)))
+        for a in task.goal_names:
+            self.roots.setdefault(a, frozenset() if a in task.table.constants else frozenset((a,)))
+        self.fluents = task.domain.fluents
+        self.test_predicates = task.test_predicates
+        self._tests_by_predicate: dict[str, list[tuple[StreamSpec, Atom]]] = {}
+        for spec in task.streams.values():
+            if spec.is_test:
+                for atom in spec.certified:
+                    self._tests_by_predicate.setdefault(atom.predicate, []).append((spec, atom))
+        self._domain_text: str | None = None
+        self._triggers: dict[str, list[tuple[StreamSpec, int]]] = {}
+        for spec in task.streams.values():
+            for i, atom in enumerate(spec.domain):
+                self._triggers.setdefault(atom.predicate, []).append((spec, i))
+        self.log: list[Fact] = list(task.init)  # every real fact, in the order it became known
+        for spec in task.streams.values():
+            stats.streams.setdefault(spec.name, StreamStats())
+
+    # -- time -----------------------------------------------------------------------------
+    def remaining(self) -> float:
+        return self.deadline - time.monotonic()
+
+    def check_time(self) -> None:
+        if self.remaining() <= 0:
+            raise TimeUp
+
+    # -- streams ----------------------------------------------------------------------------
+    def instance(self, spec: StreamSpec, inputs: tuple[str, ...]) -> StreamInstance:
+        key = (spec.name, inputs)
+        inst = self.instances.get(key)
+        if inst is None:
+            binding = dict(zip(spec.inputs, inputs, strict=True))
+            dom = [Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)) for a in spec.domain]
+            base = sum(self.complexity.get(f, 0) for f in dom)
+            values = tuple(self.task.table.value_of(n) for n in inputs)
+            inst = StreamInstance(spec, inputs, values, self.task.stream_fns[spec.name], base)
+            self.instances[key] = inst
+        return inst
+
+    def triggered(self, index: FactIndex, fact: Fact, *, tests: bool | None = None):
+        """Yield (spec, inputs) for the stream instances over ``index`` that use ``fact``
+        (only test streams if ``tests``, none if ``tests is False``)."""
+        ev = Evaluator(self.task.domain, [index], self.task.object_types)
+        for spec, i in self._triggers.get(fact.predicate, ()):
+            if tests is not None and spec.is_test != tests:
+                continue
+            b = _unify(spec.domain[i].args, fact.args, {})
+            if b is None:
+                continue
+            rest = And(spec.domain[:i] + spec.domain[i + 1 :])
+            for b2, _ in ev.solutions(rest, b):
+                yield spec, tuple(b2[x] for x in spec.inputs)
+
+    def call(self, inst: StreamInstance) -> list[tuple[str, ...]]:
+        """Call a stream instance once; add its certified facts to the real facts."""
+        self.check_time()
+        st = self.stats.streams[inst.spec.name]
+        t0 = time.monotonic()
+        try:
+            raw = inst.call()
+        finally:
+            dt = time.monotonic() - t0
+            st.calls += 1
+            st.time += dt
+            self.stats.sampling_time += dt
+        if raw:
+            st.successes += 1
+        level = inst.base_complexity + inst.calls
+        in_roots = frozenset().union(*(self.roots.get(n, frozenset()) for n in inst.inputs))
+        table = self.task.table
+        out_names = []
+        for values in raw:
+            names = tuple(table.name_of(v) for v in values)
+            for n in names:
+                self.roots.setdefault(n, in_roots)
+            out_names.append(names)
+            inst.results.append(names)
+            binding = dict(zip(inst.spec.inputs, inst.inputs, strict=True))
+            binding.update(zip(inst.spec.outputs, names, strict=True))
+            for atom in inst.spec.certified:
+                args = tuple(binding.get(x, x) for x in atom.args)
+                fact = self.task.add_fact(atom.predicate, args, f"output of stream {inst.spec.name}")
+                if self.real.add(fact):
+                    self.complexity[fact] = level
+                    self.log.append(fact)
+        return out_names
+
+    def test_oracle(self, fact: Fact) -> None:
+        """Lazily evaluate the test instances that could certify ``fact`` (for plan checks)."""
+        for spec, atom in self._tests_by_predicate.get(fact.predicate, ()):
+            binding: dict[str, str] = {}
+            ok = True
+            for var, val in zip(atom.args, fact.args, strict=True):
+                if var.startswith("?"):
+                    if binding.setdefault(var, val) != val:
+                        ok = False
+                elif var != val:
+                    ok = False
+            if not ok or any(i not in binding for i in spec.inputs):
+                continue
+            inputs = tuple(binding[i] for i in spec.inputs)
+            dom = [Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)) for a in spec.domain]
+            if not all(f in self.real for f in dom):
+                continue
+            inst = self.instance(spec, inputs)
+            if inst.calls == 0 and self.remaining() > 0:
+                self.call(inst)
+            if fact in self.real:
+                return
+
+    # -- checking plans ---------------------------------------------------------------------
+    def check_plan(
+        self, plan: GroundPlan, facts: FactIndex, *, lazy_tests: bool, optimistic: bool = False
+    ) -> Check:
+        """Replay ``plan`` from the fluent facts in ``facts``; derived predicates evaluated on
+        ``facts`` only (with test streams called on demand when ``lazy_tests``)."""
+        domain = self.task.domain
+        static = FactIndex(f for f in facts if f.predicate not in self.fluents)
+        state: dict[Fact, None] = {f: None for f in facts if f.predicate in self.fluents}
+        support: dict[Fact, None] = {}
+
+        def oracle(fact: Fact) -> None:
+            self.test_oracle(fact)
+            if fact in self.real:
+                static.add(fact)
+
+        def evaluator() -> Evaluator:
+            return Evaluator(domain, [static, FactIndex(state)], self.task.object_types,
+                             oracle=oracle if lazy_tests else None,
+                             oracle_predicates=self.test_predicates,
+                             optimistic=self.test_predicates if optimistic else frozenset(),
+                             optimistic_args=self.task.table.is_placeholder)  # fmt: skip
+
+        for step, (name, args) in enumerate(plan):
+            schema = domain.actions.get(name)
+            if schema is None or len(args) != len(schema.parameters):
+                return Check(False, step, (), ())
+            binding = {p: a for (p, _), a in zip(schema.parameters, args, strict=True)}
+            ev = evaluator()
+            sol = ev.first(_typed(schema.parameters, schema.precondition), binding)
+            if sol is None:
+                return Check(False, step, (), self._culprits(ev, schema.precondition, binding))
+            support.update((f, None) for f in sol[1])
+            dels = [Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)) for a in schema.delete]
+            adds = [Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)) for a in schema.add]
+            for f in dels:
+                state.pop(f, None)
+            for f in adds:
+                state[f] = None
+        ev = evaluator()
+        sol = ev.first(self.task.goal)
+        if sol is None:
+            return Check(False, len(plan), (), self._culprits(ev, self.task.goal, {}))
+        support.update((f, None) for f in sol[1])
+        return Check(True, None, tuple(support), ())
+
+    def _culprits(self, ev: Evaluator, formula: Formula, binding: dict) -> tuple[Fact, ...]:
+        """Facts that make a negated part of ``formula`` true (why a precondition fails)."""
+        from afford.planner.logic import Not
+
+        parts = formula.parts if isinstance(formula, And) else (formula,)
+        out: list[Fact] = []
+        for part in parts:
+            if isinstance(part, Not) and not ev.holds(part, binding):
+                sol = ev.first(part.body, binding)
+                if sol is not None:
+                    out.extend(sol[1])
+        return tuple(out)
+
+    # -- search -----------------------------------------------------------------------------
+    def search(self, facts: Iterable[Fact]) -> SearchResult:
+        self.check_time()
+        text = self.problem_text(facts)
+        self.stats.search_calls += 1
+        if self._domain_text is None:
+            self._domain_text = domain_text(self.task.domain, self.test_predicates)
+        result = self.backend.search(self._domain_text, text, time_limit=self.remaining())
+        self.stats.search_time += result.time
+        log.debug("search %d: %s (%.2f s)", self.stats.search_calls, result.status.value, result.time)
+        if result.status is SearchStatus.TIMEOUT and self.remaining() <= 0.5:
+            raise TimeUp
+        return result
+
+    def problem_text(self, facts: Iterable[Fact]) -> str:
+        domain = self.task.domain
+        init = [f for f in facts if f.predicate in domain.predicates]
+        objects: dict[str, None] = {}
+        table = self.task.table
+        for f in init:
+            for a in f.args:
+                objects[a] = None
+        for a in self.task.goal_names:
+            objects[a] = None
+        decls = []
+        for o in objects:
+            if o in domain.constants:
+                continue
+            typ = self.task.object_types.get(o, "object")
+            decls.append(o if not domain.typed else f"{o} - {typ}")
+        init += [Fact(PLACEHOLDER, (o,)) for o in objects if table.is_placeholder(o)]
+        lines = [
+            "(define (problem afford-problem)",
+            f"  (:domain {domain.name})",
+            "  (:objects " + " ".join(decls) + ")",
+            "  (:init",
+            *(f"    {f.pddl()}" for f in init),
+            "  )",
+            f"  (:goal {to_pddl(self.task.goal) if not _empty(self.task.goal) else '(and)'})",
+            ")",
+        ]
+        return "\n".join(lines) + "\n"
+
+
+def _empty(goal: Formula) -> bool:
+    return isinstance(goal, And) and not goal.parts

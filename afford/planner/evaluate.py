@@ -1,0 +1,298 @@
+"""Evaluating formulas over sets of facts: joins, derived predicates, relaxed mode.
+
+This is the planner's own semantics, used to check plans (never trusting the search), to
+extract the facts a plan relies on, and for the delete-relaxed reachability analysis.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Iterator
+from functools import lru_cache
+
+from afford.planner.domain import Domain, Param
+from afford.planner.logic import And, Atom, Equals, Exists, Fact, Forall, Formula, Not, Or, is_var
+
+TYPE_PREFIX = "__type:"
+Binding = dict[str, str]
+Support = tuple[Fact, ...]
+
+
+class FactIndex:
+    """An insertion-ordered set of facts indexed by predicate and by argument position."""
+
+    def __init__(self, facts: Iterable[Fact] = ()):
+        self._by_pred: dict[str, dict[tuple[str, ...], None]] = {}
+        self._by_pos: dict[tuple[str, int, str], list[tuple[str, ...]]] = {}
+        for fact in facts:
+            self.add(fact)
+
+    def add(self, fact: Fact) -> bool:
+        rows = self._by_pred.setdefault(fact.predicate, {})
+        if fact.args in rows:
+            return False
+        rows[fact.args] = None
+        for i, a in enumerate(fact.args):
+            self._by_pos.setdefault((fact.predicate, i, a), []).append(fact.args)
+        return True
+
+    def __contains__(self, fact: Fact) -> bool:
+        return fact.args in self._by_pred.get(fact.predicate, ())
+
+    def __iter__(self) -> Iterator[Fact]:
+        for pred, rows in self._by_pred.items():
+            for args in rows:
+                yield Fact(pred, args)
+
+    def __len__(self) -> int:
+        return sum(len(r) for r in self._by_pred.values())
+
+    def rows(self, predicate: str) -> Iterable[tuple[str, ...]]:
+        return self._by_pred.get(predicate, {}).keys()
+
+    def match(self, predicate: str, pattern: tuple[str | None, ...]) -> Iterable[tuple[str, ...]]:
+        best: list[tuple[str, ...]] | None = None
+        for i, a in enumerate(pattern):
+            if a is not None:
+                cand = self._by_pos.get((predicate, i, a), [])
+                if best is None or len(cand) < len(best):
+                    best = cand
+        if best is None:
+            return list(self._by_pred.get(predicate, {}))
+        return [r for r in best if all(p is None or p == v for p, v in zip(pattern, r, strict=True))]
+
+
+def type_atom(var: str, typ: str) -> Atom:
+    return Atom(TYPE_PREFIX + typ, (var,))
+
+
+def _typed(params: tuple[Param, ...], body: Formula) -> Formula:
+    return And((body, *(type_atom(n, t) for n, t in params)))
+
+
+@lru_cache(maxsize=4096)
+def normalize(formula: Formula) -> Formula:
+    """Make variable types explicit, turn forall into not-exists, order conjunctions for joins."""
+    if isinstance(formula, Atom | Equals):
+        return formula
+    if isinstance(formula, Not):
+        return Not(normalize(formula.body))
+    if isinstance(formula, Or):
+        return Or(tuple(normalize(p) for p in formula.parts))
+    if isinstance(formula, Exists):
+        return Exists(formula.variables, normalize(_typed(formula.variables, formula.body)))
+    if isinstance(formula, Forall):
+        inner = _typed(formula.variables, Not(formula.body))
+        return Not(Exists(formula.variables, normalize(inner)))
+    parts: list[Formula] = []
+    for p in formula.parts:
+        p = normalize(p)
+        parts.extend(p.parts if isinstance(p, And) else (p,))
+
+    def rank(p: Formula) -> int:
+        if isinstance(p, Atom):
+            return 2 if p.predicate.startswith(TYPE_PREFIX) else 0
+        return 3 if isinstance(p, Equals) else 4
+
+    return And(tuple(sorted(parts, key=rank)))
+
+
+@lru_cache(maxsize=4096)
+def free_vars(formula: Formula) -> frozenset[str]:
+    if isinstance(formula, Atom):
+        return frozenset(a for a in formula.args if is_var(a))
+    if isinstance(formula, Equals):
+        return frozenset(a for a in (formula.left, formula.right) if is_var(a))
+    if isinstance(formula, Not):
+        return free_vars(formula.body)
+    if isinstance(formula, And | Or):
+        return frozenset().union(*(free_vars(p) for p in formula.parts))
+    return free_vars(formula.body) - {n for n, _ in formula.variables}
+
+
+class Evaluator:
+    """Finds the bindings satisfying a formula over layered fact indexes.
+
+    ``relaxed``: negations count as true and ``optimistic`` predicates hold for any bound
+    arguments (delete relaxation, with tests assumed to pass). ``oracle(fact)`` is asked about
+    absent ground facts of its ``oracle_predicates`` (lazy test evaluation); it may add facts.
+    """
+
+    def __init__(
+        self,
+        domain: Domain,
+        layers: list[FactIndex],
+        object_types: dict[str, str],
+        *,
+        relaxed: bool = False,
+        optimistic: frozenset[str] = frozenset(),
+        oracle: Callable[[Fact], None] | None = None,
+        oracle_predicates: frozenset[str] = frozenset(),
+        optimistic_args: Callable[[str], bool] | None = None,
+    ):
+        self.optimistic_args = optimistic_args
+        self.domain = domain
+        self.layers = layers
+        self.object_types = object_types
+        self.relaxed = relaxed
+        self.optimistic = optimistic
+        self.oracle = oracle
+        self.oracle_predicates = oracle_predicates
+        self._memo: dict[Fact, Support | None] = {}
+        self._asked: set[Fact] = set()
+
+    # -- public -----------------------------------------------------------------------------
+    def solutions(self, formula: Formula, binding: Binding | None = None) -> Iterator[tuple[Binding, Support]]:
+        return self._solve(normalize(formula), dict(binding or {}))
+
+    def first(self, formula: Formula, binding: Binding | None = None) -> tuple[Binding, Support] | None:
+        return next(self.solutions(formula, binding), None)
+
+    def holds(self, formula: Formula, binding: Binding | None = None) -> bool:
+        return self.first(formula, binding) is not None
+
+    def contains(self, fact: Fact) -> bool:
+        return any(fact in layer for layer in self.layers)
+
+    # -- internals --------------------------------------------------------------------------
+    def _solve(self, f: Formula, b: Binding) -> Iterator[tuple[Binding, Support]]:
+        if isinstance(f, Atom):
+            yield from self._atom(f, b)
+        elif isinstance(f, And):
+            yield from self._and(f.parts, 0, b, ())
+        elif isinstance(f, Not):
+            if self.relaxed:
+                yield b, ()
+                return
+            if next(self._solve(f.body, dict(b)), None) is None:
+                yield b, ()
+        elif isinstance(f, Or):
+            seen: set = set()
+            for part in f.parts:
+                for b2, sup in self._solve(part, dict(b)):
+                    key = tuple(sorted(b2.items()))
+                    if key not in seen:
+                        seen.add(key)
+                        yield b2, sup
+        elif isinstance(f, Equals):
+            left, right = b.get(f.left, f.left), b.get(f.right, f.right)
+            lv, rv = is_var(left), is_var(right)
+            if not lv and not rv:
+                if left == right:
+                    yield b, ()
+            elif lv and not rv:
+                yield {**b, left: right}, ()
+            elif rv and not lv:
+                yield {**b, right: left}, ()
+            else:
+                for obj in self.object_types:
+                    yield {**b, left: obj, right: obj}, ()
+        elif isinstance(f, Exists):
+            names = [n for n, _ in f.variables]
+            inner = {k: v for k, v in b.items() if k not in names}
+            seen2: set = set()
+            closed = free_vars(f) <= set(b)
+            for b2, sup in self._solve(f.body, inner):
+                out = {k: v for k, v in b2.items() if k not in names}
+                for n in names:
+                    if n in b:
+                        out[n] = b[n]
+                key = tuple(sorted(out.items()))
+                if key not in seen2:
+                    seen2.add(key)
+                    yield out, sup
+                    if closed:
+                        return
+        else:  # pragma: no cover - normalize removes Forall
+            raise TypeError(f"unexpected formula {f!r}")
+
+    def _and(self, parts, i: int, b: Binding, sup: Support) -> Iterator[tuple[Binding, Support]]:
+        if i == len(parts):
+            yield b, sup
+            return
+        for b2, s2 in self._solve(parts[i], b):
+            yield from self._and(parts, i + 1, b2, sup + s2)
+
+    def _atom(self, atom: Atom, b: Binding) -> Iterator[tuple[Binding, Support]]:
+        args = tuple(b.get(a, a) for a in atom.args)
+        pattern = tuple(None if is_var(a) else a for a in args)
+        pred = atom.predicate
+        if pred.startswith(TYPE_PREFIX):
+            typ = pred[len(TYPE_PREFIX) :]
+            (arg,) = args
+            if pattern[0] is not None:
+                t = self.object_types.get(arg)
+                if t is not None and (typ == "object" or self.domain.is_subtype(t, typ)):
+                    yield b, ()
+            else:
+                for obj, t in self.object_types.items():
+                    if typ == "object" or self.domain.is_subtype(t, typ):
+                        yield {**b, arg: obj}, ()
+            return
+        if pred in self.domain.axioms:
+            yield from self._derived(atom, args, pattern, b)
+            return
+        ground = None not in pattern
+        if ground:
+            fact = Fact(pred, args)  # type: ignore[arg-type]
+            if self.contains(fact):
+                yield b, (fact,)
+                return
+            if pred in self.optimistic and (
+                self.relaxed or (self.optimistic_args is not None and any(map(self.optimistic_args, args)))
+            ):
+                yield b, ()
+                return
+            if self.oracle is not None and pred in self.oracle_predicates and fact not in self._asked:
+                self._asked.add(fact)
+                self.oracle(fact)
+                if self.contains(fact):
+                    yield b, (fact,)
+            return
+        seen: set = set()
+        for layer in self.layers:
+            for row in layer.match(pred, pattern):
+                if row in seen:
+                    continue
+                seen.add(row)
+                b2 = _unify(args, row, b)
+                if b2 is not None:
+                    yield b2, (Fact(pred, row),)
+
+    def _derived(self, atom: Atom, args, pattern, b: Binding) -> Iterator[tuple[Binding, Support]]:
+        if None not in pattern:
+            fact = Fact(atom.predicate, args)
+            if fact not in self._memo:
+                self._memo[fact] = None
+                for ax in self.domain.axioms[atom.predicate]:
+                    b0 = {n: v for (n, _), v in zip(ax.parameters, args, strict=True)}
+                    sol = next(self._solve(normalize(_typed(ax.parameters, ax.body)), b0), None)
+                    if sol is not None:
+                        self._memo[fact] = sol[1]
+                        break
+            sup = self._memo[fact]
+            if sup is not None:
+                yield b, sup
+            return
+        for ax in self.domain.axioms[atom.predicate]:
+            b0 = {n: v for (n, _), v in zip(ax.parameters, args, strict=True) if not is_var(v)}
+            for b2, sup in self._solve(normalize(_typed(ax.parameters, ax.body)), b0):
+                row = tuple(b2[n] for n, _ in ax.parameters)
+                b3 = _unify(args, row, b)
+                if b3 is not None:
+                    yield b3, sup
+
+
+def _unify(args: tuple[str, ...], row: tuple[str, ...], b: Binding) -> Binding | None:
+    out = b
+    for a, v in zip(args, row, strict=True):
+        if is_var(a):
+            cur = out.get(a)
+            if cur is None:
+                if out is b:
+                    out = dict(b)
+                out[a] = v
+            elif cur != v:
+                return None
+        elif a != v:
+            return None
+    return out

@@ -1,0 +1,216 @@
+"""The user-facing problem (PDDLStream-compatible tuples) and its compiled, checked form."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from afford.planner.domain import Domain, Predicate, parse_domain
+from afford.planner.errors import PlannerError, ProblemError, StreamBindingError
+from afford.planner.logic import TRUE, And, Atom, Equals, Exists, Fact, Forall, Formula, Not, Or
+from afford.planner.streams import StreamFn, StreamSpec, parse_streams
+from afford.planner.values import ValueTable
+
+
+@dataclass(frozen=True, eq=False)
+class PDDLProblem:
+    """PDDLStream's problem tuple: ``PDDLProblem(domain_pddl, constant_map, stream_pddl,
+    stream_map, init, goal)``. PDDL may be given as text or as a :class:`pathlib.Path`."""
+
+    domain_pddl: str | Path
+    constant_map: Mapping[str, Any]
+    stream_pddl: str | Path | None
+    stream_map: Mapping[str, StreamFn]
+    init: Sequence[tuple]
+    goal: tuple
+
+
+def _read(pddl: str | Path, default_name: str) -> tuple[str, str]:
+    if isinstance(pddl, Path):
+        try:
+            return pddl.read_text(), str(pddl)
+        except OSError as exc:
+            raise PlannerError(f"cannot read {pddl}: {exc}") from exc
+    if not isinstance(pddl, str):
+        raise PlannerError(f"{default_name} must be PDDL text or a pathlib.Path, not {type(pddl).__name__}")
+    return pddl, default_name
+
+
+@dataclass
+class Task:
+    """A checked problem: domain, streams, named init facts and goal, object types."""
+
+    domain: Domain
+    streams: dict[str, StreamSpec]
+    stream_fns: dict[str, StreamFn]
+    predicates: dict[str, Predicate]
+    table: ValueTable
+    init: list[Fact]
+    goal: Formula
+    goal_names: set[str]
+    object_types: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def test_predicates(self) -> frozenset[str]:
+        """Predicates certified only by test streams (absent means the test failed)."""
+        by_test = {a.predicate for s in self.streams.values() if s.is_test for a in s.certified}
+        other = {a.predicate for s in self.streams.values() if not s.is_test for a in s.certified}
+        return frozenset(by_test - other)
+
+    def assign_type(self, name: str, typ: str, what: str) -> None:
+        if not self.domain.typed:
+            self.object_types.setdefault(name, "object")
+            return
+        cur = self.object_types.get(name)
+        if cur is None or self.domain.is_subtype(typ, cur):
+            self.object_types[name] = typ
+        elif not self.domain.is_subtype(cur, typ):
+            value = self.table.value_of(name)
+            raise ProblemError(f"{what}: {value!r:.80} is used both as {cur!r} and as {typ!r}")
+
+    def add_fact(self, predicate: str, names: tuple[str, ...], what: str) -> Fact:
+        pred = self.predicates[predicate]
+        for name, (_, typ) in zip(names, pred.params, strict=True):
+            self.assign_type(name, typ, what)
+        return Fact(predicate, names)
+
+    def display(self, fact: Fact) -> tuple:
+        pred = self.predicates[fact.predicate].display
+        return (pred, *(self.table.value_of(a) for a in fact.args))
+
+
+def compile_problem(problem: PDDLProblem) -> Task:
+    """Parse and check everything; raise a :class:`PlannerError` naming what is wrong."""
+    text, source = _read(problem.domain_pddl, "domain.pddl")
+    domain = parse_domain(text, source)
+    streams: dict[str, StreamSpec] = {}
+    predicates = dict(domain.predicates)
+    if problem.stream_pddl is not None:
+        stext, ssource = _read(problem.stream_pddl, "stream.pddl")
+        streams = parse_streams(stext, ssource, domain)
+        for spec in streams.values():
+            for atom in (*spec.domain, *spec.certified):
+                if atom.predicate not in predicates:
+                    params = tuple((f"?x{i}", "object") for i in range(len(atom.args)))
+                    predicates[atom.predicate] = Predicate(atom.predicate, params, atom.predicate)
+    stream_map = {str(k).lower(): v for k, v in dict(problem.stream_map or {}).items()}
+    unbound = [n for n in streams if n not in stream_map]
+    if unbound:
+        raise StreamBindingError(
+            f"stream(s) {', '.join(unbound)} in stream.pddl have no entry in stream_map "
+            "(bind each with from_gen_fn / from_fn / from_list_fn / from_test / from_sampler)"
+        )
+    extra = [n for n in stream_map if n not in streams]
+    if extra:
+        raise StreamBindingError(
+            f"stream_map entr{'y' if len(extra) == 1 else 'ies'} {', '.join(extra)} "
+            "match no (:stream ...) in stream.pddl"
+        )
+    for name, fn in stream_map.items():
+        if not isinstance(fn, StreamFn):
+            raise StreamBindingError(
+                f"stream_map[{name!r}] must be wrapped by from_gen_fn / from_fn / from_list_fn / "
+                f"from_test / from_sampler, not a bare {type(fn).__name__}"
+            )
+    table = ValueTable(domain.constants, dict(problem.constant_map or {}))
+    task = Task(domain, streams, stream_map, predicates, table, [], TRUE, set())
+    for name, typ in domain.constants.items():
+        task.object_types[name] = typ if domain.typed else "object"
+    seen: set[Fact] = set()
+    for item in problem.init:
+        fact = _fact(task, item, "init")
+        if fact not in seen:
+            seen.add(fact)
+            task.init.append(fact)
+    task.goal = _goal(task, problem.goal, {})
+    return task
+
+
+def _predicate(task: Task, item: Any, where: str) -> Predicate:
+    if not isinstance(item, tuple | list) or not item or not isinstance(item[0], str):
+        raise ProblemError(f"{where}: expected a fact tuple like ('AtPose', 'box1', pose), got {item!r:.80}")
+    pred = task.predicates.get(item[0].lower())
+    if pred is None:
+        raise ProblemError(f"{where}: fact {_show(item)} uses undeclared predicate {item[0]!r}")
+    if len(item) - 1 != pred.arity:
+        raise ProblemError(
+            f"{where}: fact {_show(item)} has {len(item) - 1} argument(s); "
+            f"{pred.display} takes {pred.arity}"
+        )
+    return pred
+
+
+def _fact(task: Task, item: Any, where: str) -> Fact:
+    pred = _predicate(task, item, where)
+    if pred.name in task.domain.axioms:
+        raise ProblemError(f"{where}: fact {_show(item)} sets derived predicate {pred.display}")
+    names = tuple(task.table.name_of(v) for v in item[1:])
+    return task.add_fact(pred.name, names, f"{where} fact {_show(item)}")
+
+
+def _show(item: Any) -> str:
+    parts = [str(item[0])] + [repr(v) if not isinstance(v, str) else v for v in item[1:]]
+    text = "(" + " ".join(parts) + ")"
+    return text if len(text) < 120 else text[:117] + "...)"
+
+
+_CONNECTIVES = {"and", "or", "not", "imply", "exists", "forall", "="}
+
+
+def _goal(task: Task, g: Any, scope: dict[str, str]) -> Formula:
+    if not isinstance(g, tuple | list) or not g or not isinstance(g[0], str):
+        raise ProblemError(f"goal: expected an s-expression tuple such as ('and', ...), got {g!r:.80}")
+    head = g[0].lower()
+    if head not in _CONNECTIVES:
+        pred = _predicate(task, g, "goal")
+        names = []
+        for v in g[1:]:
+            if isinstance(v, str) and v.startswith("?"):
+                if v.lower() not in scope:
+                    raise ProblemError(f"goal: variable {v} in {_show(g)} is not quantified")
+                names.append(v.lower())
+            else:
+                name = task.table.name_of(v)
+                task.goal_names.add(name)
+                names.append(name)
+        for name, (_, typ) in zip(names, pred.params, strict=True):
+            if not name.startswith("?"):
+                task.assign_type(name, typ, f"goal fact {_show(g)}")
+        return Atom(pred.name, tuple(names))
+    args = g[1:]
+    if head == "and":
+        return And(tuple(_goal(task, a, scope) for a in args))
+    if head == "or":
+        return Or(tuple(_goal(task, a, scope) for a in args))
+    if head == "not":
+        if len(args) != 1:
+            raise ProblemError("goal: ('not', formula) takes one formula")
+        return Not(_goal(task, args[0], scope))
+    if head == "imply":
+        if len(args) != 2:
+            raise ProblemError("goal: ('imply', A, B) takes two formulas")
+        return Or((Not(_goal(task, args[0], scope)), _goal(task, args[1], scope)))
+    if head == "=":
+        if len(args) != 2:
+            raise ProblemError("goal: ('=', a, b) takes two terms")
+        terms = []
+        for v in args:
+            if isinstance(v, str) and v.lower() in scope:
+                terms.append(v.lower())
+            else:
+                terms.append(task.table.name_of(v))
+                task.goal_names.add(terms[-1])
+        return Equals(terms[0], terms[1])
+    if len(args) != 2:
+        raise ProblemError(f"goal: ('{head}', ('?x', ...), formula) expected")
+    raw = args[0]
+    raw_vars = [raw] if isinstance(raw, str) else list(raw)
+    if not raw_vars or not all(isinstance(v, str) and v.startswith("?") for v in raw_vars):
+        raise ProblemError(f"goal: {head} needs variables like '?p', got {raw!r}")
+    variables = tuple((v.lower(), "object") for v in raw_vars)
+    inner = dict(scope)
+    inner.update(variables)
+    body = _goal(task, args[1], inner)
+    return Exists(variables, body) if head == "exists" else Forall(variables, body)

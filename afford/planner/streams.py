@@ -1,0 +1,269 @@
+"""Streams: the stream.pddl language, the Python adapters, and stream instances."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import Any
+
+from afford.planner.domain import Domain, Predicate, _Ctx, parse_atom, parse_typed_list
+from afford.planner.errors import StreamDefinitionError, StreamOutputError
+from afford.planner.logic import Atom
+from afford.planner.sexpr import SList, Sym, parse_sexpr
+
+
+class StreamKind(Enum):
+    GENERATOR = "gen_fn"
+    FUNCTION = "fn"
+    LIST_FUNCTION = "list_fn"
+    TEST = "test"
+    SAMPLER = "sampler"
+
+
+@dataclass(frozen=True)
+class StreamFn:
+    """A Python function bound to a stream by one of the ``from_*`` adapters."""
+
+    kind: StreamKind
+    fn: Callable[..., Any]
+
+    def calls(self, inputs: tuple) -> Iterator[list]:
+        """Yield one batch (a list of raw output tuples) per call; stop when exhausted."""
+        if self.kind is StreamKind.GENERATOR:
+            for item in self.fn(*inputs):
+                if item is None:
+                    yield []
+                elif isinstance(item, list):
+                    yield item
+                else:
+                    yield [item]
+        elif self.kind is StreamKind.FUNCTION:
+            out = self.fn(*inputs)
+            yield [] if out is None else [out]
+        elif self.kind is StreamKind.LIST_FUNCTION:
+            out = self.fn(*inputs)
+            yield [] if out is None else list(out)
+        elif self.kind is StreamKind.TEST:
+            yield [()] if self.fn(*inputs) else []
+        else:
+            while True:
+                out = self.fn(*inputs)
+                yield [] if out is None else [out]
+
+
+def from_gen_fn(gen_fn: Callable[..., Any]) -> StreamFn:
+    """A generator function: each ``next`` yields an output tuple, a list of them, or None."""
+    return StreamFn(StreamKind.GENERATOR, gen_fn)
+
+
+def from_fn(fn: Callable[..., Any]) -> StreamFn:
+    """A function called once: returns an output tuple or None."""
+    return StreamFn(StreamKind.FUNCTION, fn)
+
+
+def from_list_fn(list_fn: Callable[..., Any]) -> StreamFn:
+    """A function called once: returns a list of output tuples."""
+    return StreamFn(StreamKind.LIST_FUNCTION, list_fn)
+
+
+def from_test(test: Callable[..., Any]) -> StreamFn:
+    """A boolean test, for a stream with no outputs."""
+    return StreamFn(StreamKind.TEST, test)
+
+
+def from_sampler(sampler: Callable[..., Any]) -> StreamFn:
+    """A sampler called again on every request: returns an output tuple or None."""
+    return StreamFn(StreamKind.SAMPLER, sampler)
+
+
+@dataclass(frozen=True)
+class StreamSpec:
+    """One ``(:stream ...)`` declaration."""
+
+    name: str
+    inputs: tuple[str, ...]
+    domain: tuple[Atom, ...]
+    outputs: tuple[str, ...]
+    certified: tuple[Atom, ...]
+    input_types: tuple[str, ...] = ()
+    output_types: tuple[str, ...] = ()
+
+    @property
+    def is_test(self) -> bool:
+        return not self.outputs
+
+
+@dataclass(eq=False)
+class StreamInstance:
+    """A stream applied to concrete (PDDL-named) inputs, with its call history."""
+
+    spec: StreamSpec
+    inputs: tuple[str, ...]
+    values: tuple
+    fn: StreamFn
+    base_complexity: int
+    calls: int = 0
+    exhausted: bool = False
+    results: list[tuple[str, ...]] = field(default_factory=list)
+    _iterator: Iterator[list] | None = None
+
+    @property
+    def key(self) -> tuple[str, tuple[str, ...]]:
+        return (self.spec.name, self.inputs)
+
+    @property
+    def next_complexity(self) -> int:
+        return self.base_complexity + 1 + self.calls
+
+    def call(self) -> list[tuple]:
+        """Call the Python function once; return the raw output tuples (validated in shape)."""
+        if self.exhausted:
+            return []
+        if self._iterator is None:
+            self._iterator = self.fn.calls(self.values)
+        self.calls += 1
+        try:
+            batch = next(self._iterator)
+        except StopIteration:
+            self.exhausted = True
+            return []
+        if self.fn.kind in (StreamKind.FUNCTION, StreamKind.LIST_FUNCTION, StreamKind.TEST):
+            self.exhausted = True
+        outputs = []
+        for out in batch:
+            if not isinstance(out, tuple | list) or len(out) != len(self.spec.outputs):
+                got = f"{len(out)} value(s)" if isinstance(out, tuple | list) else f"a {type(out).__name__}"
+                raise StreamOutputError(
+                    f"stream {self.spec.name!r} must produce tuples of {len(self.spec.outputs)} "
+                    f"output(s) {self.spec.outputs}, but produced {got}: {out!r:.200}"
+                )
+            outputs.append(tuple(out))
+        return outputs
+
+
+def parse_streams(text: str, source: str, domain: Domain) -> dict[str, StreamSpec]:
+    """Parse stream.pddl in PDDLStream syntax, checking it against the domain."""
+    tree = parse_sexpr(text, source)
+    ctx = _Ctx(source, dict(domain.predicates), domain.constants)
+
+    def err(msg: str, node) -> StreamDefinitionError:
+        return StreamDefinitionError(msg, source=source, line=getattr(node, "line", None))
+
+    if len(tree) < 2 or tree[0] != "define" or not isinstance(tree[1], SList) or tree[1][:1] != ["stream"]:
+        raise err("expected (define (stream NAME) (:stream ...) ...)", tree)
+    decls = tree[2:]
+    # First pass: predicates certified by streams but not in the domain are declared implicitly.
+    for decl in decls:
+        if not isinstance(decl, SList) or not decl or decl[0] != ":stream":
+            head = decl[0] if isinstance(decl, SList) and decl else decl
+            raise err(f"expected (:stream ...), found {head!r} (only :stream is supported)", decl)
+        fields = _fields(decl, err)
+        cert = fields.get(":certified")
+        for atom in _conjuncts(cert, err) if cert is not None else []:
+            if isinstance(atom, SList) and atom and isinstance(atom[0], Sym):
+                name = str(atom[0])
+                if name not in ctx.predicates:
+                    params = tuple((f"?x{i}", "object") for i in range(len(atom) - 1))
+                    ctx.predicates[name] = Predicate(name, params, name)
+    specs: dict[str, StreamSpec] = {}
+    derived = set(domain.axioms)
+    fluents = domain.fluents
+    for decl in decls:
+        if len(decl) < 2 or not isinstance(decl[1], Sym):
+            raise err("expected (:stream NAME :inputs ... )", decl)
+        name = str(decl[1])
+        if name in specs:
+            raise err(f"stream {name!r} is defined twice", decl)
+        fields = _fields(decl, err)
+        inputs = parse_typed_list(fields.get(":inputs", SList([], decl.line)), ctx, variables=True)
+        outputs = parse_typed_list(fields.get(":outputs", SList([], decl.line)), ctx, variables=True)
+        scope = dict(inputs)
+        dom_atoms = tuple(parse_atom(a, scope, ctx) for a in _conjuncts(fields.get(":domain"), err))
+        scope.update(outputs)
+        cert_atoms = tuple(parse_atom(a, scope, ctx) for a in _conjuncts(fields.get(":certified"), err))
+        in_names = tuple(n for n, _ in inputs)
+        out_names = tuple(n for n, _ in outputs)
+        if set(in_names) & set(out_names):
+            raise err(f"stream {name!r}: a variable is both an input and an output", decl)
+        mentioned = {a for atom in cert_atoms for a in atom.args}
+        missing = [o for o in out_names if o not in mentioned]
+        if missing:
+            raise err(
+                f"stream {name!r}: output(s) {' '.join(missing)} are not mentioned in :certified "
+                "(every output needs a certified fact)",
+                decl,
+            )
+        in_domain = {a for atom in dom_atoms for a in atom.args}
+        uncovered = [i for i in in_names if i not in in_domain]
+        if uncovered:
+            raise err(
+                f"stream {name!r}: input(s) {' '.join(uncovered)} do not appear in :domain, "
+                "so the stream can never be instantiated",
+                decl,
+            )
+        for atom in cert_atoms:
+            if atom.predicate in derived:
+                raise err(f"stream {name!r} certifies derived predicate {atom.predicate}", decl)
+            if atom.predicate in fluents:
+                raise err(
+                    f"stream {name!r} certifies {atom.predicate}, which actions change (a fluent)", decl
+                )
+        specs[name] = StreamSpec(
+            name,
+            in_names,
+            dom_atoms,
+            out_names,
+            cert_atoms,
+            tuple(t for _, t in inputs),
+            tuple(t for _, t in outputs),
+        )
+    return specs
+
+
+def _fields(decl: SList, err) -> dict:
+    fields: dict = {}
+    allowed = {":inputs", ":domain", ":outputs", ":certified"}
+    i = 2
+    while i < len(decl):
+        key = decl[i]
+        if key == ":fluents":
+            raise err(f"stream {decl[1]}: :fluents is not supported", key)
+        if not isinstance(key, Sym) or key not in allowed:
+            raise err(f"stream {decl[1]}: unknown field {key!r} (expected {', '.join(sorted(allowed))})", key)
+        if i + 1 >= len(decl):
+            raise err(f"stream {decl[1]}: {key} has no value", key)
+        fields[str(key)] = decl[i + 1]
+        i += 2
+    return fields
+
+
+def _conjuncts(node, err) -> list:
+    if node is None:
+        return []
+    if not isinstance(node, SList):
+        raise err(f"expected a conjunction of facts, found {node!r}", node)
+    if not node:
+        return []
+    if node[0] == "and":
+        out = []
+        for part in node[1:]:
+            out.extend(_conjuncts(part, err))
+        return out
+    if node[0] in ("or", "not", "exists", "forall"):
+        raise err(f"stream facts must be a conjunction of atoms, found ({node[0]} ...)", node)
+    return [node]
+
+
+__all__ = [
+    "StreamFn",
+    "StreamInstance",
+    "StreamKind",
+    "StreamSpec",
+    "from_fn",
+    "from_gen_fn",
+    "from_list_fn",
+    "from_sampler",
+    "from_test",
+    "parse_streams",
+]
