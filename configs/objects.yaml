@@ -72,3 +72,6 @@ furniture:       # static (mass 0)
   shelf:
     size: [1.0, 0.4, 1.2]
     color: [0.4, 0.3, 0.2, 1.0]
+  bench:         # low: a held object passes over it, the agent does not
+    size: [1.0, 0.4, 0.45]
+    color: [0.5, 0.42, 0.3, 1.0]

@@ -12,7 +12,7 @@ from typing import Protocol
 import numpy as np
 
 from afford.geometry.poses import AgentPose, Pose
-from afford.scene import Observation, ObjectState
+from afford.scene import ObjectState, Observation
 
 
 class AffordanceSampler(Protocol):

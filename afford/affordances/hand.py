@@ -17,7 +17,7 @@ import numpy as np
 from afford.config import WorldConfig
 from afford.geometry.agent import agent_for_hand
 from afford.geometry.poses import AgentPose, Pose, wrap_angle
-from afford.scene import Observation, ObjectState
+from afford.scene import ObjectState, Observation
 
 
 @dataclass(frozen=True)
@@ -44,7 +44,8 @@ class HandSampler:
     def drop_positions(
         self, obj: ObjectState, target: Pose, obs: Observation, *, rng: np.random.Generator
     ) -> Iterator[tuple[AgentPose, float]]:
-        hand_height = target.z + obj.half_extents[2] + self.clearance
+        # the lowest the hand goes is a known limit of the agent's body
+        hand_height = max(target.z + obj.half_extents[2] + self.clearance, self.world.min_hand_height)
         while True:
             # A box looks the same turned by half a turn, so either heading gives the target yaw.
             yaw = wrap_angle(target.yaw + math.pi * int(rng.integers(2)))

@@ -19,6 +19,14 @@ class StepRecord:
     ok: bool
     reason: str = ""
     drop_error_m: float | None = None  # for drops: how far (x-y) it came to rest from the planned pose
+    label: str = ""  # a few words for a storyboard panel
+
+    @property
+    def title(self) -> str:
+        status = "" if self.ok else " FAILED"
+        if self.drop_error_m is not None:
+            status += f" ({self.drop_error_m * 100:.0f} cm off)"
+        return f"{self.index}. {self.label}{status}"
 
 
 @dataclass(frozen=True)
@@ -41,6 +49,15 @@ def describe(action) -> str:
     return f"{name} {args}"
 
 
+def label(action) -> str:
+    name, args = action.name, action.args
+    if name == "move":
+        return f"move {args[1].length:.1f} m"
+    if name in ("pick", "drop"):
+        return f"{name} {args[0]}"
+    return name
+
+
 def execute_plan(world, plan: Sequence, *, on_step: Callable[[StepRecord], None] | None = None) -> Execution:
     """Run each action in physics; stop at the first action the world refuses."""
     records: list[StepRecord] = []
@@ -57,7 +74,7 @@ def execute_plan(world, plan: Sequence, *, on_step: Callable[[StepRecord], None]
                 error = planar_distance(world.object_pose(args[0]), args[1])
         else:
             outcome = Outcome.failure(f"unknown action {name!r}")
-        record = StepRecord(i, name, describe(action), outcome.ok, outcome.reason, error)
+        record = StepRecord(i, name, describe(action), outcome.ok, outcome.reason, error, label(action))
         records.append(record)
         if on_step is not None:
             on_step(record)

@@ -20,7 +20,7 @@ STREAM_PDDL = DOMAIN_DIR / "stream.pddl"
 
 def initial_facts(task: TaskInstance, obs: Observation) -> list[tuple]:
     q0 = obs.agent
-    init: list[tuple] = [("HandEmpty",), ("Conf", q0), ("AtConf", q0)]
+    init: list[tuple] = [("HandEmpty",), ("CanMove",), ("Conf", q0), ("AtConf", q0)]
     for obj in obs.movable:
         init += [("Obj", obj.name), ("Pose", obj.name, obj.pose), ("AtPose", obj.name, obj.pose),
                  ("Resting", obj.name, obj.pose)]

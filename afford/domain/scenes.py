@@ -153,12 +153,12 @@ _ENCLOSURE = (
     ("sofa", 0.0, -1.2, 0.0),
     ("sofa", 0.0, 1.2, 0.0),
     ("sofa", -1.2, 0.0, math.pi / 2),
-    ("shelf", 1.0, -0.8, math.pi / 2),
-    ("shelf", 1.0, 0.8, math.pi / 2),
+    ("bench", 1.0, -0.8, math.pi / 2),
+    ("bench", 1.0, 0.8, math.pi / 2),
 )
 _ENCLOSURE_RADIUS = 1.85  # bounding disc of the whole enclosure
 _INTERIOR_HALF = 0.78  # the free floor inside is about 1.6 x 1.6 m
-_GAP_X = 1.0  # the gap (0.6 m wide, between the shelves) is centred at (1.0, 0) in the frame
+_GAP_X = 1.0  # the gap (0.6 m wide, between the benches) is centred at (1.0, 0) in the frame
 
 
 def generate_task2(config: TaskConfig, catalogue: Catalogue, *, seed: int, rng: np.random.Generator) -> TaskInstance:

@@ -89,7 +89,7 @@ def play_episode(
 
         def step_hook(record: StepRecord) -> None:
             if frames is not None:
-                frames.append((f"{record.index}. {record.summary}", world.frame()))
+                frames.append((record.title, world.frame()))
             if on_step is not None:
                 on_step(record)
 
