@@ -537,6 +537,7 @@ def ensure_models(
         )
         if console is not None:
             console.print(msg)
-        log.warning(msg)
+        else:
+            log.warning(msg)
         learn_models(catalogue, models_dir, types=types, attempts=n, seed=seed, world=world)
     return models_dir
