@@ -1,0 +1,5 @@
+"""`python -m afford.cli` runs the afford command line."""
+
+from afford.cli import main
+
+main()
