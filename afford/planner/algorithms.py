@@ -106,7 +106,8 @@ class Focused:
         self.max_level = max_level
         self.disabled: set[tuple[str, tuple[str, ...]]] = set()
         self._ph: dict[tuple, tuple[str, ...]] = {}
-        self.focus: set[str] | None = None  # None: every value
+        self.focus: set[str] | None = seed_focus(engine)  # None: every value
+        self.focus_failures = 0
 
     # facts handed to the search: real facts whose values are all in focus
     def in_focus(self, name: str) -> bool:
@@ -125,8 +126,16 @@ class Focused:
         while True:
             _tick(engine, self.max_iterations)
             closure = self.closure(level)
-            while not self.relaxed_reachable(closure.facts) and closure.capped and level < self.max_level:
-                level += 1
+            while not self.relaxed_reachable(closure.facts):
+                if closure.capped and level < self.max_level:
+                    level += 1
+                elif self.focus is not None:
+                    log.debug("focused: goal unreachable within the focus; widening to all values")
+                    self.focus = None
+                elif closure.placeholders == 0:
+                    return Outcome(Status.UNSOLVABLE, message="the goal is unreachable with the facts streams can produce")
+                else:
+                    break
                 closure = self.closure(level)
             engine.stats.complexity = level
             log.debug("focused: level %d, %d facts, %d placeholders", level, len(closure.facts),
@@ -139,12 +148,13 @@ class Focused:
                 if self.disabled:
                     log.debug("focused: no optimistic plan; re-enabling %d instance(s)", len(self.disabled))
                     self.disabled.clear()
-                elif self.focus is not None:
+                elif self.focus is not None and self.focus_failures >= 1:
                     log.debug("focused: no optimistic plan within focus; widening to all values")
                     self.focus = None
                 elif not closure.capped and closure.placeholders == 0:
                     return Outcome(Status.UNSOLVABLE, message="no plan, and every stream is exhausted")
                 else:
+                    self.focus_failures += 1
                     level += 1
                 continue
             plan = list(result.plan or ())
@@ -255,7 +265,12 @@ class Focused:
             is_real = not any(table.is_placeholder(a) for a in fact.args)
             if is_real:
                 real_db.add(fact)
-            found = list(engine.triggered(db, fact, tests=False))
+            fc = comp.get(fact, engine.complexity.get(fact, 0))
+            if fc < level:
+                found = list(engine.triggered(db, fact, tests=False))
+            else:
+                found = []
+                capped = capped or fact.predicate in engine.stream_predicates
             if is_real:
                 found += list(engine.triggered(real_db, fact, tests=True))
             for spec, inputs in found:
@@ -342,6 +357,23 @@ class Focused:
                 return False
             for f in new:
                 fluent.add(f)
+
+
+def seed_focus(engine: Engine) -> set[str]:
+    """Initial focus: goal values, their neighbours in init facts, and values that stand alone
+    (in facts with no other value, such as an initial configuration or a region).
+
+    Everything else (typically distractor objects and their poses) is left out of the search
+    until a plan is blocked by it (then it is added) or nothing can be planned without it."""
+    neighbours: dict[str, set[str]] = {}
+    for fact in engine.task.init:
+        for a in fact.args:
+            neighbours.setdefault(a, set()).update(x for x in fact.args if x != a)
+    focus = set(engine.task.goal_names)
+    for g in engine.task.goal_names:
+        focus |= neighbours.get(g, set())
+    focus |= {v for v, n in neighbours.items() if not n}
+    return {r for v in focus for r in engine.roots.get(v, frozenset((v,)))}
 
 
 def run_algorithm(name: str, engine: Engine, *, max_iterations: int | None) -> Outcome:

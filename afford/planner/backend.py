@@ -126,7 +126,8 @@ class FastDownward:
                 return SearchResult(SearchStatus.TIMEOUT, None, elapsed)
             if code in _MEMORY:
                 return SearchResult(SearchStatus.OUT_OF_MEMORY, None, elapsed)
-            if code == -signal.SIGXCPU or code == -signal.SIGKILL:
+            killed = {-signal.SIGXCPU, -signal.SIGKILL, 256 - signal.SIGXCPU, 256 - signal.SIGKILL}
+            if code in killed:  # a component hit the CPU-time limit
                 return SearchResult(SearchStatus.TIMEOUT, None, elapsed)
             kind = {31: "rejected the generated PDDL", 33: "rejected the search configuration",
                     34: "does not support a feature of this domain"}.get(code, "failed")  # fmt: skip

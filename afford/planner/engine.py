@@ -62,6 +62,9 @@ class Engine:
         for spec in task.streams.values():
             for i, atom in enumerate(spec.domain):
                 self._triggers.setdefault(atom.predicate, []).append((spec, i))
+        self.stream_predicates = frozenset(
+            a.predicate for spec in task.streams.values() if not spec.is_test for a in spec.domain
+        )
         self.log: list[Fact] = list(task.init)  # every real fact, in the order it became known
         for spec in task.streams.values():
             stats.streams.setdefault(spec.name, StreamStats())
