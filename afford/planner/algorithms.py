@@ -108,6 +108,22 @@ class Focused:
         self._ph: dict[tuple, tuple[str, ...]] = {}
         self.focus: set[str] | None = seed_focus(engine)  # None: every value
         self.focus_failures = 0
+        self._groups = value_groups(engine)
+        self._widen_step = 1
+
+    def widen(self) -> None:
+        """Add the next groups of values left out (1, 2, 4, ... groups, in init order)."""
+        assert self.focus is not None
+        groups = [g for g in self._groups if not g <= self.focus]
+        take = groups[: self._widen_step]
+        self._widen_step *= 2
+        if len(take) == len(groups):
+            log.debug("focused: widening the focus to every value")
+            self.focus = None
+            return
+        for g in take:
+            self.focus |= g
+        log.debug("focused: widening the focus by %d group(s) of values", len(take))
 
     # facts handed to the search: real facts whose values are all in focus
     def in_focus(self, name: str) -> bool:
@@ -130,8 +146,7 @@ class Focused:
                 if closure.capped and level < self.max_level:
                     level += 1
                 elif self.focus is not None:
-                    log.debug("focused: goal unreachable within the focus; widening to all values")
-                    self.focus = None
+                    self.widen()
                 elif closure.placeholders == 0:
                     return Outcome(Status.UNSOLVABLE, message="the goal is unreachable with the facts streams can produce")
                 else:
@@ -149,8 +164,8 @@ class Focused:
                     log.debug("focused: no optimistic plan; re-enabling %d instance(s)", len(self.disabled))
                     self.disabled.clear()
                 elif self.focus is not None and self.focus_failures >= 1:
-                    log.debug("focused: no optimistic plan within focus; widening to all values")
-                    self.focus = None
+                    self.widen()
+                    self.focus_failures = 0
                 elif not closure.capped and closure.placeholders == 0:
                     return Outcome(Status.UNSOLVABLE, message="no plan, and every stream is exhausted")
                 else:
@@ -258,9 +273,11 @@ class Focused:
         placeholders = 0
         real_db = FactIndex(db)  # tests are grounded on real values only
         queue = deque(db)
+        pops = 0
         while queue:
             fact = queue.popleft()
-            if len(queue) % 256 == 0:
+            pops += 1
+            if pops % 64 == 0:
                 engine.check_time()
             is_real = not any(table.is_placeholder(a) for a in fact.args)
             if is_real:
@@ -374,6 +391,28 @@ def seed_focus(engine: Engine) -> set[str]:
         focus |= neighbours.get(g, set())
     focus |= {v for v, n in neighbours.items() if not n}
     return {r for v in focus for r in engine.roots.get(v, frozenset((v,)))}
+
+
+def value_groups(engine: Engine) -> list[frozenset[str]]:
+    """Connected groups of init values (linked by sharing a fact), in order of appearance."""
+    parent: dict[str, str] = {}
+
+    def find(x: str) -> str:
+        while parent.setdefault(x, x) != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    for fact in engine.task.init:
+        names = [a for a in fact.args if a not in engine.task.table.constants]
+        for a in names[1:]:
+            parent[find(a)] = find(names[0])
+        for a in names[:1]:
+            find(a)
+    groups: dict[str, set[str]] = {}
+    for v in parent:
+        groups.setdefault(find(v), set()).add(v)
+    return [frozenset(g) for g in groups.values()]
 
 
 def run_algorithm(name: str, engine: Engine, *, max_iterations: int | None) -> Outcome:
