@@ -415,11 +415,28 @@ def value_groups(engine: Engine) -> list[frozenset[str]]:
     return [frozenset(g) for g in groups.values()]
 
 
+def shorten(engine: Engine, outcome: Outcome) -> Outcome:
+    """Drop steps the plan does not need (each removal re-checked on the real facts)."""
+    if outcome.plan is None or outcome.check is None:
+        return outcome
+    plan, check = list(outcome.plan), outcome.check
+    i = len(plan) - 1
+    while i >= 0 and engine.remaining() > 0:
+        candidate = plan[:i] + plan[i + 1 :]
+        c = engine.check_plan(candidate, engine.real, lazy_tests=True)
+        if c.ok:
+            plan, check = candidate, c
+        i -= 1
+    if len(plan) < len(outcome.plan):
+        log.debug("removed %d unneeded step(s) from the plan", len(outcome.plan) - len(plan))
+    return Outcome(outcome.status, plan, check, outcome.message)
+
+
 def run_algorithm(name: str, engine: Engine, *, max_iterations: int | None) -> Outcome:
     try:
         if name == "incremental":
-            return incremental(engine, max_iterations=max_iterations)
-        return Focused(engine, max_iterations=max_iterations).run()
+            return shorten(engine, incremental(engine, max_iterations=max_iterations))
+        return shorten(engine, Focused(engine, max_iterations=max_iterations).run())
     except TimeUp:
         return Outcome(Status.TIMEOUT, message="max_time reached")
     except IterationLimit:
