@@ -22,8 +22,9 @@ def initial_facts(task: TaskInstance, obs: Observation) -> list[tuple]:
     q0 = obs.agent
     init: list[tuple] = [("HandEmpty",), ("CanMove",), ("Conf", q0), ("AtConf", q0)]
     for obj in obs.movable:
-        init += [("Obj", obj.name), ("Pose", obj.name, obj.pose), ("AtPose", obj.name, obj.pose),
-                 ("Resting", obj.name, obj.pose)]
+        # No (Resting o p0): an object is dropped only at poses a stream made for the task, never
+        # back where it was (which would let a plan spend a pick and a drop as a no-op).
+        init += [("Obj", obj.name), ("Pose", obj.name, obj.pose), ("AtPose", obj.name, obj.pose)]
         if obj.pickupable:
             init.append(("Graspable", obj.name))
     if task.goal_region is not None:

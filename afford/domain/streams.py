@@ -63,13 +63,14 @@ class StreamContext:
     def static(self) -> list[ObjectState]:
         return list(self.obs.static)
 
-    def grid(self, with_movables: bool) -> OccupancyGrid:
-        if with_movables not in self._grids:
-            obstacles = list(self.obs.objects) if with_movables else self.static
-            self._grids[with_movables] = OccupancyGrid(
+    def grid(self, excluded: frozenset[str]) -> OccupancyGrid:
+        """The occupancy grid of everything perceived except the `excluded` movables."""
+        if excluded not in self._grids:
+            obstacles = [o for o in self.obs.objects if o.name not in excluded]
+            self._grids[excluded] = OccupancyGrid(
                 obstacles, room_size=self.obs.room_size, radius=self.world.agent_radius
             )
-        return self._grids[with_movables]
+        return self._grids[excluded]
 
     def conf_free(self, q: AgentPose, obstacles: list[ObjectState]) -> bool:
         return not agent_collides(q, obstacles, radius=self.world.agent_radius, room_size=self.obs.room_size)
@@ -119,11 +120,20 @@ class StreamContext:
         return None
 
     def plan_motion(self, q1: AgentPose, q2: AgentPose):
-        # First a path around everything where it was perceived, then one around furniture only
-        # (which is safe once the movables in its way have been moved: UnsafeTraj decides).
+        # Paths in order of preference: around everything where it was perceived; then around
+        # everything except the movables that block every path around the furniture alone; then
+        # around the furniture only. Whether a movable is in the way where it is when the path is
+        # taken is derived by the planner (UnsafeTraj), so moving a blocker first makes it usable.
+        all_movables = frozenset(o.name for o in self.obs.movable)
         seen = set()
-        for with_movables in (True, False):
-            path = self.grid(with_movables).plan(q1, q2)
+        for excluded in (frozenset(), None, all_movables):
+            if excluded is None:  # the movables in the way of the furniture-only path
+                base = self.grid(all_movables).plan(q1, q2)
+                if base is None:
+                    return
+                excluded = frozenset(o.name for o in self.obs.movable if path_collides(
+                    base, o, radius=self.world.agent_radius))
+            path = self.grid(excluded).plan(q1, q2)
             if path is not None and tuple(path) not in seen:
                 seen.add(tuple(path))
                 yield (Trajectory(tuple(path)),)
