@@ -6,9 +6,13 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
+import numpy as np
+
 from afford.domain.tasks import TaskInstance
 from afford.geometry.poses import Pose
 from afford.scene import Outcome
+
+REGION_TOLERANCE = 0.01  # m: how far a footprint may reach past the goal region's edge
 
 
 @dataclass(frozen=True)
@@ -97,15 +101,13 @@ def judge(world, task: TaskInstance) -> Verdict:
     """Is the goal true in the final physical state?"""
     cfg = task.config
     if task.task == 1:
-        pose = world.object_pose(task.target)
+        target = world.perceive().object(task.target)
         region = task.goal_region
-        dx, dy = abs(pose.x - region.center[0]), abs(pose.y - region.center[1])
-        inside = dx <= region.half_size[0] and dy <= region.half_size[1]
         if world.holding == task.target:
             return Verdict(False, "target still held")
-        if not inside:
-            return Verdict(False, f"target rests outside the goal region ({_cm(dx, dy, region)})")
-        return Verdict(True, "target rests in the goal region")
+        if not region.contains_footprint(target.pose, target.half_extents, tol=REGION_TOLERANCE):
+            return Verdict(False, f"target does not lie in the goal region ({_beyond(target, region)})")
+        return Verdict(True, "target lies in the goal region")
     if task.task == 2:
         if world.holding == task.target:
             return Verdict(True, "holding the target")
@@ -119,6 +121,9 @@ def judge(world, task: TaskInstance) -> Verdict:
     return Verdict(False, f"target rests {dxy * 100:.1f} cm (x-y), {dz * 100:.1f} cm (z) from the goal pose")
 
 
-def _cm(dx: float, dy: float, region) -> str:
-    ox, oy = max(0.0, dx - region.half_size[0]), max(0.0, dy - region.half_size[1])
-    return f"{math.hypot(ox, oy) * 100:.1f} cm beyond its edge"
+def _beyond(target, region) -> str:
+    from afford.geometry.boxes import footprint
+
+    d = np.abs(footprint(target.pose, target.half_extents) - np.asarray(region.center))
+    over = np.clip(d - np.asarray(region.half_size), 0.0, None).max()
+    return f"it reaches {over * 100:.1f} cm beyond the region's edge"

@@ -8,6 +8,7 @@ then passes the same geometric filter, so the methods differ in the proposals al
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -72,6 +73,14 @@ class StreamContext:
             )
         return self._grids[excluded]
 
+    def in_view(self, q: AgentPose, obj: ObjectState, margin: float = 0.03) -> bool:
+        """The agent's published field of view: the object's centre within range and angle (line of
+        sight is not checked: that would need the simulator)."""
+        dx, dy = obj.pose.x - q.x, obj.pose.y - q.y
+        bearing = abs(math.remainder(math.atan2(dy, dx) - q.yaw, 2 * math.pi))
+        return (math.hypot(dx, dy) <= self.world.visibility_range - margin
+                and bearing <= math.radians(self.world.field_of_view_deg) / 2 - margin)
+
     def conf_free(self, q: AgentPose, obstacles: list[ObjectState]) -> bool:
         return not agent_collides(q, obstacles, radius=self.world.agent_radius, room_size=self.obs.room_size)
 
@@ -98,9 +107,9 @@ class StreamContext:
         if not self.sampler.can(obj, "pickup"):
             return
         obstacles = self.others(o) + [obj]
-        candidates = self.sampler.pick_positions(obj, self.obs, rng=self.rng)
+        candidates = ((q,) for q in self.sampler.pick_positions(obj, self.obs, rng=self.rng))
         while True:
-            yield self._first_free(((q,) for q in candidates), obstacles)
+            yield self._first_free(candidates, obstacles, lambda v: self.in_view(v[0], obj))
 
     def sample_droppable_position(self, o: str, p: Pose):
         obj = self.state(o, p)
@@ -108,14 +117,15 @@ class StreamContext:
             return
         obstacles = self.others(o) + [obj]
         lo, hi = self.world.min_hand_height, self.world.max_hand_height
-        candidates = ((q, h) for q, h in self.sampler.drop_positions(obj, p, self.obs, rng=self.rng)
-                      if lo <= h <= hi)
+        candidates = self.sampler.drop_positions(obj, p, self.obs, rng=self.rng)
         while True:
-            yield self._first_free(candidates, obstacles)
+            yield self._first_free(candidates, obstacles, lambda v: lo <= v[1] <= hi)
 
-    def _first_free(self, candidates, obstacles):
+    def _first_free(self, candidates, obstacles, accept=None):
+        """The first of at most `max_draws` candidates whose configuration passes the shared
+        geometric tests, or None."""
         for _, value in zip(range(self.max_draws), candidates, strict=False):
-            if self.conf_free(value[0], obstacles):
+            if (accept is None or accept(value)) and self.conf_free(value[0], obstacles):
                 return value
         return None
 

@@ -30,7 +30,7 @@ class TaskConfig(Strict):
     tolerance_xy: float = Field(default=0.05, gt=0)
     tolerance_z: float = Field(default=0.03, gt=0)
     algorithm: Literal["focused", "incremental"] = "focused"
-    max_planning_time: float = Field(default=30.0, gt=0)
+    max_planning_time: float = Field(default=60.0, gt=0)
     world: WorldConfig = WorldConfig()
 
     @model_validator(mode="after")

@@ -97,21 +97,11 @@ class World:
         for body in B.build_room(c, self.room_size, self.config.wall_height):
             self._register(body)
         for spec in scene.furniture:
-            kind = self.catalogue.furniture.get(spec.type)
-            if kind is None:
-                raise ValueError(
-                    f"furniture {spec.name!r}: unknown type {spec.type!r} "
-                    f"(catalogue has: {', '.join(sorted(self.catalogue.furniture))})"
-                )
+            kind = _catalogue_entry(self.catalogue.furniture, spec, "furniture")
             self._register(B.build_furniture(c, spec.name, spec.type, kind, spec.pose))
         shapes: dict[str, tuple[int, int]] = {}
         for spec in scene.objects:
-            kind = self.catalogue.objects.get(spec.type)
-            if kind is None:
-                raise ValueError(
-                    f"object {spec.name!r}: unknown type {spec.type!r} "
-                    f"(catalogue has: {', '.join(sorted(self.catalogue.objects))})"
-                )
+            kind = _catalogue_entry(self.catalogue.objects, spec, "object")
             if spec.type not in shapes:
                 shapes[spec.type] = B.object_shapes(c, kind)
             col, vis = shapes[spec.type]
@@ -484,6 +474,15 @@ class World:
 
 
 _PERCEIVED = (B.BodyKind.FURNITURE, B.BodyKind.OBJECT)
+
+
+def _catalogue_entry(entries: dict, spec, what: str):
+    kind = entries.get(spec.type)
+    if kind is None:
+        raise ValueError(
+            f"{what} {spec.name!r}: unknown type {spec.type!r} (catalogue has: {', '.join(sorted(entries))})"
+        )
+    return kind
 
 
 def _disconnect(client: int) -> None:

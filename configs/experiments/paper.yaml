@@ -7,6 +7,6 @@ distractors: [0, 20]
 methods: [hand, learned]
 runs: 10
 seed: 0
-max_planning_time: 30.0   # s, the planner's budget per episode
-episode_timeout: 120.0    # s, hard limit per episode (the worker is killed beyond it)
+max_planning_time: 60.0   # s, the planner's budget per episode (the same for both methods)
+episode_timeout: 180.0    # s, hard limit per episode (the worker is killed beyond it)
 workers: 2

@@ -7,4 +7,4 @@ distractor_types: [cube, can, brick, rubberblock, icebox, tallbox, plank]
 furniture: [sofa, table, armchair, shelf]
 furniture_count: 2
 region_size: [0.5, 0.5]
-max_planning_time: 30
+max_planning_time: 60

@@ -6,4 +6,4 @@ distractors: 0
 targets: [cube, plank, slab, tallbox, can, rubberblock, icebox, brick]
 distractor_types: [cube, can, brick, rubberblock, icebox, tallbox, plank]
 blockers: [crate]
-max_planning_time: 30
+max_planning_time: 60

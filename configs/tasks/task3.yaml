@@ -10,4 +10,4 @@ furniture_count: 2
 supports: [crate]
 tolerance_xy: 0.05
 tolerance_z: 0.03
-max_planning_time: 30
+max_planning_time: 60
