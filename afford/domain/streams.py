@@ -24,6 +24,8 @@ from afford.geometry.poses import AgentPose, Pose
 from afford.scene import ObjectState, Observation
 
 POSE_MARGIN = -0.005  # boxes may touch (a target resting on its support) but not interpenetrate
+PATH_CLEARANCE = 0.03  # m the agent keeps from movables' planned poses: drops land a little off
+GRID_MARGIN = 0.08  # the motion grid's inflation beyond the agent's radius (clearance ~ margin/2)
 
 
 @dataclass(frozen=True)
@@ -51,6 +53,7 @@ class StreamContext:
     rng: np.random.Generator
     max_draws: int = 25  # candidates drawn per stream call before the call reports nothing
     _grids: dict = field(default_factory=dict)
+    _placed: list = field(default_factory=list)  # objects at poses the streams made so far
 
     def state(self, name: str, pose: Pose | None = None) -> ObjectState:
         obj = self.obs.object(name)
@@ -64,14 +67,17 @@ class StreamContext:
     def static(self) -> list[ObjectState]:
         return list(self.obs.static)
 
-    def grid(self, excluded: frozenset[str]) -> OccupancyGrid:
-        """The occupancy grid of everything perceived except the `excluded` movables."""
-        if excluded not in self._grids:
-            obstacles = [o for o in self.obs.objects if o.name not in excluded]
-            self._grids[excluded] = OccupancyGrid(
-                obstacles, room_size=self.obs.room_size, radius=self.world.agent_radius
+    def grid(self, excluded: frozenset[str], placed: tuple[ObjectState, ...] = ()) -> OccupancyGrid:
+        """The occupancy grid of everything perceived except the `excluded` movables, plus
+        `placed` bodies (objects at poses the streams made for them)."""
+        key = (excluded, placed)
+        if key not in self._grids:
+            obstacles = [o for o in self.obs.objects if o.name not in excluded] + list(placed)
+            self._grids[key] = OccupancyGrid(
+                obstacles, room_size=self.obs.room_size, radius=self.world.agent_radius,
+                margin=GRID_MARGIN,
             )
-        return self._grids[excluded]
+        return self._grids[key]
 
     def in_view(self, q: AgentPose, obj: ObjectState, margin: float = 0.03) -> bool:
         """The agent's published field of view: the object's centre within range and angle (line of
@@ -91,6 +97,8 @@ class StreamContext:
         obstacles = self.others(o)
         while True:
             pose = sample_placement(region, obj.half_extents, obstacles, rng=self.rng)
+            if pose is not None:
+                self._placed.append(dataclasses.replace(obj, pose=pose))
             yield None if pose is None else (pose,)
 
     def sample_support_pose(self, s: str, o: str, p: Pose):
@@ -100,6 +108,7 @@ class StreamContext:
         ps = support_pose(p, target.half_extents, support.half_extents)
         if object_collides(ps, support.half_extents, self.static, margin=POSE_MARGIN):
             return None
+        self._placed.append(dataclasses.replace(support, pose=ps))
         return (ps,)
 
     def sample_pickable_position(self, o: str, p: Pose):
@@ -130,26 +139,39 @@ class StreamContext:
         return None
 
     def plan_motion(self, q1: AgentPose, q2: AgentPose):
-        # Paths in order of preference: around everything where it was perceived; then around
-        # everything except the movables that block every path around the furniture alone; then
-        # around the furniture only. Whether a movable is in the way where it is when the path is
-        # taken is derived by the planner (UnsafeTraj), so moving a blocker first makes it usable.
+        # Paths in order of preference, each avoiding the furniture:
+        #  1. around every movable where it was perceived and where streams may put one;
+        #  2. the same but through one of the movables that block the furniture-only path (the
+        #     one a plan would move out of the way), then through all of them;
+        #  3. around the places streams made only;  4. around the furniture only.
+        # Whether a movable is in the way when the path is taken is derived by the planner
+        # (UnsafeTraj), so a path through a blocker becomes usable once the blocker has moved.
         all_movables = frozenset(o.name for o in self.obs.movable)
+        placed = tuple(self._placed)
         seen = set()
-        for excluded in (frozenset(), None, all_movables):
-            if excluded is None:  # the movables in the way of the furniture-only path
-                base = self.grid(all_movables).plan(q1, q2)
-                if base is None:
-                    return
-                excluded = frozenset(o.name for o in self.obs.movable if path_collides(
-                    base, o, radius=self.world.agent_radius))
-            path = self.grid(excluded).plan(q1, q2)
+
+        def attempts():
+            yield frozenset(), placed
+            base = self.grid(all_movables).plan(q1, q2)
+            if base is None:
+                return  # not even the furniture leaves a way
+            blockers = [o.name for o in self.obs.movable
+                        if path_collides(base, o, radius=self.world.agent_radius)]
+            for name in blockers:
+                yield frozenset([name]), placed
+            yield frozenset(blockers), placed
+            yield all_movables, placed
+            yield all_movables, ()
+
+        for excluded, around in attempts():
+            path = self.grid(excluded, around).plan(q1, q2)
             if path is not None and tuple(path) not in seen:
                 seen.add(tuple(path))
                 yield (Trajectory(tuple(path)),)
 
     def test_cfree_traj_pose(self, t: Trajectory, o: str, p: Pose) -> bool:
-        return not path_collides(t.waypoints, self.state(o, p), radius=self.world.agent_radius)
+        return not path_collides(t.waypoints, self.state(o, p),
+                                 radius=self.world.agent_radius + PATH_CLEARANCE)
 
     def test_cfree_pose_pose(self, o: str, p: Pose, o2: str, p2: Pose) -> bool:
         return not boxes_overlap(p, self.state(o).half_extents, p2, self.state(o2).half_extents,
