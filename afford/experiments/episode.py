@@ -146,17 +146,10 @@ def _failure(execution: Execution, verdict) -> tuple[int | None, str | None, str
 
 
 def _status(solution) -> str:
-    status = getattr(solution.stats, "status", None)
-    return getattr(status, "value", str(status)).lower() if status is not None else "unknown"
+    return solution.stats.status.value.lower()
 
 
 def _stats(solution) -> dict:
     stats = solution.stats
-    calls = getattr(stats, "stream_calls", None) or {}
-    if not isinstance(calls, dict):
-        calls = {}
-    return {
-        "search_calls": int(getattr(stats, "search_calls", 0) or 0),
-        "stream_calls": {str(k): int(getattr(v, "calls", v)) for k, v in calls.items()},
-        "iterations": int(getattr(stats, "iterations", 0) or 0),
-    }
+    return {"search_calls": stats.search_calls, "stream_calls": stats.stream_calls,
+            "iterations": stats.iterations}

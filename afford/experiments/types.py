@@ -76,7 +76,7 @@ class EpisodeResult:
     max_planning_time: float
     # the outcome
     success: bool
-    failed_step: int | None = None  # index into `plan` of the action that failed, if any
+    failed_step: int | None = None  # 1-based step number (in `plan`) of the action that failed
     failed_action: str | None = None  # that action's name (e.g. "drop"), or the stage ("plan")
     reason: str = ""
     plan: tuple[str, ...] = ()
