@@ -36,14 +36,18 @@ def _save(fig: plt.Figure, path: Path) -> Path:
     return atomic_write_bytes(path, buffer.getvalue())
 
 
+def _grouped_axes(frame: pd.DataFrame, methods: Sequence[str]):
+    """One x position per (task, distractors) group, and the width of each method's slot."""
+    groups = _groups(frame) if not frame.empty else []
+    fig, ax = plt.subplots(figsize=(max(5.0, 1.3 * len(groups) + 2), 4.0))
+    return groups, fig, ax, 0.8 / max(1, len(methods)), np.arange(len(groups))
+
+
 def plot_success(
     table: pd.DataFrame, path: Path | str, *, methods: Sequence[str], title: str
 ) -> Path:
     """Grouped bars: one group per (task, distractors), one bar per method, Wilson error bars."""
-    groups = _groups(table) if not table.empty else []
-    fig, ax = plt.subplots(figsize=(max(5.0, 1.3 * len(groups) + 2), 4.0))
-    width = 0.8 / max(1, len(methods))
-    x = np.arange(len(groups))
+    groups, fig, ax, width, x = _grouped_axes(table, methods)
     cells = {(r.task, r.distractors, r.method): r for r in table.itertuples()}
     for i, method in enumerate(methods):
         rows = [cells.get((t, d, method)) for t, d in groups]
@@ -76,10 +80,7 @@ def plot_planning_time(
     frame: pd.DataFrame, path: Path | str, *, methods: Sequence[str], title: str
 ) -> Path:
     """Box plots of planning time per (task, distractors), side by side per method."""
-    groups = _groups(frame) if not frame.empty else []
-    fig, ax = plt.subplots(figsize=(max(5.0, 1.3 * len(groups) + 2), 4.0))
-    width = 0.8 / max(1, len(methods))
-    x = np.arange(len(groups))
+    groups, fig, ax, width, x = _grouped_axes(frame, methods)
     handles = []
     for i, method in enumerate(methods):
         data, positions = [], []
