@@ -13,6 +13,7 @@ from afford.geometry.poses import Pose
 from afford.scene import Outcome
 
 REGION_TOLERANCE = 0.01  # m: how far a footprint may reach past the goal region's edge
+DROP_MISS = 0.05  # m (x-y): a drop resting farther than this from its planned pose missed it
 
 
 @dataclass(frozen=True)
@@ -24,6 +25,11 @@ class StepRecord:
     reason: str = ""
     drop_error_m: float | None = None  # for drops: how far (x-y) it came to rest from the planned pose
     label: str = ""  # a few words for a storyboard panel
+
+    @property
+    def missed(self) -> bool:
+        """A drop that came to rest away from its planned pose."""
+        return self.drop_error_m is not None and self.drop_error_m > DROP_MISS
 
     @property
     def title(self) -> str:

@@ -19,6 +19,7 @@ from afford.scene import FurnitureSpec, ObjectSpec, SceneSpec
 
 WALL_MARGIN = 0.1  # keep bodies this far from the walls
 AGENT_CLEARANCE = 0.25  # free space around the agent's disc at the start
+SCENE_RETRIES = 20  # generation attempts per seed before a SceneError reaches the caller
 
 
 class SceneError(RuntimeError):
@@ -231,10 +232,9 @@ GENERATORS = {1: generate_task1, 2: generate_task2, 3: generate_task3}
 def generate(config: TaskConfig, catalogue: Catalogue, *, seed: int) -> TaskInstance:
     """The episode of `config` for `seed`: same seed, same scene."""
     rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence([seed, config.task, 0])))
-    for attempt in range(20):
+    for _ in range(SCENE_RETRIES - 1):
         try:
             return GENERATORS[config.task](config, catalogue, seed=seed, rng=rng)
         except SceneError:
-            if attempt == 19:
-                raise
-    raise AssertionError("unreachable")
+            continue  # the same generator, further along: still deterministic for the seed
+    return GENERATORS[config.task](config, catalogue, seed=seed, rng=rng)

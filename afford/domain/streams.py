@@ -10,7 +10,6 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from functools import cached_property
 
 import numpy as np
 
@@ -63,10 +62,6 @@ class StreamContext:
         """Everything perceived except `name`: furniture and the other movables where they were."""
         return [o for o in self.obs.objects if o.name != name]
 
-    @cached_property
-    def static(self) -> list[ObjectState]:
-        return list(self.obs.static)
-
     def grid(self, excluded: frozenset[str], placed: tuple[ObjectState, ...] = ()) -> OccupancyGrid:
         """The occupancy grid of everything perceived except the `excluded` movables, plus
         `placed` bodies (objects at poses the streams made for them)."""
@@ -106,7 +101,7 @@ class StreamContext:
         if abs(support_bottom_gap(p, target.half_extents, support.half_extents)) > 0.005:
             return None  # this support would float under the goal, or not fit beneath it
         ps = support_pose(p, target.half_extents, support.half_extents)
-        if object_collides(ps, support.half_extents, self.static, margin=POSE_MARGIN):
+        if object_collides(ps, support.half_extents, self.obs.static, margin=POSE_MARGIN):
             return None
         self._placed.append(dataclasses.replace(support, pose=ps))
         return (ps,)

@@ -133,7 +133,7 @@ def _failure(execution: Execution, verdict) -> tuple[int | None, str | None, str
     if refused is not None:
         return refused.index, refused.action, refused.reason
     for step in execution.steps:
-        if step.drop_error_m is not None and step.drop_error_m > 0.05:
+        if step.missed:
             return (
                 step.index,
                 step.action,
