@@ -16,7 +16,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 PACKAGE_ROOT = Path(__file__).resolve().parent
 REPO_ROOT = PACKAGE_ROOT.parent
-CONFIG_DIR = REPO_ROOT / "configs"
+CONFIG_DIR = PACKAGE_ROOT / "configs"  # shipped inside the package (works from a wheel)
 
 
 class ConfigError(ValueError):

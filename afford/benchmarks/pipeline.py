@@ -1,6 +1,6 @@
 """Wall time of the whole pipeline: `afford learn` + `afford evaluate --task all` (paper config).
 
-    python -m afford.benchmarks.pipeline [--config configs/experiments/paper.yaml] [--workers 2]
+    python -m afford.benchmarks.pipeline [--config afford/configs/experiments/paper.yaml] [--workers 2]
 
 Both commands run as a user runs them (subprocesses, fresh temp directories), and the episode
 records are then summed to say where the time went: scene build, planning, physics.

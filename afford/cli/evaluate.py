@@ -30,7 +30,7 @@ def _positive(flag: str, value: float | None) -> None:
 
 @app.command()
 def evaluate(
-    config: Path | None = typer.Option(None, "--config", "-c", help="Experiment config YAML (default: configs/experiments/paper.yaml)."),
+    config: Path | None = typer.Option(None, "--config", "-c", help="Experiment config YAML (default: afford/configs/experiments/paper.yaml)."),
     task: str | None = typer.Option(None, "--task", "-t", help="1, 2, 3 or all (default: the config's tasks)."),
     runs: int | None = typer.Option(None, "--runs", "-n", help="Runs per cell (default: the config's)."),
     workers: int | None = typer.Option(None, "--workers", "-w", help="Worker processes (default: the config's)."),

@@ -48,7 +48,7 @@ def _sizes(text: str) -> tuple[int, ...]:
 
 @app.command()
 def learn(
-    catalogue: Path | None = typer.Option(None, "--catalogue", help="Object catalogue YAML (default: configs/objects.yaml)."),
+    catalogue: Path | None = typer.Option(None, "--catalogue", help="Object catalogue YAML (default: afford/configs/objects.yaml)."),
     objects: str | None = typer.Option(None, "--objects", help="Comma-separated object types (default: all in the catalogue)."),
     attempts: int = typer.Option(DEFAULT_ATTEMPTS, "--attempts", "-n", help="Random attempts per (type, action)."),
     out: Path | None = typer.Option(None, "--out", "-o", help="Models directory (default: $AFFORD_MODELS or models/)."),

@@ -24,7 +24,7 @@ def fail(message: str) -> typer.Exit:
 
 @app.command()
 def plan(
-    task: int | None = typer.Option(None, "--task", "-t", help="Task 1, 2 or 3 (shorthand for --config configs/tasks/taskN.yaml)."),
+    task: int | None = typer.Option(None, "--task", "-t", help="Task 1, 2 or 3 (shorthand for --config afford/configs/tasks/taskN.yaml)."),
     config: Path | None = typer.Option(None, "--config", "-c", help="A task config YAML file."),
     seed: int = typer.Option(0, "--seed", "-s", help="Scene seed: the same seed gives the same episode."),
     distractors: int | None = typer.Option(None, "--distractors", "-d", help="Extra objects scattered in the room (default: the config's)."),

@@ -1,4 +1,4 @@
-"""Task configs (configs/tasks/*.yaml) and the task instance a scene generator makes of one."""
+"""Task configs (afford/configs/tasks/*.yaml) and the task instance a scene generator makes of one."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """The experiment config: which cells (tasks x distractors x methods) and how many runs of each.
 
-Loaded from `configs/experiments/*.yaml` through :func:`afford.config.load_model`, so a typo, a
+Loaded from `afford/configs/experiments/*.yaml` through :func:`afford.config.load_model`, so a typo, a
 wrong type or a non-positive count fails at load time with a one-line :class:`ConfigError`.
 """
 

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 from afford.affordances.models import learn_models
-from afford.config import REPO_ROOT, load_catalogue
+from afford.config import CONFIG_DIR, REPO_ROOT, load_catalogue
 from afford.experiments.config import load_experiment_config
 from afford.experiments.sweep import run_sweep
 
@@ -44,7 +44,7 @@ def _successes(episodes: dict[tuple, dict]) -> Counter:
 @pytest.mark.slow
 def test_rerun_of_the_paper_subset_matches_the_committed_table(tmp_path):
     baseline_all = _episodes(BASELINE / "episodes.jsonl")
-    config = load_experiment_config(REPO_ROOT / "configs/experiments/paper.yaml").with_overrides(
+    config = load_experiment_config(CONFIG_DIR / "experiments" / "paper.yaml").with_overrides(
         runs=REGRESSION_RUNS
     )
     models = tmp_path / "models"

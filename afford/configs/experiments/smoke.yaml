@@ -1,5 +1,5 @@
 # A tiny sweep for CI: every task, no distractors, both samplers, one run each (6 episodes).
-#   afford evaluate --config configs/experiments/smoke.yaml --out runs/smoke
+#   afford evaluate --config afford/configs/experiments/smoke.yaml --out runs/smoke
 name: smoke
 tasks: [1, 2, 3]
 distractors: [0]

@@ -1,5 +1,5 @@
 # The paper's cells with 100 runs each: Wilson intervals of about +-9 points instead of +-30.
-#   afford evaluate --config configs/experiments/precise.yaml
+#   afford evaluate --config afford/configs/experiments/precise.yaml
 name: precise
 tasks: [1, 2, 3]
 distractors: [0, 20]
