@@ -14,7 +14,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from afford.affordances.evaluation import HeldOut, held_out_success
-from afford.affordances.models import ACTIONS, DEFAULT_CRITERION, DEFAULT_SELECT_TRIALS, learn_model
+from afford.affordances.learning import DEFAULT_CRITERION, DEFAULT_SELECT_TRIALS, learn_model
+from afford.affordances.spaces import ACTIONS
 from afford.config import Catalogue, WorldConfig
 
 DEFAULT_SIZES = (25, 50, 100, 200, 400, 800)

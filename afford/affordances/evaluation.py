@@ -1,10 +1,8 @@
 """Held-out success of a sampler: one draw per trial, executed in an empty room.
 
-- pickup: the object at a random pose (random yaw unless fixed); the sampler proposes one agent
-  pose from the perceived Observation; success = World.pickup ok.
-- drop: a random target rest pose on the floor (upright, random yaw unless fixed); the sampler
-  proposes one (agent pose, hand height); the object is held there and dropped; success = it came
-  to rest upright within ``DROP_TOLERANCE`` (xy) of the target.
+Each trial draws a random pose on the floor (random yaw unless fixed): where the object is
+(pickup) or where it should come to rest (drop). The action's learning part (afford/actions/)
+then lets the sampler propose once from the perceived Observation and says whether it worked.
 
 Trials use generators derived with purpose "evaluate", so they never reuse the training draws,
 and the same (seed, type, action) gives the same targets and release noise for every sampler:
@@ -17,20 +15,13 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from afford.actions import LearningRoom, learning
+from afford.actions.room import OBJECT, WALL_MARGIN, central_half_width, empty_room
 from afford.affordances.base import AffordanceSampler
-from afford.affordances.collection import (
-    OBJECT,
-    UPRIGHT_COS,
-    WALL_MARGIN,
-    central_half_width,
-    empty_room,
-    generator_for,
-)
-from afford.affordances.models import AffordanceModel
+from afford.affordances.collection import generator_for
+from afford.affordances.model import AffordanceModel
 from afford.config import Catalogue, WorldConfig
 from afford.geometry.poses import Pose
-
-DROP_TOLERANCE = 0.05  # m
 
 
 @dataclass(frozen=True)
@@ -69,41 +60,22 @@ def held_out_success(
     from afford.sim import World  # pybullet only here
 
     world = world or WorldConfig()
+    part = learning(action)
     kind = catalogue.objects[object_type]
-    half_z = kind.half_extents[2]
-    rng = generator_for(seed, object_type, action, purpose)
-    world_rng, scene_rng, sampler_rng = rng.spawn(3)
+    world_rng, scene_rng, sampler_rng = generator_for(seed, object_type, action, purpose).spawn(3)
     a = central_half_width(world, WALL_MARGIN)
     wins = 0
     with World(empty_room(catalogue, object_type, world), catalogue, world, rng=world_rng) as w:
+        room = LearningRoom(w, kind, world, OBJECT)
         for _ in range(trials):
             x, y = scene_rng.uniform(-a, a, size=2)
             theta = scene_rng.uniform(-math.pi, math.pi) if yaw is None else float(yaw)
-            pose = Pose.from_xyz_yaw(x, y, half_z, theta)
+            pose = Pose.from_xyz_yaw(x, y, room.half_z, theta)
             w.set_object_pose(OBJECT, pose)
             obs = w.perceive()
             obj = obs.object(OBJECT)
-            if not sampler.can(obj, action):
-                continue
-            if action == "pickup":
-                agent = next(iter(sampler.pick_positions(obj, obs, rng=sampler_rng)))
-                w.set_agent(agent)
-                wins += w.pickup(OBJECT).ok
-                w.set_object_pose(OBJECT, pose)  # let go if it was picked up
-            elif action == "drop":
-                # The object is put aside (it will be held); the target is where it should rest.
-                w.set_object_pose(OBJECT, Pose.from_xyz_yaw(-a, -a, half_z))
-                agent, height = next(iter(sampler.drop_positions(obj, pose, obs, rng=sampler_rng)))
-                w.set_agent(agent)
-                w.hold(OBJECT, height)
-                if w.drop(height).ok:
-                    rest = w.object_pose(OBJECT)
-                    near = math.hypot(rest.x - pose.x, rest.y - pose.y) <= DROP_TOLERANCE
-                    wins += bool(near and rest.upright_cosine() > UPRIGHT_COS)
-                else:
-                    w.set_object_pose(OBJECT, pose)
-            else:
-                raise ValueError(f"unknown action {action!r}")
+            if sampler.can(obj, action):
+                wins += part.trial(room, sampler, obj, pose, obs, rng=sampler_rng)
     return HeldOut(getattr(sampler, "name", type(sampler).__name__), object_type, action, wins, trials)
 
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from afford.affordances.models import AffordanceModel
+from afford.affordances.model import AffordanceModel
 from afford.config import WorldConfig
 from afford.geometry.poses import AgentPose, Pose, planar_to_world
 from afford.scene import ObjectState, Observation

@@ -16,8 +16,8 @@ def make_sampler(method: str, *, world: WorldConfig, models_dir: Path | str | No
 
         return HandSampler(world)
     if method == "learned":
+        from afford.affordances.files import load_models
         from afford.affordances.learned import LearnedSampler
-        from afford.affordances.models import load_models
         from afford.config import load_catalogue
 
         if models_dir is None:

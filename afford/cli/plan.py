@@ -114,8 +114,8 @@ def _play(spec, path: Path, algorithm: str | None, render: Path | None, quiet: b
 
     def on_step(record) -> None:
         outcome = "[green]ok[/]" if record.ok else f"[red]failed[/]: {record.reason}"
-        if record.drop_error_m is not None:
-            outcome += f" (rests {record.drop_error_m * 100:.1f} cm from the planned pose)"
+        if record.detail:
+            outcome += f" ({record.detail})"
         table.add_row(str(record.index), record.summary, outcome)
 
     trace = play_episode(spec, config_path=path, on_step=None if quiet else on_step,

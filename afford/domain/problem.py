@@ -12,6 +12,7 @@ from afford.domain.streams import StreamContext
 from afford.domain.tasks import TaskInstance
 from afford.planner import PDDLProblem, from_fn, from_gen_fn, from_test
 from afford.scene import Observation
+from afford.tasks import task_of
 
 DOMAIN_DIR = Path(__file__).resolve().parent
 DOMAIN_PDDL = DOMAIN_DIR / "domain.pddl"
@@ -27,27 +28,16 @@ def initial_facts(task: TaskInstance, obs: Observation) -> list[tuple]:
         init += [("Obj", obj.name), ("Pose", obj.name, obj.pose), ("AtPose", obj.name, obj.pose)]
         if obj.pickupable:
             init.append(("Graspable", obj.name))
-    if task.goal_region is not None:
-        init += [("Region", task.goal_region.name), ("Placeable", task.target, task.goal_region.name)]
-    if task.interior is not None:
-        init += [("Region", task.interior.name), ("Placeable", task.blocker, task.interior.name)]
-    if task.goal_pose is not None:
-        init += [("Support", task.support), ("MidAir", task.target, task.goal_pose),
-                 ("Pose", task.target, task.goal_pose)]
-    return init
+    return init + task_of(task).facts(task)
 
 
 def goal_formula(task: TaskInstance) -> tuple:
-    if task.task == 1:
-        return ("In", task.target, task.goal_region.name)
-    if task.task == 2:
-        return ("Holding", task.target)
-    return ("AtPose", task.target, task.goal_pose)
+    return task_of(task).goal(task)
 
 
 def build_problem(task: TaskInstance, obs: Observation, sampler: AffordanceSampler,
                   world: WorldConfig, *, rng: np.random.Generator) -> PDDLProblem:
-    regions = {r.name: r for r in (task.goal_region, task.interior) if r is not None}
+    regions = task_of(task).regions(task)
     ctx = StreamContext(obs=obs, sampler=sampler, world=world, regions=regions, rng=rng)
     stream_map = {
         "sample-pose-in-region": from_gen_fn(ctx.sample_pose_in_region),

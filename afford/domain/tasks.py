@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, StrictInt, field_validator, model_validator
 
 from afford.config import CONFIG_DIR, Catalogue, ConfigError, Strict, WorldConfig, load_model
 from afford.geometry.placement import Region
@@ -17,7 +17,7 @@ from afford.scene import SceneSpec
 class TaskConfig(Strict):
     """One task family. Lists of type names refer to the catalogue."""
 
-    task: Literal[1, 2, 3]
+    task: StrictInt  # a number in afford.tasks.TASKS
     name: str
     distractors: int = Field(default=0, ge=0, le=200)
     targets: list[str] = Field(min_length=1)
@@ -32,6 +32,15 @@ class TaskConfig(Strict):
     algorithm: Literal["focused", "incremental"] = "focused"
     max_planning_time: float = Field(default=60.0, gt=0)
     world: WorldConfig = WorldConfig()
+
+    @field_validator("task")
+    @classmethod
+    def _known_task(cls, value: int) -> int:
+        from afford.tasks.registry import TASKS, choices_text  # the registry imports this module
+
+        if value not in TASKS:
+            raise ValueError(f"unknown task {value} (known: {choices_text()})")
+        return value
 
     @model_validator(mode="after")
     def _check(self) -> TaskConfig:
@@ -83,4 +92,5 @@ class TaskInstance:
 
     @property
     def task(self) -> int:
+        """The task's number (its class: ``afford.tasks.task_of(instance)``)."""
         return self.config.task

@@ -12,12 +12,12 @@ from typing import Any, Literal
 from pydantic import ConfigDict, Field, ValidationInfo, field_validator
 
 from afford.config import CONFIG_DIR, ConfigError, Strict, load_model, validate
+from afford.tasks import TASKS, choices_text, task_ids
 
 EXPERIMENTS_DIR = CONFIG_DIR / "experiments"
 DEFAULT_CONFIG = EXPERIMENTS_DIR / "paper.yaml"
 
 Method = Literal["hand", "learned"]
-Task = Literal[1, 2, 3]
 
 EPISODE_FIELDS = ("seed", "max_planning_time")
 """Config fields that change what an episode does: a run directory recorded with other values
@@ -30,7 +30,7 @@ class ExperimentConfig(Strict):
     model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")
-    tasks: list[Task] = Field(default=[1, 2, 3], min_length=1)
+    tasks: list[int] = Field(default_factory=lambda: list(task_ids()), min_length=1)
     distractors: list[int] = Field(default=[0, 20], min_length=1)
     methods: list[Method] = Field(default=["hand", "learned"], min_length=1)
     runs: int = Field(default=10, gt=0)
@@ -44,6 +44,14 @@ class ExperimentConfig(Strict):
     def _unique(cls, values: list) -> list:
         if len(set(values)) != len(values):
             raise ValueError("values must be distinct")
+        return values
+
+    @field_validator("tasks")
+    @classmethod
+    def _known_tasks(cls, values: list[int]) -> list[int]:
+        unknown = [v for v in values if v not in TASKS]
+        if unknown:
+            raise ValueError(f"unknown task(s) {unknown} (known: {choices_text()})")
         return values
 
     @field_validator("distractors")

@@ -11,11 +11,12 @@ import numpy as np
 
 from afford.affordances.registry import make_sampler
 from afford.config import load_catalogue
-from afford.domain.execution import Execution, StepRecord, describe, execute_plan, judge
+from afford.domain.execution import Execution, StepRecord, describe, execute_plan
 from afford.domain.problem import build_problem
-from afford.domain.scenes import generate
 from afford.domain.tasks import TaskInstance, load_task, task_config_path
 from afford.experiments.types import EpisodeResult, EpisodeSpec
+from afford.seeding import Stream, rng
+from afford.tasks import generate, judge, task_of
 
 
 @dataclass(frozen=True)
@@ -31,10 +32,7 @@ class EpisodeTrace:
 def episode_rngs(spec: EpisodeSpec) -> tuple[np.random.Generator, np.random.Generator]:
     """(world, sampler) generators from the scene seed alone, so both methods meet the same
     release noise in the same scene: the comparison is paired."""
-    world_seq, sampler_seq = np.random.SeedSequence([spec.seed, spec.task, 1]).spawn(2)
-    return np.random.Generator(np.random.PCG64(world_seq)), np.random.Generator(
-        np.random.PCG64(sampler_seq)
-    )
+    return rng(Stream.WORLD, spec.seed, spec.task), rng(Stream.SAMPLER, spec.seed, spec.task)
 
 
 def run_episode(spec: EpisodeSpec) -> EpisodeResult:
@@ -114,14 +112,9 @@ def play_episode(
 
 
 def _draw_goal(world, instance: TaskInstance, obs) -> None:
-    """Translucent markers for renders: the goal region (task 1) or the mid-air goal pose (task 3)."""
-    from afford.geometry.poses import Pose
-
-    if instance.goal_region is not None:
-        r = instance.goal_region
-        world.add_marker(Pose((r.center[0], r.center[1], r.z + 0.002)), (*r.half_size, 0.002))
-    if instance.goal_pose is not None:
-        world.add_marker(instance.goal_pose, obs.object(instance.target).half_extents, (0.2, 0.8, 0.3, 0.45))
+    """Translucent markers for renders, as the task draws its goal."""
+    for marker in task_of(instance).markers(instance, obs):
+        world.add_marker(marker.pose, marker.half_extents, marker.rgba)
 
 
 def _failure(execution: Execution, verdict) -> tuple[int | None, str | None, str]:
@@ -134,13 +127,7 @@ def _failure(execution: Execution, verdict) -> tuple[int | None, str | None, str
         return refused.index, refused.action, refused.reason
     for step in execution.steps:
         if step.missed:
-            return (
-                step.index,
-                step.action,
-                (
-                    f"drop came to rest {step.drop_error_m * 100:.0f} cm from its planned pose; {verdict.reason}"
-                ),
-            )
+            return step.index, step.action, f"{step.miss}; {verdict.reason}"
     last = execution.steps[-1] if execution.steps else None
     return (last.index if last else None), (last.action if last else None), verdict.reason
 

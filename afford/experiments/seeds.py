@@ -1,12 +1,12 @@
-"""Scene seeds. Run r of cell (task, distractors) gets a seed derived from the experiment seed by a
-`numpy.random.SeedSequence` keyed on (task, distractors, r) — never on the method, so both methods
+"""Scene seeds. Run r of cell (task, distractors) gets a seed derived from the experiment seed by
+:func:`afford.seeding.derive_seed`, keyed on (task, distractors, r) — never on the method, so both methods
 see the same scenes and the comparison is paired. Seeds are stable across numpy versions (the
 SeedSequence hashing is specified) and independent of the order or number of episodes planned.
 """
 
 from __future__ import annotations
 
-import numpy as np
+from afford.seeding import derive_seed
 
 
 def episode_seed(experiment_seed: int, task: int, distractors: int, run: int) -> int:
@@ -19,7 +19,4 @@ def episode_seed(experiment_seed: int, task: int, distractors: int, run: int) ->
     ):
         if int(value) < 0:
             raise ValueError(f"{name} must be >= 0, got {value}")
-    sequence = np.random.SeedSequence(
-        entropy=int(experiment_seed), spawn_key=(int(task), int(distractors), int(run))
-    )
-    return int(sequence.generate_state(1, dtype=np.uint64)[0] >> np.uint64(1))
+    return derive_seed(experiment_seed, task, distractors, run)

@@ -11,8 +11,8 @@ Vec3 = tuple[float, float, float]
 Quat = tuple[float, float, float, float]
 
 
-def wrap_angle(angle: float) -> float:
-    """Wrap an angle to [-pi, pi)."""
+def wrap_angle(angle):
+    """Wrap an angle, or a numpy array of angles elementwise, to [-pi, pi)."""
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 

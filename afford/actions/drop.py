@@ -1,0 +1,121 @@
+"""DropHandObject: release the held object from a hand height; physics decides where it lands.
+
+PDDL: ``(drop ?o ?p ?q ?h)``. Judged by its landing error (afford.geometry.landing): a drop that
+comes to rest farther than LANDING_TOLERANCE from its planned pose missed it. Learned affordance
+"drop": the agent pose in the planar frame of the pose the object came to rest at, and dz = hand
+height - resting centre z: the inverse question the planner asks.
+
+Collection: the object is held by an agent at a random pose, with the hand at a height drawn
+uniformly from [min_hand_height, min(max_hand_height, object height + DROP_SPAN)] (a span relative
+to the object's perceivable size, never its grip) and dropped. Success = it rests upright on the
+floor. A drop the world refuses (the held object would hit the floor: hand too low for the grip)
+fails. Held-out trial: a target rest pose on the floor; the sampler proposes one (agent pose,
+hand height); success = it came to rest upright and on target.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from afford.actions.base import ActionType, Judgement, LearningRoom
+from afford.actions.room import WALL_MARGIN, central_half_width
+from afford.actions.space import ActionSpace
+from afford.geometry.landing import landing_error
+from afford.geometry.poses import AgentPose, Pose, planar_to_local
+from afford.scene import Outcome
+
+DROP_SPAN = 0.4  # m: the collection proposal's hand heights reach this far above the object's height
+
+
+@dataclass(frozen=True)
+class Drop:
+    obj: str
+    pose: Pose  # where it should come to rest
+    conf: AgentPose
+    hand_height: float
+
+    @classmethod
+    def bind(cls, action) -> Drop:
+        obj, pose, conf, hand_height = action.args
+        return cls(obj, pose, conf, float(hand_height))
+
+    def execute(self, world) -> Outcome:
+        return world.drop(self.hand_height)
+
+    def judge(self, world) -> Judgement:
+        landing = landing_error(world.object_pose(self.obj), self.pose)
+        cm = landing.xy * 100
+        return Judgement(landing.xy, landing.missed,
+                         miss=f"drop came to rest {cm:.0f} cm from its planned pose",
+                         detail=f"rests {cm:.1f} cm from the planned pose")
+
+    def describe(self) -> str:
+        return f"drop {self.obj} at {self.pose!r} from hand height {self.hand_height:.2f} m"
+
+    def label(self) -> str:
+        return f"drop {self.obj}"
+
+
+def drop_height_range(height: float, world) -> tuple[float, float]:
+    lo = world.min_hand_height
+    return lo, max(lo, min(world.max_hand_height, height + DROP_SPAN))
+
+
+SPACE = ActionSpace(
+    "drop",
+    ("dx", "dy", "dyaw", "dz"),
+    (False, False, True, False),
+    "agent pose (m, m, rad) in the planar frame of the pose the object came to rest at; "
+    "dz = hand height - resting centre z (m)",
+    ("dx", "dy", "dyaw", "dz"),
+    "identity",
+)
+
+
+class DropLearning:
+    affordance = "drop"
+    space = SPACE
+
+    def proposal(self, room: LearningRoom) -> dict:
+        b = central_half_width(room.world, WALL_MARGIN - 1.0)
+        lo, hi = drop_height_range(room.kind.size[2], room.world)
+        return {"agent_xy": f"uniform in [-{b:g}, {b:g}]^2", "agent_yaw": "uniform",
+                "hand_height": f"uniform in [{lo:g}, {hi:g}] m"}
+
+    def attempt(self, room: LearningRoom, *, rng: np.random.Generator) -> tuple[tuple | None, bool]:
+        b = central_half_width(room.world, WALL_MARGIN - 1.0)
+        lo, hi = drop_height_range(room.kind.size[2], room.world)
+        x, y = rng.uniform(-b, b, size=2)
+        yaw = rng.uniform(-math.pi, math.pi)
+        height = rng.uniform(lo, hi)
+        home = Pose.from_xyz_yaw(0.0, 0.0, room.half_z)
+        room.w.set_object_pose(room.name, home)
+        agent = AgentPose(float(x), float(y), float(yaw))
+        room.w.set_agent(agent)
+        room.w.hold(room.name, height)
+        if not room.w.drop(height).ok:
+            room.w.set_object_pose(room.name, home)
+            return None, False
+        rest = room.w.object_pose(room.name)
+        rel = planar_to_local(agent, rest.xy, rest.yaw)
+        floor = Pose((rest.x, rest.y, room.half_z))  # where it would rest upright on the floor
+        return (rel.x, rel.y, rel.yaw, height - rest.z), landing_error(rest, floor).on_floor
+
+    def trial(self, room: LearningRoom, sampler, obj, pose, obs, *, rng: np.random.Generator) -> bool:
+        # The object is put aside (it will be held); `pose` is where it should come to rest.
+        a = central_half_width(room.world, WALL_MARGIN)
+        room.w.set_object_pose(room.name, Pose.from_xyz_yaw(-a, -a, room.half_z))
+        agent, height = next(iter(sampler.drop_positions(obj, pose, obs, rng=rng)))
+        room.w.set_agent(agent)
+        room.w.hold(room.name, height)
+        if not room.w.drop(height).ok:
+            room.w.set_object_pose(room.name, pose)
+            return False
+        landing = landing_error(room.w.object_pose(room.name), pose)
+        return landing.on_target and landing.upright
+
+
+ACTION = ActionType("drop", Drop.bind, DropLearning())

@@ -1,0 +1,30 @@
+"""The actions by PDDL name: the one table execution, data collection and held-out evaluation
+read. Adding an action touches its module, this table, the PDDL and its tests."""
+
+from __future__ import annotations
+
+from afford.actions import drop, move, pickup
+from afford.actions.base import ActionType, Learning, Step, UnknownStep
+
+ACTIONS: dict[str, ActionType] = {a.name: a for a in (move.ACTION, pickup.ACTION, drop.ACTION)}
+"""PDDL action name -> its parts."""
+
+AFFORDANCES: dict[str, Learning] = {
+    a.learning.affordance: a.learning for a in ACTIONS.values() if a.learning is not None
+}
+"""Affordance name ("pickup", "drop") -> the learning part of its action, in learning order."""
+
+
+def bind(action) -> Step:
+    """The typed step of a plan's Action (a step the world refuses if no module knows it)."""
+    kind = ACTIONS.get(action.name)
+    if kind is None:
+        return UnknownStep(action.name, tuple(action.args))
+    return kind.bind(action)
+
+
+def learning(affordance: str) -> Learning:
+    try:
+        return AFFORDANCES[affordance]
+    except KeyError:
+        raise ValueError(f"unknown action {affordance!r} (known: {', '.join(AFFORDANCES)})") from None

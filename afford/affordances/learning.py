@@ -1,0 +1,155 @@
+"""Learning the affordance models: collect, fit, save; and the default models directory, where
+missing or stale models are learned on first use.
+
+Only learning imports pybullet (lazily, through collection and evaluation).
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+from collections.abc import Callable, Iterable
+from pathlib import Path
+
+from afford.affordances.files import read_model, save_model, stale_reasons
+from afford.affordances.model import AffordanceModel, ModelError, fit_model
+from afford.affordances.spaces import ACTIONS
+from afford.config import REPO_ROOT, Catalogue, WorldConfig
+
+log = logging.getLogger(__name__)
+
+MODELS_ENV = "AFFORD_MODELS"
+DEFAULT_ATTEMPTS = 400
+CRITERIA = ("success", "loglik")
+DEFAULT_CRITERION = "success"
+DEFAULT_SELECT_TRIALS = 100
+SUCCESS_MULTIPLIERS = (0.1, 0.2, 0.3, 0.5, 0.7, 1.0)  # fewer candidates: each costs simulation
+
+
+def default_models_dir() -> Path:
+    env = os.environ.get(MODELS_ENV)
+    return Path(env) if env else REPO_ROOT / "models"
+
+
+def missing_models(
+    models_dir: Path, catalogue: Catalogue, world: WorldConfig | None = None
+) -> list[tuple[str, str]]:
+    """The (type, action) pairs of the catalogue whose model in `models_dir` is absent, unreadable
+    or stale."""
+    out = []
+    for object_type in catalogue.objects:
+        for action in ACTIONS:
+            try:
+                model = read_model(models_dir, object_type, action)
+            except ModelError:
+                out.append((object_type, action))
+                continue
+            if stale_reasons(model, catalogue, world):
+                out.append((object_type, action))
+    return out
+
+
+def learn_models(
+    catalogue: Catalogue,
+    out: Path,
+    *,
+    types: Iterable[str] | None = None,
+    actions: Iterable[str] = ACTIONS,
+    attempts: int = DEFAULT_ATTEMPTS,
+    seed: int = 0,
+    world: WorldConfig | None = None,
+    criterion: str = DEFAULT_CRITERION,
+    select_trials: int = DEFAULT_SELECT_TRIALS,
+    on_attempt: Callable[[], None] | None = None,
+) -> list[AffordanceModel]:
+    """Collect, fit and save the models of `types` (default: all) x `actions` into `out`.
+
+    `criterion` chooses the bandwidth: "success" (default) by the learned sampler's success rate
+    on `select_trials` simulated validation trials per candidate, "loglik" by k-fold held-out
+    log-likelihood alone (both scores are stored either way when computed).
+    """
+    models = []
+    for object_type in types if types is not None else catalogue.objects:
+        for action in actions:
+            models.append(
+                learn_model(catalogue, object_type, action, attempts=attempts, seed=seed, world=world,
+                            criterion=criterion, select_trials=select_trials, on_attempt=on_attempt)
+            )
+            save_model(models[-1], out)
+    return models
+
+
+def learn_model(
+    catalogue: Catalogue,
+    object_type: str,
+    action: str,
+    *,
+    attempts: int,
+    seed: int,
+    world: WorldConfig | None = None,
+    criterion: str = DEFAULT_CRITERION,
+    select_trials: int = DEFAULT_SELECT_TRIALS,
+    on_attempt: Callable[[], None] | None = None,
+    collection=None,
+) -> AffordanceModel:
+    """Collect (unless `collection` is given) and fit one model, without saving it."""
+    from afford.affordances.collection import collect  # pybullet: only when learning
+    from afford.affordances.evaluation import success_scorer
+
+    world = world or WorldConfig()
+    if criterion not in CRITERIA:
+        raise ValueError(f"unknown bandwidth criterion {criterion!r} (choose from: {', '.join(CRITERIA)})")
+    data = collection if collection is not None else collect(
+        catalogue, object_type, action, attempts, seed=seed, world=world, on_attempt=on_attempt
+    )
+    scorer = None
+    if criterion == "success":
+        scorer = success_scorer(catalogue, object_type, action, trials=select_trials, seed=seed, world=world)
+    return fit_model(
+        object_type, action, data.successes(), data.attempts, seed=seed, catalogue=catalogue,
+        world=world, proposal=data.proposal, scorer=scorer,
+        scorer_name=f"validation success rate ({select_trials} simulated trials per candidate)",
+        multipliers=SUCCESS_MULTIPLIERS if scorer is not None else None,
+    )
+
+
+def ensure_models(
+    models_dir: Path | None,
+    *,
+    console=None,
+    attempts: int | None = None,
+    seed: int = 0,
+    catalogue: Catalogue | None = None,
+    world: WorldConfig | None = None,
+) -> Path:
+    """The models directory to use.
+
+    None means the default directory (``$AFFORD_MODELS`` or ``REPO_ROOT/models``), where models
+    that are missing or stale are learned on first use, saying so on `console` (a rich Console)
+    or in the log. A given directory must exist (ModelError otherwise, never a silent re-learn);
+    its contents are checked by :func:`load_models`.
+    """
+    if models_dir is not None:
+        models_dir = Path(models_dir)
+        if not models_dir.is_dir():
+            raise ModelError(f"models dir {models_dir} does not exist; run `afford learn --out {models_dir}`")
+        return models_dir
+    from afford.config import load_catalogue
+
+    world = world or WorldConfig()
+    catalogue = catalogue or load_catalogue()
+    models_dir = default_models_dir()
+    todo = missing_models(models_dir, catalogue, world)
+    if todo:
+        types = sorted({t for t, _ in todo}, key=list(catalogue.objects).index)
+        n = attempts or DEFAULT_ATTEMPTS
+        msg = (
+            f"learning affordance models for {', '.join(types)} into {models_dir} "
+            f"({n} attempts per action, seed {seed}); this happens once"
+        )
+        if console is not None:
+            console.print(msg)
+        else:
+            log.warning(msg)
+        learn_models(catalogue, models_dir, types=types, attempts=n, seed=seed, world=world)
+    return models_dir

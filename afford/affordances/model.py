@@ -1,0 +1,138 @@
+"""An affordance model: one KDE per (object type, action), fitted on successful parameters.
+
+The KDE is refitted from the stored successes and bandwidth factor when the model is used, which
+is deterministic, so model files (afford.affordances.files) hold no pickled object.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from enum import Enum
+from functools import cached_property
+
+import numpy as np
+
+from afford import __version__
+from afford.affordances.kde import AffordanceKDE, BandwidthSelection, min_points, select_bandwidth
+from afford.affordances.spaces import SPACES, ActionSpace
+from afford.config import Catalogue, ConfigError, WorldConfig
+
+
+class ModelError(ConfigError):
+    """An affordance model file is missing, corrupt or stale."""
+
+
+class ModelStatus(Enum):
+    POSSIBLE = "possible"
+    IMPOSSIBLE = "impossible"  # too few successes (< d + 2) to fit: the action cannot be done
+
+
+def _digest(obj) -> str:
+    blob = json.dumps(obj, sort_keys=True).encode()
+    return hashlib.sha256(blob).hexdigest()[:16]
+
+
+def type_digest(catalogue: Catalogue, object_type: str) -> str:
+    return _digest(catalogue.objects[object_type].model_dump(mode="json"))
+
+
+def world_digest(world: WorldConfig) -> str:
+    return _digest(world.model_dump(mode="json"))
+
+
+@dataclass(frozen=True, eq=False)
+class AffordanceModel:
+    object_type: str
+    action: str
+    status: ModelStatus
+    successes: np.ndarray  # (n, d) in SPACES[action]'s frame
+    attempts: int
+    bandwidth: BandwidthSelection | None
+    seed: int
+    catalogue_hash: str
+    type_hash: str
+    world_hash: str
+    proposal: Mapping[str, object] = field(default_factory=dict)
+    version: str = __version__
+
+    @property
+    def space(self) -> ActionSpace:
+        return SPACES[self.action]
+
+    @property
+    def n_successes(self) -> int:
+        return int(self.successes.shape[0])
+
+    @property
+    def success_rate(self) -> float:
+        return self.n_successes / self.attempts if self.attempts else 0.0
+
+    @property
+    def possible(self) -> bool:
+        return self.status is ModelStatus.POSSIBLE
+
+    @cached_property
+    def kde(self) -> AffordanceKDE:
+        if not self.possible or self.bandwidth is None:
+            raise ModelError(f"{self.object_type}.{self.action}: the action is impossible; no KDE")
+        space = self.space
+        return AffordanceKDE(space.to_features(self.successes), space.angular, self.bandwidth.factor)
+
+    def sample(self, n: int, *, rng: np.random.Generator) -> np.ndarray:
+        """n parameter vectors, shape (n, d), in the action's frame."""
+        return self.space.from_features(self.kde.sample(n, rng=rng))
+
+    def with_bandwidth(self, bandwidth: BandwidthSelection) -> AffordanceModel:
+        return replace(self, bandwidth=bandwidth)
+
+
+def fit_model(
+    object_type: str,
+    action: str,
+    successes: np.ndarray,
+    attempts: int,
+    *,
+    seed: int,
+    catalogue: Catalogue,
+    world: WorldConfig,
+    proposal: Mapping[str, object] | None = None,
+    scorer: Callable[[AffordanceModel], float] | None = None,
+    scorer_name: str = "validation success rate",
+    multipliers: Sequence[float] | None = None,
+) -> AffordanceModel:
+    """Fit the KDE of one (type, action) on its successful parameter vectors.
+
+    The bandwidth is chosen by k-fold held-out log-likelihood, or, given `scorer` (a candidate
+    model -> its measured success rate), by that rate; see ``kde.select_bandwidth``.
+    """
+    space = SPACES[action]
+    successes = np.asarray(successes, dtype=float).reshape(-1, space.dimension)
+    possible = successes.shape[0] >= min_points(space.dimension)
+    model = AffordanceModel(
+        object_type=object_type,
+        action=action,
+        status=ModelStatus.POSSIBLE if possible else ModelStatus.IMPOSSIBLE,
+        successes=successes,
+        attempts=int(attempts),
+        bandwidth=None,
+        seed=int(seed),
+        catalogue_hash=catalogue.digest(),
+        type_hash=type_digest(catalogue, object_type),
+        world_hash=world_digest(world),
+        proposal=dict(proposal or {}),
+    )
+    if not possible:
+        return model
+    kwargs = {} if multipliers is None else {"multipliers": tuple(multipliers)}
+    if scorer is not None:
+        def success(factor: float) -> float:
+            trial = BandwidthSelection(factor, math.nan, math.nan, "candidate", (), ())
+            return scorer(model.with_bandwidth(trial))
+
+        kwargs.update(success=success, success_name=scorer_name)
+    features = space.to_features(successes)
+    return model.with_bandwidth(select_bandwidth(features, space.angular, **kwargs))

@@ -1,0 +1,63 @@
+"""What every task is made of: a scene generator, the facts and goal it tells the planner, the
+judgement of its goal from the final physical state, and the markers renders draw."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from afford.config import Catalogue
+from afford.domain.tasks import TaskConfig, TaskInstance
+from afford.geometry.placement import Region
+from afford.geometry.poses import Pose
+from afford.scene import Observation
+
+REGION_TOLERANCE = 0.01  # m: how far a footprint may reach past a goal region's edge
+
+
+@dataclass(frozen=True)
+class Verdict:
+    success: bool
+    reason: str
+
+
+@dataclass(frozen=True)
+class Marker:
+    """A translucent box a render draws (a goal region, a goal pose); never part of physics."""
+
+    pose: Pose
+    half_extents: tuple[float, float, float]
+    rgba: tuple[float, float, float, float] = (0.2, 0.8, 0.3, 0.5)
+
+
+class Task:
+    """One task family. Subclasses set `id` (the number configs and the CLI use), `name` and
+    `steps` (the length of its shortest plan), and implement the methods below."""
+
+    id: int
+    name: str
+    steps: int
+
+    def generate(self, config: TaskConfig, catalogue: Catalogue, *, seed: int,
+                 rng: np.random.Generator) -> TaskInstance:
+        """One scene and goal; raises SceneError when this draw cannot satisfy the task."""
+        raise NotImplementedError
+
+    def regions(self, instance: TaskInstance) -> dict[str, Region]:
+        """The named regions the region-placement stream samples in."""
+        return {}
+
+    def facts(self, instance: TaskInstance) -> list[tuple]:
+        """The task's own initial facts (after those every task shares)."""
+        return []
+
+    def goal(self, instance: TaskInstance) -> tuple:
+        raise NotImplementedError
+
+    def judge(self, world, instance: TaskInstance) -> Verdict:
+        """Is the goal true in the final physical state?"""
+        raise NotImplementedError
+
+    def markers(self, instance: TaskInstance, obs: Observation) -> list[Marker]:
+        return []

@@ -1,0 +1,105 @@
+"""Task 2: the agent starts boxed in by furniture, with one movable blocker in the only gap; it
+must move the blocker out of the way to reach, and pick up, a target beyond it (6 steps)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from afford.config import Catalogue
+from afford.domain.scenes import WALL_MARGIN, SceneBuilder, SceneError, disc_radius
+from afford.domain.tasks import TaskConfig, TaskInstance
+from afford.geometry.placement import Region
+from afford.geometry.poses import AgentPose, Pose
+from afford.scene import ObjectSpec
+from afford.tasks.base import Task, Verdict
+
+# The enclosure, in its own frame: the gap faces +x. Pieces: (furniture type, x, y, yaw).
+_ENCLOSURE = (
+    ("sofa", 0.0, -1.2, 0.0),
+    ("sofa", 0.0, 1.2, 0.0),
+    ("sofa", -1.2, 0.0, math.pi / 2),
+    ("bench", 1.0, -0.8, math.pi / 2),
+    ("bench", 1.0, 0.8, math.pi / 2),
+)
+_ENCLOSURE_RADIUS = 1.85  # bounding disc of the whole enclosure
+_INTERIOR_HALF = 0.78  # the free floor inside is about 1.6 x 1.6 m
+_GAP_X = 1.0  # the gap (0.6 m wide, between the benches) is centred at (1.0, 0) in the frame
+
+
+class ReachPastBlocker(Task):
+    id = 2
+    name = "reach past a blocker"
+    steps = 6
+
+    def generate(self, config: TaskConfig, catalogue: Catalogue, *, seed: int,
+                 rng: np.random.Generator) -> TaskInstance:
+        b = SceneBuilder(config, catalogue, rng=rng)
+        ex, ey, yaw = _place_enclosure(config, rng)
+        c, s = math.cos(yaw), math.sin(yaw)
+        gx, gy = ex + _GAP_X * c, ey + _GAP_X * s
+        for ftype, fx, fy, fyaw in _ENCLOSURE:
+            b.add_furniture(ftype, ex + c * fx - s * fy, ey + s * fx + c * fy, yaw + fyaw)
+        b.layout.add(ex, ey, _INTERIOR_HALF * math.sqrt(2))  # nothing else may start inside
+        interior = Region("interior", (ex, ey), (_INTERIOR_HALF, _INTERIOR_HALF), 0.0)
+        # the blocker fills the gap; the agent stands inside, facing anywhere
+        blocker_type = str(rng.choice(config.blockers))
+        blocker = f"blocker_{len(b.objects)}"
+        size = catalogue.objects[blocker_type].size
+        b.objects.append(ObjectSpec(blocker, blocker_type, Pose.from_xyz_yaw(gx, gy, size[2] / 2, yaw)))
+        for _ in range(500):
+            ax, ay = (float(v) for v in rng.uniform(-0.45, 0.45, size=2))
+            if ax < 0.3:  # keep clear of the blocker in the gap
+                break
+        agent = AgentPose(ex + c * ax - s * ay, ey + s * ax + c * ay, float(rng.uniform(-math.pi, math.pi)))
+        target = _place_target(b, config, catalogue, (ex, ey, yaw), rng=rng)
+        b.scatter_distractors()
+        return TaskInstance(config, seed, b.scene(agent), target, interior=interior, blocker=blocker)
+
+    def regions(self, instance: TaskInstance) -> dict[str, Region]:
+        return {instance.interior.name: instance.interior}
+
+    def facts(self, instance: TaskInstance) -> list[tuple]:
+        return [("Region", instance.interior.name), ("Placeable", instance.blocker, instance.interior.name)]
+
+    def goal(self, instance: TaskInstance) -> tuple:
+        return ("Holding", instance.target)
+
+    def judge(self, world, instance: TaskInstance) -> Verdict:
+        if world.holding == instance.target:
+            return Verdict(True, "holding the target")
+        return Verdict(False, f"holding {world.holding or 'nothing'}, not the target")
+
+
+def _place_enclosure(config: TaskConfig, rng: np.random.Generator) -> tuple[float, float, float]:
+    """(x, y, yaw) of an enclosure whose gap opens onto at least 2.2 m of free floor."""
+    half = config.world.room_size / 2
+    for _ in range(500):
+        turn = int(rng.integers(4))
+        yaw = turn * math.pi / 2
+        lim = half - _ENCLOSURE_RADIUS - WALL_MARGIN
+        ex, ey = (float(v) for v in rng.uniform(-lim, lim, size=2))
+        gx, gy = ex + _GAP_X * math.cos(yaw), ey + _GAP_X * math.sin(yaw)
+        ox, oy = gx + 2.2 * math.cos(yaw), gy + 2.2 * math.sin(yaw)
+        if abs(ox) < half - 0.3 and abs(oy) < half - 0.3:
+            return ex, ey, yaw
+    raise SceneError("could not place the enclosure")
+
+
+def _place_target(b: SceneBuilder, config: TaskConfig, catalogue: Catalogue,
+                  enclosure: tuple[float, float, float], *, rng: np.random.Generator) -> str:
+    """The target lies outside, beyond the reach of every pose inside the enclosure."""
+    ex, ey, yaw = enclosure
+    c, s = math.cos(yaw), math.sin(yaw)
+    gx, gy = ex + _GAP_X * c, ey + _GAP_X * s
+    reach = config.world.visibility_range + 0.15
+    target_type = str(rng.choice(config.targets))
+    radius = disc_radius(catalogue.objects[target_type].size)
+    for _ in range(200):
+        tx, ty = b.layout.sample(radius, rng=rng, margin=0.3, near=(gx, gy, 1.4, 2.2))
+        lx, ly = c * (tx - ex) + s * (ty - ey), -s * (tx - ex) + c * (ty - ey)
+        inner = _INTERIOR_HALF - config.world.agent_radius
+        if math.hypot(max(0.0, abs(lx) - inner), max(0.0, abs(ly) - inner)) > reach:
+            return b.add_object(target_type, tx, ty, rng.uniform(-math.pi, math.pi), prefix="target")
+    raise SceneError("could not place the target out of reach of the enclosure")
