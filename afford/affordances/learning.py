@@ -61,21 +61,36 @@ def learn_models(
     criterion: str = DEFAULT_CRITERION,
     select_trials: int = DEFAULT_SELECT_TRIALS,
     on_attempt: Callable[[], None] | None = None,
+    on_stage: Callable[[str, str, str], None] | None = None,
+    on_model: Callable[[AffordanceModel], None] | None = None,
 ) -> list[AffordanceModel]:
     """Collect, fit and save the models of `types` (default: all) x `actions` into `out`.
 
     `criterion` chooses the bandwidth: "success" (default) by the learned sampler's success rate
     on `select_trials` simulated validation trials per candidate, "loglik" by k-fold held-out
     log-likelihood alone (both scores are stored either way when computed).
+
+    Progress: `on_attempt()` after every collection attempt, `on_stage(type, action, stage)` as
+    each model's "collecting" and "fitting" begin, `on_model(model)` once it is saved.
     """
+    from afford.affordances.collection import collect  # pybullet: only when learning
+
     models = []
     for object_type in types if types is not None else catalogue.objects:
         for action in actions:
-            models.append(
-                learn_model(catalogue, object_type, action, attempts=attempts, seed=seed, world=world,
-                            criterion=criterion, select_trials=select_trials, on_attempt=on_attempt)
-            )
-            save_model(models[-1], out)
+            if on_stage is not None:
+                on_stage(object_type, action, "collecting")
+            data = collect(catalogue, object_type, action, attempts, seed=seed,
+                           world=world or WorldConfig(), on_attempt=on_attempt)
+            if on_stage is not None:
+                on_stage(object_type, action, "fitting")
+            model = learn_model(catalogue, object_type, action, attempts=attempts, seed=seed,
+                                world=world, criterion=criterion, select_trials=select_trials,
+                                collection=data)
+            save_model(model, out)
+            models.append(model)
+            if on_model is not None:
+                on_model(model)
     return models
 
 

@@ -6,21 +6,14 @@ import logging
 from pathlib import Path
 
 import typer
-from rich.console import Console
 from rich.markdown import Markdown
 
 from afford.cli.app import app
+from afford.cli.output import console, err_console, fail
 from afford.config import ConfigError
+from afford.tasks import TASKS, choices_text, task_ids
 
-console = Console()
-err_console = Console(stderr=True)
-
-TASK_CHOICES = {"1": [1], "2": [2], "3": [3], "all": [1, 2, 3]}
-
-
-def fail(message: str, code: int = 2) -> typer.Exit:
-    err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True, markup=True)
-    return typer.Exit(code)
+TASK_CHOICES = {**{str(i): [i] for i in TASKS}, "all": list(task_ids())}
 
 
 def _positive(flag: str, value: float | None) -> None:
@@ -31,7 +24,7 @@ def _positive(flag: str, value: float | None) -> None:
 @app.command()
 def evaluate(
     config: Path | None = typer.Option(None, "--config", "-c", help="Experiment config YAML (default: afford/configs/experiments/paper.yaml)."),
-    task: str | None = typer.Option(None, "--task", "-t", help="1, 2, 3 or all (default: the config's tasks)."),
+    task: str | None = typer.Option(None, "--task", "-t", help=f"{choices_text(TASK_CHOICES)} (default: the config's tasks)."),
     runs: int | None = typer.Option(None, "--runs", "-n", help="Runs per cell (default: the config's)."),
     workers: int | None = typer.Option(None, "--workers", "-w", help="Worker processes (default: the config's)."),
     models: Path | None = typer.Option(None, "--models", help="Affordance models directory for the learned method (default: models/, learned on first use)."),
@@ -54,7 +47,7 @@ def evaluate(
     if verbose:
         logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
     if task is not None and task.strip().lower() not in TASK_CHOICES:
-        raise fail(f"--task must be 1, 2, 3 or all, not {task!r}")
+        raise fail(f"--task must be {choices_text(TASK_CHOICES)}, not {task!r}")
     _positive("--runs", runs)
     _positive("--workers", workers)
     _positive("--max-planning-time", max_planning_time)

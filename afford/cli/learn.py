@@ -7,7 +7,6 @@ import time
 from pathlib import Path
 
 import typer
-from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
@@ -19,21 +18,14 @@ from afford.affordances.models import (
     DEFAULT_SELECT_TRIALS,
 )
 from afford.cli.app import app
+from afford.cli.output import console, err_console, fail
 from afford.config import ConfigError
-
-console = Console()
-err_console = Console(stderr=True)
 
 SUMMARY_FIELDS = (
     "object_type", "action", "attempts", "successes", "proposal_success", "status",
     "bandwidth_criterion", "bandwidth_multiplier", "bandwidth_factor", "scott_factor",
     "criterion_score", "criterion_score_scott", "learned_success", "hand_success", "eval_trials",
 )
-
-
-def fail(message: str) -> typer.Exit:
-    err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
-    return typer.Exit(2)
 
 
 def _sizes(text: str) -> tuple[int, ...]:
@@ -99,39 +91,25 @@ def learn(
 
 
 def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials, sizes) -> None:
-    from afford.affordances.collection import collect
-    from afford.affordances.evaluation import held_out_success
-    from afford.affordances.hand import HandSampler
-    from afford.affordances.learned import LearnedSampler
-    from afford.affordances.models import learn_model, save_model
-    from afford.config import WorldConfig
+    from afford.affordances.learning import learn_models
 
-    world = WorldConfig()
-    hand = HandSampler(world)
     start = time.perf_counter()
     rows = []
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
     with Progress(*columns, console=err_console, transient=False) as progress:
-        task = progress.add_task("collecting", total=len(types) * len(ACTIONS) * attempts)
-        for object_type in types:
-            for action in ACTIONS:
-                progress.update(task, description=f"{object_type} {action}: collecting")
-                data = collect(cat, object_type, action, attempts, seed=seed, world=world,
-                               on_attempt=lambda: progress.advance(task))
-                progress.update(task, description=f"{object_type} {action}: fitting")
-                model = learn_model(cat, object_type, action, attempts=attempts, seed=seed,
-                                    world=world, criterion=criterion, select_trials=select_trials,
-                                    collection=data)
-                save_model(model, out)
-                learned = hand_rate = None
-                if eval_trials:
-                    progress.update(task, description=f"{object_type} {action}: evaluating")
-                    sampler = LearnedSampler({(object_type, action): model}, world)
-                    learned = held_out_success(sampler, cat, object_type, action,
-                                               trials=eval_trials, seed=seed, world=world)
-                    hand_rate = held_out_success(hand, cat, object_type, action,
-                                                 trials=eval_trials, seed=seed, world=world)
-                rows.append(_row(model, learned, hand_rate, eval_trials))
+        bar = progress.add_task("collecting", total=len(types) * len(ACTIONS) * attempts)
+
+        def on_stage(object_type: str, action: str, stage: str) -> None:
+            progress.update(bar, description=f"{object_type} {action}: {stage}")
+
+        def on_model(model) -> None:
+            if eval_trials:
+                on_stage(model.object_type, model.action, "evaluating")
+            rows.append(_evaluated(cat, model, eval_trials, seed))
+
+        learn_models(cat, out, types=types, attempts=attempts, seed=seed, criterion=criterion,
+                     select_trials=select_trials, on_attempt=lambda: progress.advance(bar),
+                     on_stage=on_stage, on_model=on_model)
     elapsed = time.perf_counter() - start
     summary = out / "summary.csv"
     with open(summary, "w", newline="") as fh:
@@ -143,6 +121,23 @@ def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials,
                   f"(seed {seed}, bandwidth by {criterion})", highlight=False)
     if sizes:
         _curve(cat, types, sizes, out, seed, eval_trials or 200, criterion, select_trials)
+
+
+def _evaluated(cat, model, eval_trials: int, seed: int) -> dict:
+    """The summary row of `model`, with held-out success of it and of the hand design."""
+    from afford.affordances.evaluation import held_out_success
+    from afford.affordances.hand import HandSampler
+    from afford.affordances.learned import LearnedSampler
+    from afford.config import WorldConfig
+
+    learned = hand = None
+    if eval_trials:
+        world = WorldConfig()
+        sampler = LearnedSampler({(model.object_type, model.action): model}, world)
+        kwargs = dict(trials=eval_trials, seed=seed, world=world)
+        learned = held_out_success(sampler, cat, model.object_type, model.action, **kwargs)
+        hand = held_out_success(HandSampler(world), cat, model.object_type, model.action, **kwargs)
+    return _row(model, learned, hand, eval_trials)
 
 
 def _fmt(x, spec=".2f") -> str:

@@ -7,24 +7,17 @@ import logging
 from pathlib import Path
 
 import typer
-from rich.console import Console
 from rich.table import Table
 
 from afford.cli.app import app
+from afford.cli.output import console, err_console, fail
 from afford.config import ConfigError
-
-console = Console()
-err_console = Console(stderr=True)
-
-
-def fail(message: str) -> typer.Exit:
-    err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
-    return typer.Exit(2)
+from afford.tasks import TASKS, choices_text
 
 
 @app.command()
 def plan(
-    task: int | None = typer.Option(None, "--task", "-t", help="Task 1, 2 or 3 (shorthand for --config afford/configs/tasks/taskN.yaml)."),
+    task: int | None = typer.Option(None, "--task", "-t", help=f"Task {choices_text()} (shorthand for --config afford/configs/tasks/taskN.yaml)."),
     config: Path | None = typer.Option(None, "--config", "-c", help="A task config YAML file."),
     seed: int = typer.Option(0, "--seed", "-s", help="Scene seed: the same seed gives the same episode."),
     distractors: int | None = typer.Option(None, "--distractors", "-d", help="Extra objects scattered in the room (default: the config's)."),
@@ -48,8 +41,8 @@ def plan(
         logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
     if (task is None) == (config is None):
         raise fail("give exactly one of --task N or --config FILE")
-    if task is not None and task not in (1, 2, 3):
-        raise fail(f"--task must be 1, 2 or 3, not {task}")
+    if task is not None and task not in TASKS:
+        raise fail(f"--task must be {choices_text()}, not {task}")
     if method not in METHODS:
         raise fail(f"--method must be one of {', '.join(METHODS)}, not {method!r}")
     if algorithm is not None and algorithm not in ("focused", "incremental"):
