@@ -17,6 +17,9 @@ from afford.scene import ObjectState, Observation
 
 class AffordanceSampler(Protocol):
     name: str
+    # Optional: names of actions ("pick", ...) after whose success the episode runner should
+    # perceive again and replan from the current state. Read through `replan_after(sampler)`.
+    # replan_after: frozenset[str]
 
     def can(self, obj: ObjectState, action: str) -> bool:
         """False when this sampler knows `obj` cannot do `action` ("pickup" or "drop")."""
@@ -31,3 +34,8 @@ class AffordanceSampler(Protocol):
     ) -> Iterator[tuple[AgentPose, float]]:
         """Endless (agent pose, hand height) from which dropping the held `obj` may make it rest
         at `target`."""
+
+
+def replan_after(sampler) -> frozenset[str]:
+    """The actions after whose success `sampler`'s method asks to replan (none by default)."""
+    return frozenset(getattr(sampler, "replan_after", frozenset()))

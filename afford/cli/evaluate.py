@@ -30,6 +30,7 @@ def evaluate(
     models: Path | None = typer.Option(None, "--models", help="Affordance models directory for the learned method (default: models/, learned on first use)."),
     out: Path | None = typer.Option(None, "--out", "-o", help="Run directory (default: runs/<config name>). Rerunning with the same directory resumes."),
     max_planning_time: float | None = typer.Option(None, "--max-planning-time", help="Planner time budget per episode, in seconds."),
+    replan: int | None = typer.Option(None, "--replan", help="Replans allowed per episode after a failed or missed step (default: the config's)."),
     verbose: bool = typer.Option(False, "--verbose", "-v", help="Log the sweep's progress."),
 ) -> None:
     """Run every cell (task x extra objects x method) x runs, then write the results table.
@@ -51,6 +52,8 @@ def evaluate(
     _positive("--runs", runs)
     _positive("--workers", workers)
     _positive("--max-planning-time", max_planning_time)
+    if replan is not None and replan < 0:
+        raise fail(f"--replan must be 0 or more, got {replan}")
     try:
         experiment = load_experiment_config(config if config is not None else DEFAULT_CONFIG)
         if max_planning_time is not None and max_planning_time >= experiment.episode_timeout:
@@ -64,6 +67,7 @@ def evaluate(
             runs=runs,
             workers=workers,
             max_planning_time=max_planning_time,
+            replan=replan,
         )
         out_dir = out if out is not None else Path("runs") / experiment.name
         check_run_dir(experiment, out_dir)  # before learning models: refuse early

@@ -25,6 +25,7 @@ def plan(
     models: Path | None = typer.Option(None, "--models", help="Models directory for --method learned (default: models/, learned on first use)."),
     algorithm: str | None = typer.Option(None, "--algorithm", help="Planner algorithm: focused or incremental (default: the config's)."),
     max_planning_time: float | None = typer.Option(None, "--max-planning-time", help="Planning time limit in seconds."),
+    replan: int = typer.Option(0, "--replan", help="After a failed or missed step, perceive and replan from the current state, up to N times."),
     render: Path | None = typer.Option(None, "--render", help="Write a storyboard PNG: the scene, then one panel per executed step."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object instead of tables."),
     verbose: bool = typer.Option(False, "--verbose", "-v", help="Log the planner's progress."),
@@ -51,6 +52,8 @@ def plan(
         raise fail("--distractors must be 0 or more")
     if max_planning_time is not None and max_planning_time <= 0:
         raise fail("--max-planning-time must be positive")
+    if replan < 0:
+        raise fail("--replan must be 0 or more")
     path = config or task_config_path(task)
     try:
         from afford.config import load_catalogue
@@ -66,7 +69,7 @@ def plan(
             task=task_config.task,
             distractors=task_config.distractors if distractors is None else distractors,
             method=method, run=0, seed=seed, models_dir=models_dir,
-            max_planning_time=max_planning_time or task_config.max_planning_time,
+            max_planning_time=max_planning_time or task_config.max_planning_time, replan=replan,
         )
         trace = _play(spec, path, algorithm, render, as_json)
     except ConfigError as exc:

@@ -19,7 +19,7 @@ DEFAULT_CONFIG = EXPERIMENTS_DIR / "paper.yaml"
 
 Method = Literal["hand", "learned"]
 
-EPISODE_FIELDS = ("seed", "max_planning_time")
+EPISODE_FIELDS = ("seed", "max_planning_time", "replan")
 """Config fields that change what an episode does: a run directory recorded with other values
 cannot be resumed. (`runs`, `tasks`, ... only extend or filter the set of episodes.)"""
 
@@ -36,6 +36,7 @@ class ExperimentConfig(Strict):
     runs: int = Field(default=10, gt=0)
     seed: int = Field(default=0, ge=0)
     max_planning_time: float = Field(default=30.0, gt=0)  # seconds, the planner's budget
+    replan: int = Field(default=0, ge=0)  # replans allowed after a failed or missed step
     episode_timeout: float = Field(default=120.0, gt=0)  # seconds, hard limit per episode
     workers: int = Field(default=2, gt=0)
 

@@ -102,6 +102,7 @@ def plan_episodes(
             seed=episode_seed(config.seed, task, distractors, run),
             models_dir=models,
             max_planning_time=config.max_planning_time,
+            replan=config.replan,
         )
         for task in config.tasks
         for distractors in config.distractors
@@ -129,9 +130,10 @@ def check_run_dir(config: ExperimentConfig, out_dir: Path | str) -> None:
     except (OSError, ValueError, KeyError, TypeError) as exc:
         raise RunDirError(f"{run_file}: unreadable run record ({exc})") from None
     differences = [
-        f"{name}={recorded.get(name)!r} there, {getattr(config, name)!r} here"
+        f"{name}={recorded.get(name, ExperimentConfig.model_fields[name].default)!r} there, "
+        f"{getattr(config, name)!r} here"
         for name in EPISODE_FIELDS
-        if recorded.get(name) != getattr(config, name)
+        if recorded.get(name, ExperimentConfig.model_fields[name].default) != getattr(config, name)
     ]
     if differences:
         raise RunDirError(

@@ -40,6 +40,7 @@ class EpisodeSpec:
     seed: int
     models_dir: str | None = None
     max_planning_time: float = 30.0
+    replan: int = 0  # replans allowed after a failed or missed step
 
     @property
     def key(self) -> EpisodeKey:
@@ -88,6 +89,9 @@ class EpisodeResult:
     iterations: int = 0
     error: EpisodeError = EpisodeError.NONE
     wall_time_s: float | None = None  # set by the executor: the episode's wall time in its worker
+    replan: int = 0  # the spec's: replans allowed after a failed or missed step
+    replans: int = 0  # replans used after a failed or missed step
+    method_replans: int = 0  # replans the method asked for (its sampler's replan_after)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "plan", tuple(str(a) for a in self.plan))
