@@ -81,7 +81,8 @@ def plan(
             "method": result.method, "success": result.success, "plan": list(result.plan),
             "failed_step": result.failed_step, "failed_action": result.failed_action,
             "reason": result.reason, "planning_time_s": result.planning_time_s,
-            "execution_time_s": result.execution_time_s,
+            "execution_time_s": result.execution_time_s, "replans": result.replans,
+            "method_replans": result.method_replans,
         }))
         return
     verdict = "[bold green]SUCCESS[/]" if result.success else "[bold red]FAILURE[/]"
@@ -93,6 +94,10 @@ def plan(
         f"{result.search_calls} searches), execution {result.execution_time_s:.2f} s",
         highlight=False,
     )
+    if result.replans or result.method_replans:
+        console.print(f"replanned {result.replans} time(s) after a failed or missed step "
+                      f"(of {result.replan} allowed), {result.method_replans} at the method's request",
+                      highlight=False)
     if render is not None:
         console.print(f"storyboard: {render}")
 

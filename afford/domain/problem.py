@@ -20,12 +20,16 @@ STREAM_PDDL = DOMAIN_DIR / "stream.pddl"
 
 
 def initial_facts(task: TaskInstance, obs: Observation) -> list[tuple]:
-    q0 = obs.agent
-    init: list[tuple] = [("HandEmpty",), ("CanMove",), ("Conf", q0), ("AtConf", q0)]
+    """The facts of the state perceived in `obs` (what is held included), then the task's own."""
+    q0, held = obs.agent, obs.holding
+    hand = ("HandEmpty",) if held is None else ("Holding", held)
+    init: list[tuple] = [hand, ("CanMove",), ("Conf", q0), ("AtConf", q0)]
     for obj in obs.movable:
         # No (Resting o p0): an object is dropped only at poses a stream made for the task, never
         # back where it was (which would let a plan spend a pick and a drop as a no-op).
-        init += [("Obj", obj.name), ("Pose", obj.name, obj.pose), ("AtPose", obj.name, obj.pose)]
+        init.append(("Obj", obj.name))
+        if obj.name != held:  # a held object is at no pose until it is dropped
+            init += [("Pose", obj.name, obj.pose), ("AtPose", obj.name, obj.pose)]
         if obj.pickupable:
             init.append(("Graspable", obj.name))
     return init + task_of(task).facts(task)
