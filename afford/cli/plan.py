@@ -34,12 +34,23 @@ def plan(
 
     Exit code 0 whether or not the episode succeeds; 2 for bad input.
     """
-    from afford.affordances.registry import METHODS
-    from afford.domain.tasks import TaskConfig, task_config_path
-    from afford.experiments.types import EpisodeSpec
+    from afford.domain.tasks import task_config_path
 
     if verbose:
         logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
+    _check_flags(task, config, method, algorithm, distractors, max_planning_time, replan)
+    path = config or task_config_path(task)
+    try:
+        spec = _spec(path, seed, distractors, method, models, max_planning_time, replan)
+        trace = _play(spec, path, algorithm, render, as_json)
+    except ConfigError as exc:
+        raise fail(str(exc)) from None
+    _report(trace.result, as_json, render)
+
+
+def _check_flags(task, config, method, algorithm, distractors, max_planning_time, replan) -> None:
+    from afford.affordances.registry import METHODS
+
     if (task is None) == (config is None):
         raise fail("give exactly one of --task N or --config FILE")
     if task is not None and task not in TASKS:
@@ -54,27 +65,29 @@ def plan(
         raise fail("--max-planning-time must be positive")
     if replan < 0:
         raise fail("--replan must be 0 or more")
-    path = config or task_config_path(task)
-    try:
-        from afford.config import load_catalogue
-        from afford.domain.tasks import load_task
 
-        task_config: TaskConfig = load_task(path, load_catalogue())
-        models_dir = None
-        if method == "learned":
-            from afford.affordances.models import ensure_models
 
-            models_dir = str(ensure_models(models, console=err_console))
-        spec = EpisodeSpec(
-            task=task_config.task,
-            distractors=task_config.distractors if distractors is None else distractors,
-            method=method, run=0, seed=seed, models_dir=models_dir,
-            max_planning_time=max_planning_time or task_config.max_planning_time, replan=replan,
-        )
-        trace = _play(spec, path, algorithm, render, as_json)
-    except ConfigError as exc:
-        raise fail(str(exc)) from None
-    result = trace.result
+def _spec(path: Path, seed, distractors, method, models, max_planning_time, replan):
+    """The episode the flags ask for (ConfigError for a bad task config or models directory)."""
+    from afford.config import load_catalogue
+    from afford.domain.tasks import load_task
+    from afford.experiments.types import EpisodeSpec
+
+    task_config = load_task(path, load_catalogue())
+    models_dir = None
+    if method == "learned":
+        from afford.affordances.models import ensure_models
+
+        models_dir = str(ensure_models(models, console=err_console))
+    return EpisodeSpec(
+        task=task_config.task,
+        distractors=task_config.distractors if distractors is None else distractors,
+        method=method, run=0, seed=seed, models_dir=models_dir,
+        max_planning_time=max_planning_time or task_config.max_planning_time, replan=replan,
+    )
+
+
+def _report(result, as_json: bool, render: Path | None) -> None:
     if as_json:
         typer.echo(json.dumps({
             "task": result.task, "seed": result.seed, "distractors": result.distractors,
