@@ -34,7 +34,7 @@ def plan(
 
     Exit code 0 whether or not the episode succeeds; 2 for bad input.
     """
-    from afford.domain.tasks import task_config_path
+    from afford.tasks.config import task_config_path
 
     if verbose:
         logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
@@ -70,8 +70,8 @@ def _check_flags(task, config, method, algorithm, distractors, max_planning_time
 def _spec(path: Path, seed, distractors, method, models, max_planning_time, replan):
     """The episode the flags ask for (ConfigError for a bad task config or models directory)."""
     from afford.config import load_catalogue
-    from afford.domain.tasks import load_task
     from afford.experiments.types import EpisodeSpec
+    from afford.tasks.config import load_task
 
     task_config = load_task(path, load_catalogue())
     models_dir = None

@@ -9,10 +9,10 @@ import numpy as np
 from afford.affordances.base import AffordanceSampler
 from afford.config import WorldConfig
 from afford.domain.streams import StreamContext
-from afford.domain.tasks import TaskInstance
 from afford.planner import PDDLProblem, from_fn, from_gen_fn, from_test
 from afford.scene import Observation
 from afford.tasks import task_of
+from afford.tasks.config import TaskInstance
 
 DOMAIN_DIR = Path(__file__).resolve().parent
 DOMAIN_PDDL = DOMAIN_DIR / "domain.pddl"

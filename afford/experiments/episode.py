@@ -28,10 +28,10 @@ from afford.affordances.registry import make_sampler
 from afford.config import load_catalogue
 from afford.domain.execution import Execution, StepRecord, describe, execute_step
 from afford.domain.problem import build_problem
-from afford.domain.tasks import TaskInstance, load_task, task_config_path
 from afford.experiments.types import EpisodeResult, EpisodeSpec
 from afford.seeding import Stream, rng
 from afford.tasks import generate, judge, task_of
+from afford.tasks.config import TaskInstance, load_task, task_config_path
 
 MAX_METHOD_REPLANS = 8  # replans a method may ask for in one episode (a bound, not a budget)
 

@@ -8,10 +8,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from afford.config import Catalogue
-from afford.domain.tasks import TaskConfig, TaskInstance
 from afford.geometry.placement import Region
 from afford.geometry.poses import Pose
 from afford.scene import Observation
+from afford.tasks.config import TaskConfig, TaskInstance
 
 REGION_TOLERANCE = 0.01  # m: how far a footprint may reach past a goal region's edge
 

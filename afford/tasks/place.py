@@ -7,13 +7,13 @@ import math
 import numpy as np
 
 from afford.config import Catalogue
-from afford.domain.scenes import SceneBuilder, reserve_region
-from afford.domain.tasks import TaskConfig, TaskInstance
 from afford.geometry.boxes import footprint
 from afford.geometry.placement import Region
 from afford.geometry.poses import Pose
 from afford.scene import Observation
 from afford.tasks.base import REGION_TOLERANCE, Marker, Task, Verdict
+from afford.tasks.config import TaskConfig, TaskInstance
+from afford.tasks.scenes import SceneBuilder, reserve_region
 
 
 class PlaceInRegion(Task):

@@ -4,11 +4,11 @@ the episode runner read. Adding a task touches its module, this table, its confi
 from __future__ import annotations
 
 from afford.config import Catalogue
-from afford.domain.scenes import SceneError
-from afford.domain.tasks import TaskConfig, TaskInstance
 from afford.seeding import Stream, rng
 from afford.tasks.base import Task, Verdict
+from afford.tasks.config import TaskConfig, TaskInstance
 from afford.tasks.place import PlaceInRegion
+from afford.tasks.scenes import SceneError
 from afford.tasks.stack import StackInMidAir
 from afford.tasks.unblock import ReachPastBlocker
 

@@ -6,12 +6,12 @@ from __future__ import annotations
 import numpy as np
 
 from afford.config import Catalogue
-from afford.domain.scenes import SceneBuilder
-from afford.domain.tasks import TaskConfig, TaskInstance
 from afford.geometry.landing import landing_error
 from afford.geometry.poses import Pose
 from afford.scene import Observation
 from afford.tasks.base import Marker, Task, Verdict
+from afford.tasks.config import TaskConfig, TaskInstance
+from afford.tasks.scenes import SceneBuilder
 
 
 class StackInMidAir(Task):

@@ -8,12 +8,12 @@ import math
 import numpy as np
 
 from afford.config import Catalogue
-from afford.domain.scenes import WALL_MARGIN, SceneBuilder, SceneError, disc_radius
-from afford.domain.tasks import TaskConfig, TaskInstance
 from afford.geometry.placement import Region
 from afford.geometry.poses import AgentPose, Pose
 from afford.scene import ObjectSpec
 from afford.tasks.base import Task, Verdict
+from afford.tasks.config import TaskConfig, TaskInstance
+from afford.tasks.scenes import WALL_MARGIN, SceneBuilder, SceneError, disc_radius
 
 # The enclosure, in its own frame: the gap faces +x. Pieces: (furniture type, x, y, yaw).
 _ENCLOSURE = (

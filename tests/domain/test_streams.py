@@ -6,11 +6,11 @@ import pytest
 from afford.affordances.hand import HandSampler
 from afford.config import WorldConfig, load_catalogue
 from afford.domain.streams import StreamContext
-from afford.domain.tasks import load_task, task_config_path
 from afford.geometry.agent import hand_point
 from afford.geometry.collision import agent_collides
 from afford.sim import World
 from afford.tasks import generate
+from afford.tasks.config import load_task, task_config_path
 
 CATALOGUE = load_catalogue()
 WORLD = WorldConfig()

@@ -52,9 +52,9 @@ def _state(name, pose):
 
 def test_a_held_object_starts_the_new_plan_in_hand_and_at_no_pose():
     from afford.config import load_catalogue
-    from afford.domain.tasks import TaskInstance, load_task, task_config_path
     from afford.geometry.placement import Region
     from afford.scene import SceneSpec
+    from afford.tasks.config import TaskInstance, load_task, task_config_path
 
     held, other = _state("a", Pose((0.4, 0.0, 0.6))), _state("b", Pose((1.0, 1.0, 0.05)))
     obs = Observation((held, other), AgentPose(0.0, 0.0, 0.0), holding="a")

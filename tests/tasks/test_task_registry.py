@@ -1,9 +1,9 @@
 import pytest
 
 from afford.config import CONFIG_DIR, ConfigError, load_catalogue
-from afford.domain.tasks import load_task
 from afford.experiments.config import ExperimentConfig
 from afford.tasks import TASKS, choices_text, generate, task_of
+from afford.tasks.config import load_task
 
 CATALOGUE = load_catalogue()
 

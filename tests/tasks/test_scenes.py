@@ -5,13 +5,13 @@ import numpy as np
 import pytest
 
 from afford.config import ConfigError, load_catalogue
-from afford.domain.tasks import load_task, task_config_path
 from afford.geometry.boxes import boxes_overlap
 from afford.geometry.collision import agent_collides
 from afford.geometry.motion import OccupancyGrid
 from afford.geometry.poses import AgentPose
 from afford.scene import ObjectState
 from afford.tasks import generate
+from afford.tasks.config import load_task, task_config_path
 
 CATALOGUE = load_catalogue()
 

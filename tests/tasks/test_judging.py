@@ -2,12 +2,12 @@ import numpy as np
 import pytest
 
 from afford.config import load_catalogue
-from afford.domain.tasks import TaskInstance, load_task, task_config_path
 from afford.geometry.placement import Region
 from afford.geometry.poses import AgentPose, Pose
 from afford.scene import ObjectSpec, SceneSpec
 from afford.sim import World
 from afford.tasks import judge
+from afford.tasks.config import TaskInstance, load_task, task_config_path
 
 CATALOGUE = load_catalogue()
 
