@@ -44,6 +44,8 @@ import numpy as np
 from scipy.special import logsumexp
 from scipy.stats import gaussian_kde
 
+from afford.geometry.poses import wrap_angle
+
 DEFAULT_MULTIPLIERS: tuple[float, ...] = (
     0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.7, 0.85, 1.0, 1.25, 1.5,
 )
@@ -62,10 +64,6 @@ def scott_factor(n: int, d: int) -> float:
 def min_points(d: int) -> int:
     """Fewest successes a d-dimensional KDE is fitted on (fewer: the action counts as impossible)."""
     return d + 2
-
-
-def _wrap(a: np.ndarray) -> np.ndarray:
-    return (a + math.pi) % TWO_PI - math.pi
 
 
 def circular_mean(a: np.ndarray) -> float:
@@ -101,14 +99,14 @@ class AffordanceKDE:
     def _to_linear(self, x: np.ndarray) -> np.ndarray:
         u = np.array(x, dtype=float, copy=True)
         a = self.angular
-        u[:, a] = _wrap(u[:, a] - self.centre[a])
+        u[:, a] = wrap_angle(u[:, a] - self.centre[a])
         return u
 
     def sample(self, n: int, *, rng: np.random.Generator) -> np.ndarray:
         """n draws, shape (n, d), angles wrapped to [-pi, pi)."""
         u = self._kde.resample(n, seed=rng).T
         a = self.angular
-        u[:, a] = _wrap(u[:, a] + self.centre[a])
+        u[:, a] = wrap_angle(u[:, a] + self.centre[a])
         return u
 
     def logpdf(self, x: np.ndarray) -> np.ndarray:
