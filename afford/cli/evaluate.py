@@ -37,6 +37,8 @@ def evaluate(
     models: Path | None = typer.Option(None, "--models", help="Affordance models directory for the learned method (default: models/, learned on first use)."),
     out: Path | None = typer.Option(None, "--out", "-o", help="Run directory (default: runs/<config name>). Rerunning with the same directory resumes."),
     max_planning_time: float | None = typer.Option(None, "--max-planning-time", help="Planner time budget per episode, in seconds."),
+    executor: str = typer.Option("local", "--executor", "-e", help="Where episodes run: local (worker processes) or ray (Ray actors; pip install 'afford[ray]')."),
+    address: str | None = typer.Option(None, "--address", help="Ray cluster to join (e.g. ray://head:10001 or auto); default: a private local Ray instance. Only with --executor ray."),
     verbose: bool = typer.Option(False, "--verbose", "-v", help="Log the sweep's progress."),
 ) -> None:
     """Run every cell (task x extra objects x method) x runs, then write the results table.
@@ -48,13 +50,18 @@ def evaluate(
     Exit code 0 when the sweep finishes (whatever the success rates); 2 for bad input.
     """
     from afford.experiments.config import DEFAULT_CONFIG, load_experiment_config
-    from afford.experiments.executor import ExecutorError
+    from afford.experiments.executor import ExecutorError, ExecutorKind
+    from afford.experiments.lock import RunDirLock
     from afford.experiments.sweep import SweepError, check_run_dir, run_sweep
 
     if verbose:
         logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
     if task is not None and task.strip().lower() not in TASK_CHOICES:
         raise fail(f"--task must be 1, 2, 3 or all, not {task!r}")
+    if executor not in {k.value for k in ExecutorKind}:
+        raise fail(f"--executor must be local or ray, not {executor!r}")
+    if address is not None and executor != ExecutorKind.RAY:
+        raise fail("--address is for --executor ray only")
     _positive("--runs", runs)
     _positive("--workers", workers)
     _positive("--max-planning-time", max_planning_time)
@@ -74,18 +81,21 @@ def evaluate(
         )
         out_dir = out if out is not None else Path("runs") / experiment.name
         check_run_dir(experiment, out_dir)  # before learning models: refuse early
-        models_dir: Path | None = models
-        if "learned" in experiment.methods:
-            from afford.affordances.models import ensure_models
+        with RunDirLock(out_dir):  # one writer per run directory, from here to the end
+            models_dir: Path | None = models
+            if "learned" in experiment.methods:
+                from afford.affordances.models import ensure_models
 
-            models_dir = ensure_models(models, console=err_console)
-        summary = run_sweep(
-            experiment,
-            out_dir,
-            progress=True,
-            console=err_console,
-            models_dir=models_dir.resolve() if models_dir is not None else None,
-        )
+                models_dir = ensure_models(models, console=err_console)
+            summary = run_sweep(
+                experiment,
+                out_dir,
+                progress=True,
+                console=err_console,
+                models_dir=models_dir.resolve() if models_dir is not None else None,
+                executor=executor,
+                address=address,
+            )
     except ConfigError as exc:
         raise fail(str(exc)) from None
     except (SweepError, ExecutorError) as exc:

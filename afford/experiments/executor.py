@@ -1,6 +1,11 @@
-"""Run episodes in parallel worker processes, isolating each episode's faults.
+"""Run episodes in parallel workers, isolating each episode's faults.
 
-Each worker is its own process (started with `spawn`, so it shares no state with the parent and
+Two executors share one interface (:class:`EpisodeExecutor`, made by :func:`make_executor`) and
+the code that runs and records one episode (:func:`attempt_episode` and the ``*_result``
+functions): :class:`LocalExecutor`, the process pool below, and
+:class:`afford.experiments.ray_executor.RayExecutor`, the same pool as Ray actors.
+
+In the local executor each worker is its own process (started with `spawn`, so it shares no state with the parent and
 creates its own resources — its own pybullet client — inside the episode function). The parent
 hands a worker one episode at a time over a pipe and waits with a deadline:
 
@@ -34,6 +39,7 @@ from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, replace
 from multiprocessing.connection import Connection, wait
 from pathlib import Path
+from typing import Protocol
 
 from afford.experiments.types import EpisodeError, EpisodeResult, EpisodeSpec
 
@@ -82,6 +88,64 @@ def _die_with_parent() -> None:
         pass
 
 
+Reply = tuple[str, str, float]
+"""What a worker sends back for one episode: ("ok", result JSON, wall s) or ("error", reason, s)."""
+
+
+def attempt_episode(episode_fn: EpisodeFn, spec_json: str) -> tuple[Reply, str | None]:
+    """Run one episode inside a worker, turning anything it raises into an "error" reply.
+
+    Returns the reply and, when the episode raised, the text of its traceback (for the log).
+    Shared by every executor, so an episode's faults are recorded the same way everywhere.
+    """
+    spec = EpisodeSpec.from_json(spec_json)
+    start = time.perf_counter()
+    try:
+        result = episode_fn(spec)
+        if not isinstance(result, EpisodeResult):
+            raise TypeError(f"episode function returned {type(result).__name__}, not EpisodeResult")
+        if result.spec != spec:
+            raise ValueError(f"episode function returned the result of {result.spec}")
+        return ("ok", result.to_json(), time.perf_counter() - start), None
+    except Exception as exc:  # an episode's fault: record it, keep the worker
+        trace = f"episode {spec.key} seed {spec.seed} raised:\n" + traceback.format_exc()
+        reason = _one_line(f"{type(exc).__name__}: {exc}")
+        return ("error", reason, time.perf_counter() - start), trace
+
+
+def result_of_reply(spec: EpisodeSpec, reply: Reply) -> EpisodeResult:
+    """The recorded result of an episode whose worker replied."""
+    kind, payload, wall = reply
+    if kind == "ok":
+        return replace(EpisodeResult.from_json(payload), wall_time_s=wall)
+    result = EpisodeResult.harness_failure(spec, EpisodeError.EXCEPTION, f"exception: {payload}")
+    return replace(result, wall_time_s=wall)
+
+
+def timeout_result(spec: EpisodeSpec, timeout: float, elapsed: float) -> EpisodeResult:
+    """The recorded result of an episode whose worker was killed at its deadline."""
+    reason = f"timeout: no result after {timeout:g} s (worker killed)"
+    result = EpisodeResult.harness_failure(spec, EpisodeError.TIMEOUT, reason)
+    return replace(result, wall_time_s=elapsed)
+
+
+def crash_result(spec: EpisodeSpec, status: str, elapsed: float) -> EpisodeResult:
+    """The recorded result of an episode whose worker died under it."""
+    reason = f"crash: worker process died ({status})"
+    return replace(EpisodeResult.harness_failure(spec, EpisodeError.CRASH, reason), wall_time_s=elapsed)
+
+
+def check_episode_fn(episode_fn: EpisodeFn) -> None:
+    """Workers get the episode function by import: refuse what cannot be pickled."""
+    try:
+        pickle.dumps(episode_fn)
+    except Exception as exc:
+        raise TypeError(
+            "the episode function must be picklable (a module-level function) to reach "
+            f"worker processes: {exc}"
+        ) from None
+
+
 def _worker_main(conn: Connection, episode_fn: EpisodeFn, log_path: str | None) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
     _die_with_parent()
@@ -100,23 +164,10 @@ def _worker_main(conn: Connection, episode_fn: EpisodeFn, log_path: str | None) 
             return
         if message is None:
             return
-        spec = EpisodeSpec.from_json(message)
-        start = time.perf_counter()
-        try:
-            result = episode_fn(spec)
-            if not isinstance(result, EpisodeResult):
-                raise TypeError(
-                    f"episode function returned {type(result).__name__}, not EpisodeResult"
-                )
-            if result.spec != spec:
-                raise ValueError(f"episode function returned the result of {result.spec}")
-            reply = ("ok", result.to_json(), time.perf_counter() - start)
-        except Exception as exc:  # an episode's fault: record it, keep the worker
-            print(f"episode {spec.key} seed {spec.seed} raised:", file=sys.stderr)
-            traceback.print_exc()
+        reply, trace = attempt_episode(episode_fn, message)
+        if trace is not None:  # the traceback goes to the worker log (stderr)
+            print(trace, file=sys.stderr, end="")
             sys.stderr.flush()
-            reason = _one_line(f"{type(exc).__name__}: {exc}")
-            reply = ("error", reason, time.perf_counter() - start)
         try:
             conn.send(reply)
         except (EOFError, OSError):
@@ -134,8 +185,8 @@ def _exit_description(code: int | None) -> str:
     return f"exit code {code}"
 
 
-class Executor:
-    """A pool of episode workers with a hard per-episode timeout. Use as a context manager."""
+class LocalExecutor:
+    """A pool of local episode worker processes with a hard per-episode timeout. Use as a context manager."""
 
     def __init__(
         self,
@@ -150,13 +201,7 @@ class Executor:
             raise ValueError(f"workers must be >= 1, got {workers}")
         if timeout <= 0:
             raise ValueError(f"timeout must be > 0, got {timeout}")
-        try:
-            pickle.dumps(episode_fn)
-        except Exception as exc:
-            raise TypeError(
-                "the episode function must be picklable (a module-level function) to reach "
-                f"worker processes: {exc}"
-            ) from None
+        check_episode_fn(episode_fn)
         self.episode_fn = episode_fn
         self.workers = workers
         self.timeout = float(timeout)
@@ -164,7 +209,7 @@ class Executor:
         self._ctx = mp.get_context(start_method)
         self._pool: list[_Worker] = []
 
-    def __enter__(self) -> Executor:
+    def __enter__(self) -> LocalExecutor:
         return self
 
     def __exit__(self, *exc: object) -> None:
@@ -259,24 +304,69 @@ class Executor:
         assert spec is not None
         elapsed = time.monotonic() - worker.started
         if message is not None:
-            kind, payload, wall = message
             worker.state, worker.spec = _State.IDLE, None
-            if kind == "ok":
-                return replace(EpisodeResult.from_json(payload), wall_time_s=wall)
-            result = EpisodeResult.harness_failure(
-                spec, EpisodeError.EXCEPTION, f"exception: {payload}"
-            )
-            return replace(result, wall_time_s=wall)
+            return result_of_reply(spec, message)
         if worker.process.is_alive():  # past its deadline
             log.info("episode %s exceeded %.1f s; killing its worker", spec.key, self.timeout)
-            reason = f"timeout: no result after {self.timeout:g} s (worker killed)"
-            error = EpisodeError.TIMEOUT
+            result = timeout_result(spec, self.timeout, elapsed)
         else:
             status = _exit_description(worker.process.exitcode)
             log.info("the worker running episode %s died (%s)", spec.key, status)
-            reason = f"crash: worker process died ({status})"
-            error = EpisodeError.CRASH
+            result = crash_result(spec, status, elapsed)
         self._discard(worker)
         if replace_if_lost:
             self._start_worker()
-        return replace(EpisodeResult.harness_failure(spec, error, reason), wall_time_s=elapsed)
+        return result
+
+
+# -- one interface, several executors ---------------------------------------------------------
+
+
+class ExecutorKind(enum.StrEnum):
+    LOCAL = "local"  # worker processes on this machine (the default)
+    RAY = "ray"  # Ray actors, on a local Ray instance or a cluster (`pip install 'afford[ray]'`)
+
+
+class EpisodeExecutor(Protocol):
+    """Runs episodes with per-episode fault isolation; yields one result per spec, in order of
+    completion. An episode that raises, passes its timeout or kills its worker is recorded as
+    that episode's failure (see the module doc); only a harness fault raises ExecutorError."""
+
+    def run(self, specs: Iterable[EpisodeSpec]) -> Iterator[EpisodeResult]: ...
+
+    def close(self) -> None: ...
+
+    def __enter__(self) -> EpisodeExecutor: ...
+
+    def __exit__(self, *exc: object) -> None: ...
+
+
+def make_executor(
+    kind: ExecutorKind | str,
+    episode_fn: EpisodeFn,
+    *,
+    workers: int,
+    timeout: float,
+    log_path: Path | str | None = None,
+    address: str | None = None,
+) -> EpisodeExecutor:
+    """The executor of that kind. `address` (Ray only) names a running Ray cluster; without it,
+    Ray starts a private local instance with `workers` CPUs."""
+    try:
+        kind = ExecutorKind(kind)
+    except ValueError:
+        allowed = ", ".join(k.value for k in ExecutorKind)
+        raise ValueError(f"unknown executor {kind!r}; choose one of {allowed}") from None
+    if kind is ExecutorKind.LOCAL:
+        if address is not None:
+            raise ValueError("an address is for the ray executor only")
+        return LocalExecutor(episode_fn, workers=workers, timeout=timeout, log_path=log_path)
+    try:
+        from afford.experiments.ray_executor import RayExecutor
+    except ImportError as exc:
+        raise ExecutorError(
+            f"the ray executor needs Ray ({exc}); install it with: pip install 'afford[ray]'"
+        ) from None
+    return RayExecutor(
+        episode_fn, workers=workers, timeout=timeout, log_path=log_path, address=address
+    )

@@ -36,7 +36,8 @@ from rich.progress import (
 
 from afford.config import REPO_ROOT, ConfigError
 from afford.experiments.config import EPISODE_FIELDS, ExperimentConfig
-from afford.experiments.executor import EpisodeFn, Executor
+from afford.experiments.executor import EpisodeFn, ExecutorKind, make_executor
+from afford.experiments.lock import RunDirLock
 from afford.experiments.seeds import episode_seed
 from afford.experiments.store import (
     EPISODES_FILE,
@@ -201,16 +202,40 @@ def run_sweep(
     progress: bool = True,
     console: Console | None = None,
     models_dir: Path | str | None = None,
+    executor: ExecutorKind | str = ExecutorKind.LOCAL,
+    address: str | None = None,
 ) -> SweepSummary:
     """Run (or finish) every episode of `config` into `out_dir`, then write tables and plots.
 
     `episode_fn` must be a module-level function (workers import it); by default the real
     episode. `workers` overrides `config.workers`. `models_dir` reaches every EpisodeSpec.
+    `executor` is "local" (worker processes) or "ray" (Ray actors; `address` names a cluster).
+    The run directory is locked for the whole sweep (:class:`RunDirLock`): a second sweep on it
+    fails with RunDirLockedError while this one runs.
     """
-    from afford.experiments import plots, tables  # pandas/matplotlib only when sweeping
-
     out_dir = Path(out_dir)
     check_run_dir(config, out_dir)
+    with RunDirLock(out_dir):
+        return _run_locked(config, out_dir, episode_fn=episode_fn, workers=workers,
+                           progress=progress, console=console, models_dir=models_dir,
+                           executor=executor, address=address)  # fmt: skip
+
+
+def _run_locked(
+    config: ExperimentConfig,
+    out_dir: Path,
+    *,
+    episode_fn: EpisodeFn | None,
+    workers: int | None,
+    progress: bool,
+    console: Console | None,
+    models_dir: Path | str | None,
+    executor: ExecutorKind | str,
+    address: str | None,
+) -> SweepSummary:
+    from afford.experiments import plots, tables  # pandas/matplotlib only when sweeping
+
+    check_run_dir(config, out_dir)  # again: another run may have written it before we locked
     workers = workers if workers is not None else config.workers
     if workers < 1:
         raise ConfigError(f"workers must be a positive integer, got {workers}")
@@ -254,9 +279,10 @@ def run_sweep(
                                successes=successes)  # fmt: skip
         if todo:
             assert fn is not None
-            with Executor(fn, workers=min(workers, len(todo)), timeout=config.episode_timeout,
-                          log_path=out_dir / WORKER_LOG) as executor:  # fmt: skip
-                for result in executor.run(todo):
+            with make_executor(executor, fn, workers=min(workers, len(todo)),
+                               timeout=config.episode_timeout, log_path=out_dir / WORKER_LOG,
+                               address=address) as pool:  # fmt: skip
+                for result in pool.run(todo):
                     store.append(result)
                     recorded[result.key] = result
                     successes += result.success

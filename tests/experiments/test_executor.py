@@ -2,7 +2,7 @@ from dataclasses import replace
 
 import pytest
 
-from afford.experiments.executor import Executor
+from afford.experiments.executor import LocalExecutor
 from afford.experiments.types import EpisodeError, EpisodeSpec
 
 from . import fakes
@@ -19,7 +19,7 @@ def _specs(runs: int) -> list[EpisodeSpec]:
 def test_exception_hang_and_crash_are_recorded_and_the_rest_run(tmp_path):
     specs = _specs(6)
     log = tmp_path / "workers.log"
-    with Executor(fakes.faulty, workers=2, timeout=1.0, log_path=log) as executor:
+    with LocalExecutor(fakes.faulty, workers=2, timeout=1.0, log_path=log) as executor:
         results = {r.key: r for r in executor.run(specs)}
     assert sorted(results) == sorted(s.key for s in specs)
 
@@ -46,14 +46,14 @@ def test_results_do_not_depend_on_the_worker_count():
     specs = _specs(5)
     outcomes = []
     for workers in (1, 3):
-        with Executor(fakes.seeded, workers=workers, timeout=30) as executor:
+        with LocalExecutor(fakes.seeded, workers=workers, timeout=30) as executor:
             results = sorted(executor.run(specs), key=lambda r: r.key)
         outcomes.append([r.to_dict() | {"wall_time_s": None} for r in results])
     assert outcomes[0] == outcomes[1]
 
 
 def test_a_result_of_the_wrong_type_is_the_episodes_failure():
-    with Executor(fakes.wrong_type, workers=1, timeout=30) as executor:
+    with LocalExecutor(fakes.wrong_type, workers=1, timeout=30) as executor:
         [result] = list(executor.run(_specs(1)[:1]))
     assert result.error is EpisodeError.EXCEPTION
     assert "not EpisodeResult" in result.reason
@@ -61,11 +61,11 @@ def test_a_result_of_the_wrong_type_is_the_episodes_failure():
 
 def test_episode_function_must_reach_workers_by_import():
     with pytest.raises(TypeError, match="picklable"):
-        Executor(lambda spec: None, workers=1, timeout=1)
+        LocalExecutor(lambda spec: None, workers=1, timeout=1)
 
 
 def test_worker_count_and_timeout_must_be_positive():
     with pytest.raises(ValueError):
-        Executor(fakes.seeded, workers=0, timeout=1)
+        LocalExecutor(fakes.seeded, workers=0, timeout=1)
     with pytest.raises(ValueError):
-        Executor(fakes.seeded, workers=1, timeout=0)
+        LocalExecutor(fakes.seeded, workers=1, timeout=0)
