@@ -193,3 +193,44 @@ def test_corrupt_models_exit_2(tmp_path, small, monkeypatch):
     result = runner.invoke(app, ["evaluate", "--config", str(small), "--out", str(out)])
     _assert_one_line_error(result, "not a model file")
     assert not out.exists()
+
+
+def test_a_second_evaluate_on_the_same_out_exits_2_naming_the_directory_and_the_pid(tmp_path):
+    """Both runs are real processes: a sweep of slow fake episodes, then `afford evaluate`."""
+    import os
+    import subprocess
+    import textwrap
+    import time
+
+    config = tmp_path / "hand.yaml"
+    config.write_text(SMALL.replace("methods: [hand, learned]", "methods: [hand]"))
+    out = tmp_path / "run"
+    script = textwrap.dedent(f"""
+        import tests.experiments.fakes as fakes
+        from afford.experiments.config import load_experiment_config
+        from afford.experiments.sweep import run_sweep
+        run_sweep(load_experiment_config({str(config)!r}), {str(out)!r}, episode_fn=fakes.slow,
+                  workers=1, progress=False)
+    """)
+    env = os.environ | {
+        "PYTHONPATH": os.pathsep.join([str(REPO), os.environ.get("PYTHONPATH", "")]),
+        "AFFORD_FAKE_SLEEP": "30",
+    }
+    first = subprocess.Popen([sys.executable, "-c", script], env=env)
+    try:
+        deadline = time.monotonic() + 60
+        while not (out / "run.json").exists():  # written once the first run holds the lock
+            assert first.poll() is None and time.monotonic() < deadline
+            time.sleep(0.05)
+        second = subprocess.run(
+            [sys.executable, "-m", "afford.cli", "evaluate", "--config", str(config), "--out", str(out)],
+            env=env, capture_output=True, text=True, timeout=120, cwd=tmp_path,
+        )  # fmt: skip
+        assert second.returncode == 2, second.stderr
+        lines = [line for line in second.stderr.splitlines() if line.strip()]
+        assert len(lines) == 1, second.stderr
+        assert str(out) in lines[0] and f"pid {first.pid}" in lines[0]
+        assert not (out / "episodes.jsonl").exists()  # the second run wrote no episode
+    finally:
+        first.kill()
+        first.wait(timeout=10)
