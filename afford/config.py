@@ -157,3 +157,26 @@ def load_model(model: type[M], path: Path | str) -> M:
 
 def load_catalogue(path: Path | str | None = None) -> Catalogue:
     return load_model(Catalogue, path or CONFIG_DIR / "objects.yaml")
+
+
+def shipped_configs(kind: str) -> list[str]:
+    """The names of the configs of one kind ("experiments", "tasks") shipped in the package."""
+    return sorted(p.stem for p in (CONFIG_DIR / kind).glob("*.yaml"))
+
+
+def resolve_config(name_or_path: Path | str, kind: str) -> Path:
+    """A config file given by a shipped config's name (``paper``: ``afford/configs/<kind>/paper.yaml``,
+    wherever afford is installed) or by a path. A bare word that is not a file in the working
+    directory is a name; an unknown name, or a path to nothing, is a ConfigError listing the names."""
+    text = str(name_or_path)
+    path = Path(text).expanduser()
+    shipped = shipped_configs(kind)
+    names = f"shipped {kind} configs: {', '.join(shipped) or 'none'}"
+    if path.exists():
+        return path
+    if path.parent == Path(".") and path.suffix == "" and text:
+        candidate = CONFIG_DIR / kind / f"{text}.yaml"
+        if candidate.is_file():
+            return candidate
+        raise ConfigError(f"no config named {text!r} ({names}; or give a path to a YAML file)")
+    raise ConfigError(f"{path}: no such file ({names}, which may be given by name)")

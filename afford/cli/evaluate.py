@@ -10,7 +10,7 @@ from rich.console import Console
 from rich.markdown import Markdown
 
 from afford.cli.app import app
-from afford.config import ConfigError
+from afford.config import ConfigError, resolve_config
 
 console = Console()
 err_console = Console(stderr=True)
@@ -30,7 +30,7 @@ def _positive(flag: str, value: float | None) -> None:
 
 @app.command()
 def evaluate(
-    config: Path | None = typer.Option(None, "--config", "-c", help="Experiment config YAML (default: afford/configs/experiments/paper.yaml)."),
+    config: str | None = typer.Option(None, "--config", "-c", help="A shipped experiment config by name (paper, precise, smoke) or a YAML file's path (default: paper)."),
     task: str | None = typer.Option(None, "--task", "-t", help="1, 2, 3 or all (default: the config's tasks)."),
     runs: int | None = typer.Option(None, "--runs", "-n", help="Runs per cell (default: the config's)."),
     workers: int | None = typer.Option(None, "--workers", "-w", help="Worker processes (default: the config's)."),
@@ -66,7 +66,8 @@ def evaluate(
     _positive("--workers", workers)
     _positive("--max-planning-time", max_planning_time)
     try:
-        experiment = load_experiment_config(config if config is not None else DEFAULT_CONFIG)
+        path = resolve_config(config, "experiments") if config is not None else DEFAULT_CONFIG
+        experiment = load_experiment_config(path)
         if max_planning_time is not None and max_planning_time >= experiment.episode_timeout:
             raise fail(
                 f"--max-planning-time ({max_planning_time:g} s) must be below the config's "
