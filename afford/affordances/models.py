@@ -415,8 +415,17 @@ def load_models(
 
 
 def default_models_dir() -> Path:
+    """Where models live unless `--models` says: ``$AFFORD_MODELS``; else, when afford runs from
+    a source checkout, the checkout's ``models/``; else (an installed afford) the per-user cache
+    ``${XDG_CACHE_HOME:-~/.cache}/afford/models``. Never inside site-packages."""
     env = os.environ.get(MODELS_ENV)
-    return Path(env) if env else REPO_ROOT / "models"
+    if env:
+        return Path(env).expanduser()
+    pyproject = REPO_ROOT / "pyproject.toml"
+    if pyproject.is_file() and 'name = "afford"' in pyproject.read_text(errors="replace"):
+        return REPO_ROOT / "models"
+    cache = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(cache) / "afford" / "models"
 
 
 def missing_models(

@@ -1,6 +1,11 @@
 """Wall time of the whole pipeline: `afford learn` + `afford evaluate --task all` (paper config).
 
-    python -m afford.benchmarks.pipeline [--config afford/configs/experiments/paper.yaml] [--workers 2]
+    python -m afford.benchmarks.pipeline [--config paper] [--workers 2] [--task T] [--runs N]
+                                         [--executor local|ray|both]
+
+With `--executor both`, the same sweep is evaluated once per executor (fresh run directories, the
+same models) and the Ray/local time ratio is printed, with whether the episodes are identical
+(timings aside).
 
 Both commands run as a user runs them (subprocesses, fresh temp directories), and the episode
 records are then summed to say where the time went: scene build, planning, physics.
@@ -26,21 +31,46 @@ def timed(cmd: list[str]) -> float:
     return time.perf_counter() - t0
 
 
+TIMINGS = ("planning_time_s", "execution_time_s", "scene_time_s", "wall_time_s")
+
+
+def read_episodes(out: Path) -> list[dict]:
+    episodes = [json.loads(line) for line in (out / "episodes.jsonl").read_text().splitlines()]
+    return sorted(episodes, key=lambda e: (e["task"], e["distractors"], e["method"], e["run"]))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--config", default=str(DEFAULT_CONFIG))
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--task", default=None, help="1, 2, 3 or all (default: the config's)")
+    parser.add_argument("--runs", type=int, default=None, help="runs per cell (default: the config's)")
+    parser.add_argument("--executor", choices=("local", "ray", "both"), default="local")
     args = parser.parse_args()
     afford = [sys.executable, "-m", "afford.cli"]
+    executors = ("local", "ray") if args.executor == "both" else (args.executor,)
+    extra = [*(["--task", args.task] if args.task else []), *(["--runs", str(args.runs)] if args.runs else [])]
     with tempfile.TemporaryDirectory() as tmp:
-        models, out = Path(tmp) / "models", Path(tmp) / "run"
+        models = Path(tmp) / "models"
         learn_s = timed([*afford, "learn", "--out", str(models)])
-        evaluate_s = timed([*afford, "evaluate", "--config", args.config, "--workers", str(args.workers),
-                            "--models", str(models), "--out", str(out)])
-        episodes = [json.loads(line) for line in (out / "episodes.jsonl").read_text().splitlines()]
+        times: dict[str, float] = {}
+        runs: dict[str, list[dict]] = {}
+        for executor in executors:
+            out = Path(tmp) / f"run-{executor}"
+            times[executor] = timed([*afford, "evaluate", "--config", args.config, "--workers", str(args.workers),
+                                     "--models", str(models), "--out", str(out), "--executor", executor, *extra])
+            runs[executor] = read_episodes(out)
+    episodes = runs[executors[0]]
     print(f"afford learn:              {learn_s:7.1f} s")
-    print(f"afford evaluate (w={args.workers}):     {evaluate_s:7.1f} s   ({len(episodes)} episodes)")
-    print(f"total:                     {learn_s + evaluate_s:7.1f} s")
+    for executor in executors:
+        print(f"afford evaluate (w={args.workers}, {executor:5s}): {times[executor]:7.1f} s   "
+              f"({len(runs[executor])} episodes)")
+    print(f"total:                     {learn_s + sum(times.values()):7.1f} s")
+    if len(executors) == 2:
+        same = [{k: v for k, v in e.items() if k not in TIMINGS} for e in runs["local"]] == \
+               [{k: v for k, v in e.items() if k not in TIMINGS} for e in runs["ray"]]
+        print(f"ray / local evaluate time: {times['ray'] / times['local']:7.2f}x   "
+              f"(episodes identical, timings aside: {'yes' if same else 'NO'})")
     print()
     print("where an episode's time goes (summed over episodes, so > wall time with 2 workers):")
     total = {k: sum(e.get(k) or 0.0 for e in episodes) for k in ("scene_time_s", "planning_time_s", "execution_time_s", "wall_time_s")}

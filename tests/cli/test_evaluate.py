@@ -2,6 +2,7 @@
 
 import importlib
 import json
+import os
 import sys
 import types
 from pathlib import Path
@@ -234,3 +235,49 @@ def test_a_second_evaluate_on_the_same_out_exits_2_naming_the_directory_and_the_
     finally:
         first.kill()
         first.wait(timeout=10)
+
+
+def test_config_by_shipped_name_runs_that_config(tmp_path, fakes, models, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    out = tmp_path / "run"
+    result = runner.invoke(app, ["evaluate", "--config", "smoke", "--out", str(out), "--task", "1"])
+    assert result.exit_code == 0, result.output
+    assert json.loads((out / "run.json").read_text())["config"]["name"] == "smoke"
+
+
+def test_unknown_config_name_exits_2_listing_the_shipped_names(tmp_path, models, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    result = runner.invoke(app, ["evaluate", "--config", "papr", "--out", str(tmp_path / "r")])
+    _assert_one_line_error(result, "no config named 'papr'")
+    assert "paper, precise, smoke" in result.output
+    assert not (tmp_path / "r").exists()
+
+
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["--executor", "dask"], "--executor must be local or ray"),
+        (["--address", "ray://head:10001"], "--address is for --executor ray only"),
+    ],
+)
+def test_bad_executor_flags_exit_2_with_one_line(tmp_path, small, models, args, needle):
+    out = tmp_path / "run"
+    result = runner.invoke(app, ["evaluate", "--config", str(small), "--out", str(out), *args])
+    _assert_one_line_error(result, needle)
+    assert not out.exists()
+
+
+def test_evaluate_on_ray_writes_the_same_episodes_as_local(tmp_path, small, fakes, models):
+    """`--executor ray` starts (and stops) its own local Ray instance."""
+    pytest.importorskip("ray") if not os.environ.get("CI") else None
+    runs = {}
+    for executor in ("local", "ray"):
+        out = tmp_path / executor
+        result = runner.invoke(app, ["evaluate", "--config", str(small), "--out", str(out),
+                                     "--executor", executor])  # fmt: skip
+        assert result.exit_code == 0, result.output
+        lines = (out / "episodes.jsonl").read_text().splitlines()
+        rows = [{k: v for k, v in json.loads(x).items() if not k.endswith("_time_s")} for x in lines]
+        runs[executor] = sorted(rows, key=lambda e: (e["task"], e["method"], e["run"]))
+        assert (out / "table.md").is_file()
+    assert len(runs["ray"]) == 8 and runs["ray"] == runs["local"]
