@@ -7,7 +7,9 @@
 Episodes already in `episodes.jsonl` are skipped, so rerunning an interrupted sweep finishes it,
 and rerunning with more runs or other tasks extends or filters it (tables cover the episodes of
 the current config only). A run directory recorded with a different seed or planning budget is
-refused: its episodes would not be the ones this config asks for.
+refused: its episodes would not be the ones this config asks for. A run directory has one writer
+at a time (:class:`afford.experiments.lock.RunDirLock`). Episodes run on the local process pool or
+on Ray (`executor="ray"`), behind one executor interface, with the same records either way.
 """
 
 from __future__ import annotations
