@@ -46,13 +46,14 @@ def main() -> None:
     parser.add_argument("--task", default=None, help="1, 2, 3 or all (default: the config's)")
     parser.add_argument("--runs", type=int, default=None, help="runs per cell (default: the config's)")
     parser.add_argument("--executor", choices=("local", "ray", "both"), default="local")
+    parser.add_argument("--models", default=None, help="use these models (skips and does not time `afford learn`)")
     args = parser.parse_args()
     afford = [sys.executable, "-m", "afford.cli"]
     executors = ("local", "ray") if args.executor == "both" else (args.executor,)
     extra = [*(["--task", args.task] if args.task else []), *(["--runs", str(args.runs)] if args.runs else [])]
     with tempfile.TemporaryDirectory() as tmp:
-        models = Path(tmp) / "models"
-        learn_s = timed([*afford, "learn", "--out", str(models)])
+        models = Path(args.models) if args.models else Path(tmp) / "models"
+        learn_s = 0.0 if args.models else timed([*afford, "learn", "--out", str(models)])
         times: dict[str, float] = {}
         runs: dict[str, list[dict]] = {}
         for executor in executors:
@@ -67,10 +68,13 @@ def main() -> None:
               f"({len(runs[executor])} episodes)")
     print(f"total:                     {learn_s + sum(times.values()):7.1f} s")
     if len(executors) == 2:
-        same = [{k: v for k, v in e.items() if k not in TIMINGS} for e in runs["local"]] == \
-               [{k: v for k, v in e.items() if k not in TIMINGS} for e in runs["ray"]]
+        local, ray = ([{k: v for k, v in e.items() if k not in TIMINGS} for e in runs[x]] for x in executors)
+        differ = [(a, b) for a, b in zip(local, ray, strict=True) if a != b]
         print(f"ray / local evaluate time: {times['ray'] / times['local']:7.2f}x   "
-              f"(episodes identical, timings aside: {'yes' if same else 'NO'})")
+              f"(episodes identical, timings aside: {len(local) - len(differ)} of {len(local)})")
+        for a, b in differ:
+            print(f"  differs: task {a['task']}, {a['distractors']} extra, {a['method']}, run {a['run']}: "
+                  f"local {a['success']} ({a['reason'][:50]}) / ray {b['success']} ({b['reason'][:50]})")
     print()
     print("where an episode's time goes (summed over episodes, so > wall time with 2 workers):")
     total = {k: sum(e.get(k) or 0.0 for e in episodes) for k in ("scene_time_s", "planning_time_s", "execution_time_s", "wall_time_s")}

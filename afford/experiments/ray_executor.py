@@ -25,6 +25,7 @@ import sys
 import time
 from collections import deque
 from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -79,6 +80,26 @@ def _reason(exc: BaseException, limit: int = 200) -> str:
     return f"{type(exc).__name__}: {first}"[:limit]
 
 
+@contextmanager
+def _driver_sys_path_exported(local: bool) -> Iterator[None]:
+    """While a local Ray instance starts, export the driver's sys.path as PYTHONPATH: its
+    processes inherit the environment, so its workers import afford (and the episode function)
+    from where the driver does, as the local executor's spawned workers do. (A runtime_env with
+    the same variable works too, but costs about 2 s more per worker start on 2 cores.)"""
+    if not local:
+        yield
+        return
+    before = os.environ.get("PYTHONPATH")
+    os.environ["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if p)
+    try:
+        yield
+    finally:
+        if before is None:
+            os.environ.pop("PYTHONPATH", None)
+        else:
+            os.environ["PYTHONPATH"] = before
+
+
 class RayExecutor:
     """A pool of Ray actors with a hard per-episode timeout. Use as a context manager."""
 
@@ -112,14 +133,10 @@ class RayExecutor:
             return
         options: dict = {"log_to_driver": False, "logging_level": logging.WARNING}
         if self.address is None:
-            options |= {
-                "num_cpus": self.workers,
-                "include_dashboard": False,
-                # the local workers see the driver's code, as the local executor's do
-                "runtime_env": {"env_vars": {"PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}},
-            }
+            options |= {"num_cpus": self.workers, "include_dashboard": False}
         try:
-            ray.init(address=self.address, **options)
+            with _driver_sys_path_exported(self.address is None):
+                ray.init(address=self.address, **options)
         except (ConnectionError, RuntimeError, ValueError) as exc:
             where = self.address or "a local Ray instance"
             raise ExecutorError(f"cannot start or reach {where}: {_reason(exc)}") from None
