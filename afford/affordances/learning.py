@@ -27,8 +27,17 @@ SUCCESS_MULTIPLIERS = (0.1, 0.2, 0.3, 0.5, 0.7, 1.0)  # fewer candidates: each c
 
 
 def default_models_dir() -> Path:
+    """Where models live unless `--models` says: ``$AFFORD_MODELS``; else, when afford runs from
+    a source checkout, the checkout's ``models/``; else (an installed afford) the per-user cache
+    ``${XDG_CACHE_HOME:-~/.cache}/afford/models``. Never inside site-packages."""
     env = os.environ.get(MODELS_ENV)
-    return Path(env) if env else REPO_ROOT / "models"
+    if env:
+        return Path(env).expanduser()
+    pyproject = REPO_ROOT / "pyproject.toml"
+    if pyproject.is_file() and 'name = "afford"' in pyproject.read_text(errors="replace"):
+        return REPO_ROOT / "models"
+    cache = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(cache) / "afford" / "models"
 
 
 def missing_models(
@@ -139,7 +148,7 @@ def ensure_models(
 ) -> Path:
     """The models directory to use.
 
-    None means the default directory (``$AFFORD_MODELS`` or ``REPO_ROOT/models``), where models
+    None means the default directory (see :func:`default_models_dir`), where models
     that are missing or stale are learned on first use, saying so on `console` (a rich Console)
     or in the log. A given directory must exist (ModelError otherwise, never a silent re-learn);
     its contents are checked by :func:`load_models`.
