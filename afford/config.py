@@ -31,19 +31,55 @@ Vec3 = tuple[float, float, float]
 RGBA = tuple[float, float, float, float]
 
 
-class ObjectType(Strict):
-    """A movable object type. `grip` is where the hand holds it, in the object's frame (metres from
-    the box centre), like a Unity pivot in AI2-Thor. `size` is the full extent along x, y, z; for a
-    cylinder x and y are its diameter."""
+SizeClass = Literal["small", "medium", "large"]
+Behaviour = Literal["rolls", "topples", "bounces", "slides", "off-centre", "heavy", "stable"]
 
-    shape: Literal["box", "cylinder"] = "box"
+
+class ObjectType(Strict):
+    """A movable object type. `grip` is its pivot: where the hand holds it, in the object's frame
+    (metres from its bounding-box centre), like a Unity pivot in AI2-Thor. `size` is the full
+    extent along x, y, z; for a cylinder x and y are its diameter.
+
+    A `mesh` object is built from a file inside the pybullet wheel (`mesh`, relative to
+    pybullet_data), scaled per axis by `scale` and turned `upright` (roll, pitch, yaw, radians) so
+    that z is up. Its `size` is its bounding box after that, computed from the file when left out;
+    its centre of mass and inertia are the mesh's own (afford.sim.meshes), never the box's.
+    `size_class` and `behaviour` are for scene generators and tests (what a type is for and what
+    it tends to do when dropped), never for samplers."""
+
+    shape: Literal["box", "cylinder", "mesh"] = "box"
     size: Vec3
     mass: float = Field(gt=0)
     friction: float = Field(default=0.5, ge=0)
     restitution: float = Field(default=0.0, ge=0, le=1)
+    rolling_friction: float | None = Field(default=None, ge=0)  # None: the shape's default
+    spinning_friction: float | None = Field(default=None, ge=0)
     grip: Vec3 = (0.0, 0.0, 0.0)
     color: RGBA = (0.8, 0.5, 0.2, 1.0)
     pickupable: bool = True
+    mesh: str | None = None
+    visual_mesh: str | None = None  # a finer mesh to draw (defaults to `mesh`)
+    scale: Vec3 = (1.0, 1.0, 1.0)
+    upright: Vec3 = (0.0, 0.0, 0.0)
+    size_class: SizeClass | None = None  # None: from the largest extent (see `klass`)
+    behaviour: tuple[Behaviour, ...] = ()
+
+    @model_validator(mode="before")
+    @classmethod
+    def _mesh_size(cls, data):
+        if isinstance(data, dict) and data.get("shape") == "mesh":
+            if not data.get("mesh"):
+                raise ValueError("a mesh object needs `mesh`: a file path relative to pybullet_data")
+            scale = data.get("scale", (1.0, 1.0, 1.0))
+            if isinstance(scale, int | float):
+                scale = (float(scale),) * 3
+            data = {**data, "scale": tuple(scale)}
+            if "size" not in data:
+                from afford.sim.meshes import mesh_geometry
+
+                geo = mesh_geometry(data["mesh"], tuple(data["scale"]), tuple(data.get("upright", (0, 0, 0))))
+                data["size"] = tuple(round(2 * h, 6) for h in geo.half_extents)
+        return data
 
     @model_validator(mode="after")
     def _check(self) -> ObjectType:
@@ -51,6 +87,10 @@ class ObjectType(Strict):
             raise ValueError("size must be positive on every axis")
         if self.shape == "cylinder" and self.size[0] != self.size[1]:
             raise ValueError("a cylinder's size must have x == y (its diameter)")
+        if self.shape != "mesh" and (self.mesh or self.visual_mesh):
+            raise ValueError("`mesh` is only for shape: mesh")
+        if min(self.scale) <= 0:
+            raise ValueError("scale must be positive on every axis")
         for g, s in zip(self.grip, self.size, strict=True):
             if abs(g) > s / 2 + 1e-9:
                 raise ValueError("grip point must lie inside the object's box")
@@ -59,6 +99,14 @@ class ObjectType(Strict):
     @property
     def half_extents(self) -> Vec3:
         return (self.size[0] / 2, self.size[1] / 2, self.size[2] / 2)
+
+    @property
+    def klass(self) -> SizeClass:
+        """The size class: given, or by the largest extent (< 12 cm small, < 25 cm medium)."""
+        if self.size_class is not None:
+            return self.size_class
+        extent = max(self.size)
+        return "small" if extent < 0.12 else "medium" if extent < 0.25 else "large"
 
 
 class FurnitureType(Strict):
@@ -79,7 +127,32 @@ class Catalogue(Strict):
 
 
 class WorldConfig(Strict):
-    """The agent's body and the physics constants shared by every task."""
+    """The agent's body and the physics constants shared by every task.
+
+    The hand follows AI2-Thor's (ai2thor.allenai.org/ithor/documentation/interactive-physics and
+    .../actions/held-object-manipulation; PhysicsRemoteFPSAgentController.CheckIfAgentCanMoveHand):
+    - PickupObject teleports the object into the hand "at a default position in front of the agent
+      camera": here `hand_reach` ahead of the agent's axis at `default_hand_height`, held at the
+      object's pivot (catalogue `grip`). It fails if the object there would clip into anything.
+    - MoveHeldObject{Up,Down,...} moves the hand only while holding, only to where the held object
+      stays in the camera's view, within visibilityDistance of the camera, and where it collides
+      with nothing on the way or at the end. DropHandObject fails unless the held object is clear
+      of every collision, "most importantly the agent's". Drop takes one such move, up or down.
+    - The figures: the eye at 1.5 m looks down `camera_pitch_deg` = 30 deg (one LookDown, AI2-Thor
+      clamps the horizon to [-30, 60]) with a 90 deg field of view, so the view's top edge passes
+      15 deg below the horizon: 0.45 m ahead that is 1.5 - 0.45 tan 15 = 1.38 m, and
+      `max_hand_height` = 1.35 m keeps a held object in view. Nothing in AI2-Thor's view or range
+      rule stops the hand going lower; what does is the body: the agent does not crouch to drop
+      (its default stance), and a human-sized arm (shoulder 1.3 m, arm 0.7 m) 0.45 m ahead reaches
+      down to 1.3 - sqrt(0.7^2 - 0.45^2) = 0.76 m, so `min_hand_height` = 0.75 m. The default hold,
+      0.9 m, is AI2-Thor's kind of default: below and in front of the camera, inside that range.
+    - DropHandObject only lets go; AI2-Thor gives no velocity (ThrowObject does). A real hand opening
+      does: `release_noise` = 0.05 m/s (sd per horizontal axis) is fingers parting at a few cm/s,
+      and `release_spin_noise` = 0.1 rad/s (sd per axis) their uneven parting, about a tenth of a
+      turn per second on a 10 cm object. What makes a drop unreliable is mostly the fall itself:
+      from 0.75-1.35 m a dropped object meets the floor at 3-5 m/s and bounces, rolls or topples
+      as its shape, centre of mass and contact decide; that is the paper's "drops are unreliable".
+    """
 
     room_size: float = Field(default=6.0, gt=1.0)
     wall_height: float = Field(default=1.0, gt=0)
@@ -87,14 +160,22 @@ class WorldConfig(Strict):
     agent_height: float = Field(default=1.5, gt=0)
     eye_height: float = Field(default=1.5, gt=0)
     field_of_view_deg: float = Field(default=90.0, gt=0, le=360)
-    visibility_range: float = Field(default=1.5, gt=0)
+    camera_pitch_deg: float = Field(default=30.0, ge=-30, le=60)  # AI2-Thor's horizon clamp
+    visibility_range: float = Field(default=1.5, gt=0)  # AI2-Thor's default visibilityDistance
     hand_reach: float = Field(default=0.45, gt=0)
     default_hand_height: float = Field(default=0.9, gt=0)
-    min_hand_height: float = Field(default=0.1, gt=0)
-    max_hand_height: float = Field(default=1.4, gt=0)
+    min_hand_height: float = Field(default=0.75, gt=0)
+    max_hand_height: float = Field(default=1.35, gt=0)
     release_noise: float = Field(default=0.05, ge=0)
+    release_spin_noise: float = Field(default=0.1, ge=0)
     time_step: float = Field(default=1.0 / 240.0, gt=0)
     max_settle_steps: int = Field(default=2000, gt=0)
+
+    @model_validator(mode="after")
+    def _check_hand(self) -> WorldConfig:
+        if self.min_hand_height > self.max_hand_height:
+            raise ValueError(f"min_hand_height {self.min_hand_height} > max_hand_height {self.max_hand_height}")
+        return self
 
 
 def load_yaml(path: Path | str) -> dict:

@@ -56,6 +56,9 @@ class ObjectState:
     movable: bool
     pickupable: bool
     shape: str = "box"
+    # the pivot's world position (AI2-Thor metadata's `position`), for movable objects: the point
+    # the hand holds; the box's axes are the pivot frame's. None where a producer does not report it.
+    pivot: Vec3 | None = None
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,14 @@
 # The object catalogue. Sizes are full extents in metres (x, y, z); for a cylinder x = y = diameter.
-# `grip` is where the hand holds the object, in its own frame, measured from its centre: a pivot
-# like Unity's in AI2-Thor. Samplers never read it; the simulator does.
+# `grip` is the object's pivot: where the hand holds it, in its own frame, measured from its box
+# centre, like a Unity pivot in AI2-Thor (perception reports the pivot's position, as AI2-Thor's
+# metadata does; the hand-designed sampler ignores it).
+# Mesh objects come from the pybullet wheel (`mesh` is relative to pybullet_data). Their `size` is
+# the bounding box after `scale` (per axis, on the file's units) and `upright` (roll, pitch, yaw
+# in radians, so that z is up); it is computed from the file, and the comment gives it. Their
+# centre of mass and inertia are the mesh's own, for the given mass (uniform density over the
+# collision hulls). Masses and materials are household ones; `behaviour` says what each tends to
+# do when dropped (tests check the rollers roll and the topplers topple). `size_class` (small <
+# 12 cm < medium < 25 cm < large, by the largest extent) is for scene generators.
 objects:
   cube:          # small, centre-gripped: the hand-designed sampler's best case
     size: [0.10, 0.10, 0.10]
@@ -58,6 +66,107 @@ objects:
     friction: 0.7
     grip: [0.0, 0.0, 0.08]
     color: [0.55, 0.4, 0.2, 1.0]
+
+  # ---- meshes from pybullet_data: landings a box model cannot predict ----
+  duck:          # rubber duck, 9.9 x 7.0 x 9.3 cm; held by its head; light and bouncy
+    shape: mesh
+    mesh: duck_vhacd.obj
+    visual_mesh: duck.obj
+    scale: [0.06, 0.06, 0.06]
+    upright: [1.5708, 0.0, 0.0]
+    mass: 0.06
+    friction: 0.8
+    restitution: 0.5
+    grip: [0.0, 0.0, 0.03]
+    color: [1.0, 0.85, 0.1, 1.0]
+    behaviour: [bounces, topples]
+  teddy:         # teddy bear, 22.8 x 18.8 x 28 cm; held by its head, centre of mass low; soft
+    shape: mesh
+    mesh: teddy2_VHACD_CHs.obj
+    scale: [0.3, 0.3, 0.3]
+    upright: [1.5708, 0.0, 0.0]
+    mass: 0.3
+    friction: 1.0
+    restitution: 0.0
+    rolling_friction: 0.01
+    spinning_friction: 0.01
+    grip: [0.0, 0.0, 0.11]
+    color: [0.6, 0.4, 0.25, 1.0]
+    behaviour: [topples, off-centre]
+  soccerball:    # a size-5 football: 22 cm, 0.43 kg; FIFA's bounce test (2 m drop, 1.2-1.65 m
+    shape: mesh  # rebound) means restitution 0.8; low rolling friction on a hard floor
+    mesh: soccerball.obj
+    scale: [0.22, 0.22, 0.22]
+    mass: 0.43
+    friction: 0.6
+    restitution: 0.8
+    rolling_friction: 0.001
+    spinning_friction: 0.001
+    grip: [0.0, 0.0, 0.0]
+    color: [0.95, 0.95, 0.95, 1.0]
+    behaviour: [rolls, bounces]
+  mug:           # ceramic mug, 8.2 x 12.2 x 10 cm with its handle; held by the handle
+    shape: mesh
+    mesh: objects/mug_col.obj
+    visual_mesh: objects/mug.obj
+    mass: 0.35
+    friction: 0.5
+    restitution: 0.1
+    grip: [0.0, 0.045, 0.0]
+    color: [0.9, 0.9, 0.8, 1.0]
+    behaviour: [topples, off-centre]
+  jenga:         # a large wooden jenga block stood on end, 3 x 5 x 15 cm; held near its top
+    shape: mesh
+    mesh: jenga/jenga.obj
+    scale: [0.03, 0.05, 0.15]
+    mass: 0.12
+    friction: 0.4
+    restitution: 0.2
+    grip: [0.0, 0.0, 0.06]
+    color: [0.85, 0.7, 0.45, 1.0]
+    behaviour: [topples, slides]
+  lego:          # a toy building brick, 6.4 x 6.4 x 4.6 cm (ABS); studs up
+    shape: mesh
+    mesh: lego/lego_vhacd.obj
+    visual_mesh: lego/lego.obj
+    scale: [0.2, 0.2, 0.2]
+    upright: [1.5708, 0.0, 0.0]
+    mass: 0.03
+    friction: 0.35
+    restitution: 0.4
+    grip: [0.0, 0.0, 0.02]
+    color: [0.85, 0.1, 0.1, 1.0]
+    behaviour: [bounces, slides]
+  domino:        # a standing domino tile, 5.1 x 1.3 x 10.2 cm; held at its top edge
+    shape: mesh
+    mesh: domino/domino.obj
+    scale: [2.0, 2.0, 2.0]
+    mass: 0.035
+    friction: 0.3
+    restitution: 0.2
+    grip: [0.0, 0.0, 0.045]
+    color: [0.1, 0.1, 0.1, 1.0]
+    behaviour: [topples]
+  bunny:         # a ceramic bunny figurine (the Stanford bunny), 9.3 x 19.7 x 14.4 cm; held by its back
+    shape: mesh
+    mesh: bunny.obj
+    scale: [0.1, 0.1, 0.1]
+    upright: [1.5708, 0.0, 0.0]
+    mass: 0.4
+    friction: 0.5
+    restitution: 0.1
+    grip: [0.0, 0.04, 0.05]
+    color: [0.8, 0.75, 0.7, 1.0]
+    behaviour: [topples, off-centre]
+  random_000:    # pybullet's random_urdfs/000 at its URDF's scale: 9 x 12 x 3.2 cm, 600 kg/m^3
+    shape: mesh
+    mesh: random_urdfs/000/000.obj
+    scale: [0.015, 0.015, 0.015]
+    mass: 0.053
+    friction: 0.5
+    restitution: 0.1
+    color: [0.5, 0.7, 0.3, 1.0]
+    behaviour: [slides]
 
 furniture:       # static (mass 0)
   sofa:

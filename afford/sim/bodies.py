@@ -1,7 +1,9 @@
 """Building the world's bodies from primitives: floor, walls, furniture, movable objects, agent.
 
-No files are loaded: every body is a box or a cylinder made with createCollisionShape +
-createVisualShape + createMultiBody on the World's own client.
+Every body is made with createCollisionShape + createVisualShape + createMultiBody on the World's
+own client: boxes and cylinders from primitives, mesh objects from OBJ files inside the pybullet
+wheel (afford.sim.meshes), shifted so that the body's link frame is the mesh's bounding-box centre,
+with the mesh's own centre of mass (`Body.com`) and inertia.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ import numpy as np
 
 from afford.config import FurnitureType, ObjectType, WorldConfig
 from afford.geometry.poses import Pose, Vec3
+from afford.sim.meshes import MeshGeometry, data_path, mesh_geometry
 from afford.sim.quiet import pybullet as p
 
 FLOOR_THICKNESS = 0.1
@@ -26,6 +29,7 @@ HAND_COLOR = (1.0, 0.85, 0.1, 1.0)
 STATIC_FRICTION = 1.0
 STATIC_RESTITUTION = 1.0
 ROUND_FRICTION = 0.002  # rolling and spinning friction of cylinders, or they never settle
+MESH_FRICTION = 0.001  # default rolling/spinning friction of meshes (a catalogue entry may set its own)
 AGENT_GROUP = 0x40  # the agent's collision filter group (pybullet uses 1 for dynamic, 2 for static)
 RAY_MASK = 0xFFFF & ~AGENT_GROUP  # rays from the agent's eye ignore the agent
 
@@ -51,6 +55,7 @@ class Body:
     shape: str = "box"
     grip: Vec3 = (0.0, 0.0, 0.0)
     pickupable: bool = False
+    com: Vec3 = (0.0, 0.0, 0.0)  # centre of mass in the body's frame (box centre); meshes only
 
     @property
     def movable(self) -> bool:
@@ -122,13 +127,27 @@ def build_furniture(client: int, name: str, type_name: str, kind: FurnitureType,
 def build_object(
     client: int, name: str, type_name: str, kind: ObjectType, pose: Pose, shape_id: int, visual_id: int
 ) -> Body:
-    """A movable object with its catalogue mass, friction and restitution; sleeping enabled."""
+    """A movable object with its catalogue mass, friction and restitution; sleeping enabled.
+    A mesh gets its own centre of mass and (diagonal) inertia; `pose` is its box centre's."""
+    com = (0.0, 0.0, 0.0)
+    extra: dict = {}
+    inertial: dict = {}
+    if kind.shape == "mesh":
+        geo = mesh_geometry_of(kind)
+        com = geo.com
+        inertial = {"baseInertialFramePosition": com}
+        extra["localInertiaDiagonal"] = [float(kind.mass * v) for v in np.diag(geo.inertia)]
     bid = p.createMultiBody(
-        kind.mass, shape_id, visual_id, pose.position, pose.orientation, physicsClientId=client
+        kind.mass, shape_id, visual_id, pose.position, pose.orientation, physicsClientId=client,
+        **inertial,
     )
-    extra = {}
-    if kind.shape == "cylinder":
-        extra = {"rollingFriction": ROUND_FRICTION, "spinningFriction": ROUND_FRICTION}
+    default_round = {"cylinder": ROUND_FRICTION, "mesh": MESH_FRICTION}.get(kind.shape)
+    rolling = kind.rolling_friction if kind.rolling_friction is not None else default_round
+    spinning = kind.spinning_friction if kind.spinning_friction is not None else default_round
+    if rolling is not None:
+        extra["rollingFriction"] = rolling
+    if spinning is not None:
+        extra["spinningFriction"] = spinning
     p.changeDynamics(
         bid,
         -1,
@@ -140,12 +159,37 @@ def build_object(
     )
     return Body(
         name, type_name, BodyKind.OBJECT, bid, shape_id, kind.half_extents, kind.shape,
-        kind.grip, kind.pickupable,
+        kind.grip, kind.pickupable, com,
     )
+
+
+def mesh_geometry_of(kind: ObjectType) -> MeshGeometry:
+    return mesh_geometry(kind.mesh, tuple(kind.scale), tuple(kind.upright))
+
+
+def mesh_shapes(client: int, kind: ObjectType) -> tuple[int, int]:
+    """Collision and visual shapes of a mesh type, framed so that the box centre is the origin."""
+    geo = mesh_geometry_of(kind)
+    frame = {"meshScale": list(geo.scale)}
+    position = [-v for v in geo.offset]
+    col = p.createCollisionShape(
+        p.GEOM_MESH, fileName=str(geo.path), collisionFramePosition=position,
+        collisionFrameOrientation=geo.orientation, physicsClientId=client, **frame,
+    )
+    visual = data_path() / kind.visual_mesh if kind.visual_mesh else geo.path
+    vis = p.createVisualShape(
+        p.GEOM_MESH, fileName=str(visual), visualFramePosition=position,
+        visualFrameOrientation=geo.orientation, rgbaColor=kind.color, physicsClientId=client, **frame,
+    )
+    if col < 0 or vis < 0:
+        raise ValueError(f"pybullet could not load the mesh {kind.mesh!r}")
+    return col, vis
 
 
 def object_shapes(client: int, kind: ObjectType) -> tuple[int, int]:
     """Collision and visual shapes of an object type (shared by every body of that type)."""
+    if kind.shape == "mesh":
+        return mesh_shapes(client, kind)
     if kind.shape == "cylinder":
         return cylinder_shapes(client, kind.size[0] / 2, kind.size[2], kind.color)
     return box_shapes(client, kind.half_extents, kind.color)

@@ -15,6 +15,7 @@ from afford.sim.quiet import pybullet as p
 
 BOX_SHRINK = 0.8  # ray targets sit at the box corners pulled this far toward the centre
 CYLINDER_SHRINK_XY = 0.6  # 0.6 * sqrt(2) < 1: a cylinder's shrunk corners lie inside it
+MESH_SHRINK = 0.4
 
 
 class Visibility(Enum):
@@ -34,7 +35,10 @@ class Sight:
 def ray_targets(body: Body, pose: Pose) -> np.ndarray:
     """The object's centre and its eight slightly shrunk box corners, in the world frame."""
     sx = sy = CYLINDER_SHRINK_XY if body.shape == "cylinder" else BOX_SHRINK
-    he = np.asarray(body.half_extents) * np.array((sx, sy, BOX_SHRINK))
+    sz = BOX_SHRINK
+    if body.shape == "mesh":  # a mesh fills its box loosely: aim nearer its centre
+        sx = sy = sz = MESH_SHRINK
+    he = np.asarray(body.half_extents) * np.array((sx, sy, sz))
     signs = np.array([(i, j, k) for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], dtype=float)
     local = np.vstack([np.zeros(3), signs * he])
     return np.asarray(pose.position) + local @ pose.rotation().T

@@ -165,23 +165,47 @@ class World:
         return self._pose(self.body(name).body_id)
 
     def _pose(self, body_id: int) -> Pose:
+        """The pose of a body's frame (its box centre). pybullet reports the centre of mass's."""
         pos, orn = p.getBasePositionAndOrientation(body_id, physicsClientId=self._client)
+        body = self._by_id.get(body_id)
+        if body is not None and body.com != (0.0, 0.0, 0.0):
+            pose = Pose(tuple(pos), tuple(orn))
+            pos = tuple(float(v) for v in np.asarray(pos) - pose.rotation() @ np.asarray(body.com))
         return Pose(tuple(pos), tuple(orn))
 
+    @staticmethod
+    def _com_position(body: B.Body, pose: Pose) -> tuple[float, float, float]:
+        """Where the centre of mass is when the body's frame is at `pose` (what pybullet takes)."""
+        if body.com == (0.0, 0.0, 0.0):
+            return tuple(pose.position)
+        return tuple(float(v) for v in np.asarray(pose.position) + pose.rotation() @ np.asarray(body.com))
+
+    def _reset_pose(self, body: B.Body, pose: Pose) -> None:
+        p.resetBasePositionAndOrientation(
+            body.body_id, self._com_position(body, pose), pose.orientation, physicsClientId=self._client
+        )
+
     def perceive(self) -> Observation:
-        """Every furniture piece and movable object as an oriented box; the agent; the hold."""
+        """Every furniture piece and movable object as AI2-Thor's metadata has it: name, type,
+        oriented bounding box (pose = its centre) and, for movable objects, the pivot's world
+        position (AI2-Thor's `position`); the agent; the hold. No mesh, mass or centre of mass."""
         states = []
         for name in self.names():
             body = self._bodies[name]
+            pose = self._pose(body.body_id)
+            pivot = None
+            if body.movable:
+                pivot = tuple(float(v) for v in np.asarray(pose.position) + pose.rotation() @ np.asarray(body.grip))
             states.append(
                 ObjectState(
                     name=name,
                     type=body.type,
-                    pose=self._pose(body.body_id),
+                    pose=pose,
                     half_extents=body.half_extents,
                     movable=body.movable,
                     pickupable=body.pickupable,
                     shape=body.shape,
+                    pivot=pivot,
                 )
             )
         return Observation(tuple(states), self._agent, self._held, self.room_size)
@@ -271,9 +295,8 @@ class World:
         self._wake(bid)
         p.stepSimulation(physicsClientId=c)  # still held: this step zeroes the woken velocity
         self._release()
-        noise = cfg.release_noise
-        linear = self._rng.normal(0.0, noise, size=2)
-        angular = self._rng.normal(0.0, 2.0 * noise, size=3)
+        linear = self._rng.normal(0.0, cfg.release_noise, size=2)
+        angular = self._rng.normal(0.0, cfg.release_spin_noise, size=3)
         p.resetBaseVelocity(
             bid, (float(linear[0]), float(linear[1]), 0.0), angular.tolist(), physicsClientId=c
         )
@@ -284,8 +307,8 @@ class World:
 
     def _held_collisions(self, body: B.Body, height: float) -> list[int]:
         pose = held_object_pose(self._agent, body.grip, self.config.hand_reach, height)
-        ignore = {body.body_id, self._agent_body.body_id}
-        return colliding_bodies(self._client, body.shape_id, body.half_extents, pose, ignore=ignore)
+        # AI2-Thor: the held object must be clear of everything, "most importantly" the agent.
+        return colliding_bodies(self._client, body.shape_id, body.half_extents, pose, ignore={body.body_id})
 
     # ---- setup helpers (no checks) ------------------------------------------------------
     def set_agent(self, pose: AgentPose) -> None:
@@ -317,7 +340,7 @@ class World:
     def _teleport(self, body: B.Body, pose: Pose) -> None:
         c = self._client
         self._wake_around(body.body_id)
-        p.resetBasePositionAndOrientation(body.body_id, pose.position, pose.orientation, physicsClientId=c)
+        self._reset_pose(body, pose)
         p.resetBaseVelocity(body.body_id, (0, 0, 0), (0, 0, 0), physicsClientId=c)
         self._wake_around(body.body_id)
 
@@ -335,7 +358,7 @@ class World:
         self._teleport(body, pose)
         self._constraint = p.createConstraint(
             body.body_id, -1, -1, -1, p.JOINT_FIXED, (0, 0, 0), (0, 0, 0),
-            pose.position, (0, 0, 0, 1), pose.orientation, physicsClientId=self._client,
+            self._com_position(body, pose), (0, 0, 0, 1), pose.orientation, physicsClientId=self._client,
         )
         p.changeConstraint(self._constraint, maxForce=HOLD_FORCE, physicsClientId=self._client)
 
@@ -347,10 +370,10 @@ class World:
         body = self._bodies[self._held]
         pose = self._held_pose()
         c = self._client
-        p.resetBasePositionAndOrientation(body.body_id, pose.position, pose.orientation, physicsClientId=c)
+        self._reset_pose(body, pose)
         p.resetBaseVelocity(body.body_id, (0, 0, 0), (0, 0, 0), physicsClientId=c)
         p.changeConstraint(
-            self._constraint, jointChildPivot=pose.position, jointChildFrameOrientation=pose.orientation,
+            self._constraint, jointChildPivot=self._com_position(body, pose), jointChildFrameOrientation=pose.orientation,
             maxForce=HOLD_FORCE, physicsClientId=c,
         )
 
@@ -444,7 +467,7 @@ class World:
             body = self._bodies[snap.holding]
             self._constraint = p.createConstraint(
                 body.body_id, -1, -1, -1, p.JOINT_FIXED, (0, 0, 0), (0, 0, 0),
-                pose.position, (0, 0, 0, 1), pose.orientation, physicsClientId=self._client,
+                self._com_position(body, pose), (0, 0, 0, 1), pose.orientation, physicsClientId=self._client,
             )
             p.changeConstraint(self._constraint, maxForce=HOLD_FORCE, physicsClientId=self._client)
         else:

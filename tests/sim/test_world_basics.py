@@ -18,7 +18,7 @@ def test_pickup_then_drop_in_front(make_world, specs):
     world = make_world([specs.obj("cube", "cube", 1.0, 0.0)], release_noise=0.0)
     assert world.pickup("cube").ok
     assert world.holding == "cube"
-    assert world.drop(0.3).ok
+    assert world.drop(0.75).ok
     assert world.holding is None
     pose = world.object_pose("cube")
     assert abs(pose.x - 0.45) < 0.01 and abs(pose.y) < 0.01
