@@ -40,3 +40,20 @@ def test_missing_and_malformed_files_are_clear(tmp_path):
     listy.write_text("- 1\n- 2\n")
     with pytest.raises(ConfigError, match="expected a mapping"):
         load_model(Catalogue, listy)
+
+
+def test_world_hand_limits_default_to_ai2thor_like_figures_and_reject_inverted_limits():
+    from afford.config import WorldConfig
+
+    cfg = WorldConfig()
+    assert cfg.min_hand_height <= cfg.default_hand_height <= cfg.max_hand_height
+    assert cfg.min_hand_height >= 0.5  # no crane: the standing agent's hand stays high
+    with pytest.raises(ValueError, match="min_hand_height"):
+        WorldConfig(min_hand_height=1.2, max_hand_height=1.0)
+
+
+def test_mesh_entry_gets_its_size_from_the_file():
+    cat = load_catalogue()
+    ball = cat.objects["soccerball"]
+    assert ball.shape == "mesh" and all(abs(s - 0.22) < 0.003 for s in ball.size)
+    assert ball.klass == "medium" and "rolls" in ball.behaviour
