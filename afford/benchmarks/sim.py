@@ -19,7 +19,6 @@ from afford.scene import FurnitureSpec, ObjectSpec, SceneSpec
 from afford.sim import World
 from afford.sim.quiet import pybullet as p
 
-DROP_TYPES = ("cube", "plank", "slab", "tallbox", "crate")
 CLEARANCE = 0.03
 
 
@@ -78,8 +77,10 @@ def drop_trials(
     cat: Catalogue, object_type: str, trials: int, noise: float, *, true_grip: bool, seed: int,
     lift: float = 0.0,
 ):
-    """Drop `object_type` over a target on the floor, its bottom CLEARANCE + lift above it (for the
-    hand-designed rule, assuming a centre grip). Returns (offsets, settle steps, toppled)."""
+    """Drop `object_type` over a target on the floor from the lowest release the hand allows (plus
+    `lift`). The hand-designed rule puts the hand over the target (grip assumed at the centre); the
+    oracle puts the object's centre over it (true grip). Returns (offsets, settle steps, toppled),
+    the offset being from the target to where the box centre comes to rest."""
     kind = cat.objects[object_type]
     hz = kind.half_extents[2]
     config = WorldConfig(release_noise=noise)
@@ -97,7 +98,7 @@ def drop_trials(
             else:  # hand-designed: the hand over the target, grip assumed at the centre
                 hand_xy = target
                 height = 2 * hz + CLEARANCE + lift
-            height = min(max(height, config.min_hand_height), config.max_hand_height)
+            height = min(max(height, config.min_hand_height + lift), config.max_hand_height)
             agent = agent_for_hand(hand_xy, yaw, config.hand_reach)
             w.set_object_pose("o", Pose.from_xyz_yaw(3.0 - 0.5, 3.0 - 0.5, hz))
             w.settle()
@@ -110,6 +111,23 @@ def drop_trials(
             toppled.append(rest.upright_cosine() < 0.9)
             steps.append(w.last_settle_steps)
     return offsets, steps, toppled
+
+
+def drop_reliability(cat: Catalogue, trials: int, noise: float) -> list[str]:
+    """One line per object type: landing offset and topple rate at the hand's lowest release."""
+    lines = [f"{'object':<12} {'hand over target (centre grip assumed)':>44} {'object centre over target (true grip)':>44}"]
+    for i, t in enumerate(cat.objects):
+        cells = []
+        for true_grip in (False, True):
+            off, _, top = drop_trials(cat, t, trials, noise, true_grip=true_grip, seed=100 + i)
+            if not off:
+                cells.append("refused")
+                continue
+            cells.append(
+                f"median {np.median(off) * 100:5.1f} cm  p90 {np.percentile(off, 90) * 100:5.1f} cm  topple {np.mean(top) * 100:3.0f}%"
+            )
+        lines.append(f"{t:<12} {cells[0]:>44} {cells[1]:>44}")
+    return lines
 
 
 def snapshot_costs(cat: Catalogue, n: int) -> tuple[float, float]:
@@ -138,7 +156,7 @@ def attempt_rates(cat: Catalogue, n: int) -> tuple[float, float]:
         t = time.perf_counter()
         for _ in range(n):
             w.restore(held)
-            w.drop(0.5)
+            w.drop(w.config.min_hand_height)
         drop = n / (time.perf_counter() - t)
     return pick, drop
 
@@ -182,23 +200,22 @@ def main(argv: list[str] | None = None) -> None:
     asleep, awake = step_costs(cat, 200 if quick else 400)
     print(f"step, 25 objects asleep: {asleep * 1e6:.0f} us; awake: {awake * 1e6:.0f} us")
     trials = 15 if quick else 40
-    print(f"\ndrops over the floor, release noise {args.noise} m/s, {trials} trials per cell")
-    print(f"{'object':<9} {'hand over target (centre grip assumed)':>40} {'object centre over target (true grip)':>40}")
+    cfg = WorldConfig(release_noise=args.noise)
+    print(f"\ndrops over the floor from the hand's lowest release ({cfg.min_hand_height} m, or as low as the "
+          f"object's bottom clears the floor), release noise {args.noise} m/s, spin {cfg.release_spin_noise} rad/s, "
+          f"{trials} trials per cell")
+    for line in drop_reliability(cat, trials, args.noise):
+        print(line)
     all_steps = []
-    for i, t in enumerate(DROP_TYPES):
-        cells = []
-        for true_grip in (False, True):
-            off, steps, top = drop_trials(cat, t, trials, args.noise, true_grip=true_grip, seed=100 + i)
-            all_steps += steps
-            cells.append(
-                f"median {np.median(off) * 100:5.1f} cm  p90 {np.percentile(off, 90) * 100:5.1f} cm  topple {np.mean(top) * 100:3.0f}%"
-            )
-        print(f"{t:<9} {cells[0]:>40} {cells[1]:>40}")
-    for lift in (0.5, 1.0):
+    for t in ("cube", "tallbox"):
+        _, steps, _ = drop_trials(cat, t, trials, args.noise, true_grip=True, seed=5)
+        all_steps += steps
+    for lift in (0.3, 0.6):
         off, _, top = drop_trials(cat, "tallbox", trials, args.noise, true_grip=True, seed=7, lift=lift)
-        print(f"tallbox released {lift + CLEARANCE:.2f} m above the floor (true grip): "
+        print(f"tallbox released {lift:.1f} m above the lowest release (true grip): "
               f"median {np.median(off) * 100:.1f} cm, topple {np.mean(top) * 100:.0f}%")
-    print(f"steps to settle after a drop: median {np.median(all_steps):.0f}, p90 {np.percentile(all_steps, 90):.0f}, max {max(all_steps)}")
+    print(f"steps to settle after a drop (cube, tallbox): median {np.median(all_steps):.0f}, "
+          f"p90 {np.percentile(all_steps, 90):.0f}, max {max(all_steps)}")
     save, restore = snapshot_costs(cat, 50)
     print(f"\nsnapshot {_ms(save)}, restore {restore * 1e6:.0f} us (25-object scene)")
     pick, drop = attempt_rates(cat, 300 if quick else 2000)

@@ -247,7 +247,7 @@ class World:
 
     def pickup(self, name: str) -> Outcome:
         """PickupObject: the hand is empty, the object pickupable and visible, and at the hand (at
-        default_hand_height) it would collide with nothing but the agent. Then it jumps there."""
+        default_hand_height) it would collide with nothing, the agent included. Then it jumps there."""
         if name not in self._bodies or not self._bodies[name].movable:
             return Outcome.failure(f"no movable object named {name!r}")
         if self._held is not None:
@@ -273,7 +273,7 @@ class World:
     def drop(self, hand_height: float | None = None) -> Outcome:
         """DropHandObject: move the hand to `hand_height`, release with a seeded velocity, settle.
         Fails if nothing is held, the height is outside [min, max]_hand_height, or the held object
-        at that height would collide with anything but the agent."""
+        at that height would collide with anything, the agent included (AI2-Thor)."""
         if self._held is None:
             return Outcome.failure("hand is empty: nothing to drop")
         cfg = self.config
