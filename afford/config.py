@@ -42,7 +42,8 @@ class ObjectType(Strict):
 
     A `mesh` object is built from a file inside the pybullet wheel (`mesh`, relative to
     pybullet_data), scaled per axis by `scale` and turned `upright` (roll, pitch, yaw, radians) so
-    that z is up. Its `size` is its bounding box after that, computed from the file when left out;
+    that z is up. Its `size` is its bounding box after that, computed from the file when left out
+(which imports afford.sim.meshes; the shipped catalogue writes it out, so loading it does not);
     its centre of mass and inertia are the mesh's own (afford.sim.meshes), never the box's.
     `size_class` and `behaviour` are for scene generators and tests (what a type is for and what
     it tends to do when dropped), never for samplers."""

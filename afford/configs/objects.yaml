@@ -4,7 +4,8 @@
 # metadata does; the hand-designed sampler ignores it).
 # Mesh objects come from the pybullet wheel (`mesh` is relative to pybullet_data). Their `size` is
 # the bounding box after `scale` (per axis, on the file's units) and `upright` (roll, pitch, yaw
-# in radians, so that z is up); it is computed from the file, and the comment gives it. Their
+# in radians, so that z is up); written here (so loading the catalogue reads no mesh file) and
+# checked against the file by tests/sim/test_meshes.py. Their
 # centre of mass and inertia are the mesh's own, for the given mass (uniform density over the
 # collision hulls). Masses and materials are household ones; `behaviour` says what each tends to
 # do when dropped (tests check the rollers roll and the topplers topple). `size_class` (small <
@@ -71,6 +72,7 @@ objects:
   duck:          # rubber duck, 9.9 x 7.0 x 9.3 cm; held by its head; light and bouncy
     shape: mesh
     mesh: duck_vhacd.obj
+    size: [0.0993, 0.0696, 0.0928]  # the file's bounding box after scale and upright
     visual_mesh: duck.obj
     scale: [0.06, 0.06, 0.06]
     upright: [1.5708, 0.0, 0.0]
@@ -83,6 +85,7 @@ objects:
   teddy:         # teddy bear, 22.8 x 18.8 x 28 cm; held by its head, centre of mass low; soft
     shape: mesh
     mesh: teddy2_VHACD_CHs.obj
+    size: [0.2282, 0.1882, 0.2796]  # the file's bounding box after scale and upright
     scale: [0.3, 0.3, 0.3]
     upright: [1.5708, 0.0, 0.0]
     mass: 0.3
@@ -96,6 +99,7 @@ objects:
   soccerball:    # a size-5 football: 22 cm, 0.43 kg; FIFA's bounce test (2 m drop, 1.2-1.65 m
     shape: mesh  # rebound) means restitution 0.8; low rolling friction on a hard floor
     mesh: soccerball.obj
+    size: [0.2202, 0.2203, 0.2216]  # the file's bounding box after scale and upright
     scale: [0.22, 0.22, 0.22]
     mass: 0.43
     friction: 0.6
@@ -108,6 +112,7 @@ objects:
   mug:           # ceramic mug, 8.2 x 12.2 x 10 cm with its handle; held by the handle
     shape: mesh
     mesh: objects/mug_col.obj
+    size: [0.0820, 0.1216, 0.1000]  # the file's bounding box after scale and upright
     visual_mesh: objects/mug.obj
     mass: 0.35
     friction: 0.5
@@ -118,6 +123,7 @@ objects:
   jenga:         # a large wooden jenga block stood on end, 3 x 5 x 15 cm; held near its top
     shape: mesh
     mesh: jenga/jenga.obj
+    size: [0.0300, 0.0500, 0.1500]  # the file's bounding box after scale and upright
     scale: [0.03, 0.05, 0.15]
     mass: 0.12
     friction: 0.4
@@ -128,6 +134,7 @@ objects:
   lego:          # a toy building brick, 6.4 x 6.4 x 4.6 cm (ABS); studs up
     shape: mesh
     mesh: lego/lego_vhacd.obj
+    size: [0.0639, 0.0639, 0.0463]  # the file's bounding box after scale and upright
     visual_mesh: lego/lego.obj
     scale: [0.2, 0.2, 0.2]
     upright: [1.5708, 0.0, 0.0]
@@ -140,6 +147,7 @@ objects:
   domino:        # a standing domino tile, 5.1 x 1.3 x 10.2 cm; held at its top edge
     shape: mesh
     mesh: domino/domino.obj
+    size: [0.0508, 0.0127, 0.1016]  # the file's bounding box after scale and upright
     scale: [2.0, 2.0, 2.0]
     mass: 0.035
     friction: 0.3
@@ -150,6 +158,7 @@ objects:
   bunny:         # a ceramic bunny figurine (the Stanford bunny), 9.3 x 19.7 x 14.4 cm; held by its back
     shape: mesh
     mesh: bunny.obj
+    size: [0.0926, 0.1975, 0.1443]  # the file's bounding box after scale and upright
     scale: [0.1, 0.1, 0.1]
     upright: [1.5708, 0.0, 0.0]
     mass: 0.4
@@ -161,6 +170,7 @@ objects:
   random_000:    # pybullet's random_urdfs/000 at its URDF's scale: 9 x 12 x 3.2 cm, 600 kg/m^3
     shape: mesh
     mesh: random_urdfs/000/000.obj
+    size: [0.0904, 0.1202, 0.0316]  # the file's bounding box after scale and upright
     scale: [0.015, 0.015, 0.015]
     mass: 0.053
     friction: 0.5

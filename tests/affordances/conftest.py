@@ -12,9 +12,16 @@ def catalogue():
     return load_catalogue()
 
 
+# The world these tests' figures were established in: the hand reaching down to 0.1 m and up to
+# 1.4 m (the world before AI2-Thor's hand limits, afford.config.WorldConfig). They test the learning
+# machinery (grip recovery, invariance, determinism), which a world parameter should not decide;
+# what learning buys in the default world is for the experiments to measure.
+LOW_HAND = {"min_hand_height": 0.1, "max_hand_height": 1.4, "release_spin_noise": 0.1}
+
+
 @pytest.fixture(scope="session")
 def world():
-    return WorldConfig()
+    return WorldConfig(**LOW_HAND)
 
 
 @pytest.fixture(scope="session")

@@ -30,6 +30,13 @@ def test_catalogue_has_at_least_eight_mesh_types_with_behaviours():
         assert 0.01 <= min(size) and max(size) <= 0.3, (name, size)  # household sizes
 
 
+@pytest.mark.parametrize("name", MESHES)
+def test_catalogue_size_of_a_mesh_is_its_files_bounding_box(name):
+    kind = load_catalogue().objects[name]
+    geo = mesh_geometry(kind.mesh, tuple(kind.scale), tuple(kind.upright))
+    assert np.allclose(kind.size, 2 * np.asarray(geo.half_extents), atol=5e-4)
+
+
 @pytest.fixture(scope="module")
 def mesh_world():
     cat = load_catalogue()
