@@ -1,65 +1,157 @@
-"""CI regression of the committed results (results/paper/, made by the command in results/README.md).
+"""CI regression of the committed reference results (results/paper/, made by results/README.md).
 
-The full paper sweep (120 episodes) does not fit CI's budget, so CI reruns a declared subset:
-the first REGRESSION_RUNS runs of every cell. Episodes are seeded by (task, distractors, run), so
-these are the very episodes recorded in the baseline, and the world, the samplers and the planner
-are deterministic; the only source of difference is a planning budget running out on a loaded
-machine. The tolerance says how much of that we accept.
+Three checks, each able to fail:
+
+1. **Replay.** A fixed sample of the committed episodes (one run of every cell and method, chosen
+   by a hash of the cell, so runs and target types vary) is run again from scratch, with models
+   learned afresh by `afford learn`'s defaults. The planning budget is counted in planner work,
+   not seconds, and the world, the samplers and the planner are seeded, so each episode must give
+   exactly its recorded success, failed step, failed action and plan length. A sampler that
+   removes (or invents) an effect changes these and fails here.
+2. **The tables are what the episodes give.** The committed tables are recomputed from the
+   committed episodes.jsonl; nothing in them may be edited by hand.
+3. **The claims hold.** `results/paper/claims.yaml` lists every comparison the README states
+   (which method beats which, in which cell, and whether significantly). Each is recomputed from
+   the committed episodes; a gap that changes sign or loses significance fails.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
-from collections import Counter
 from pathlib import Path
 
 import pytest
+import yaml
 
-from afford.affordances.models import learn_models
-from afford.config import CONFIG_DIR, REPO_ROOT, load_catalogue
+from afford.config import REPO_ROOT
 from afford.experiments.config import load_experiment_config
-from afford.experiments.sweep import run_sweep
+from afford.experiments.types import EpisodeResult, EpisodeSpec
 
 BASELINE = REPO_ROOT / "results" / "paper"
-REGRESSION_RUNS = int(os.environ.get("AFFORD_REGRESSION_RUNS", "2"))
-MAX_CELL_MOVE = 1  # successes a cell may gain or lose over its REGRESSION_RUNS episodes
-MAX_FLIPPED = 3  # episodes (of all in the subset) whose outcome may differ from the baseline
+SAMPLE_PER_CELL = int(os.environ.get("AFFORD_REGRESSION_PER_CELL", "1"))
+SIGNIFICANCE = 0.05
+COMPARED = ("success", "failed_step", "failed_action")
 
 
-def _episodes(path: Path) -> dict[tuple, dict]:
-    out = {}
-    for line in path.read_text().splitlines():
-        row = json.loads(line)
-        out[(row["task"], row["distractors"], row["method"], row["run"])] = row
-    return out
+def committed_results() -> list[EpisodeResult]:
+    lines = (BASELINE / "episodes.jsonl").read_text().splitlines()
+    return [EpisodeResult.from_json(line) for line in lines if line.strip()]
 
 
-def _successes(episodes: dict[tuple, dict]) -> Counter:
-    return Counter({key[:3]: 0 for key in episodes}) + Counter(
-        key[:3] for key, row in episodes.items() if row["success"]
-    )
+def committed_config():
+    return load_experiment_config(BASELINE / "config.yaml")
+
+
+def sample_runs(task: int, distractors: int, method: str, runs: int, k: int) -> list[int]:
+    """k distinct runs of a cell, chosen by a stable hash of the cell (not always run 0)."""
+    digest = hashlib.sha256(f"{task}/{distractors}/{method}".encode()).digest()
+    start = int.from_bytes(digest[:8], "big") % runs
+    return [(start + i * max(1, runs // k)) % runs for i in range(min(k, runs))]
+
+
+def regression_sample(results: list[EpisodeResult], runs: int) -> list[EpisodeResult]:
+    by_key = {r.key: r for r in results}
+    cells = sorted({(r.task, r.distractors, r.method) for r in results})
+    picked = []
+    for task, distractors, method in cells:
+        for run in sample_runs(task, distractors, method, runs, SAMPLE_PER_CELL):
+            picked.append(by_key[(task, distractors, method, run)])
+    return picked
+
+
+def test_regression_sample_covers_every_cell_and_method():
+    results = committed_results()
+    config = committed_config()
+    sample = regression_sample(results, config.runs)
+    cells = {(r.task, r.distractors, r.method) for r in results}
+    assert {(r.task, r.distractors, r.method) for r in sample} == cells
+    assert len({r.run for r in sample}) > 1, "the sample must not be run 0 everywhere"
+
+
+def learn_reference_models(models: Path, methods) -> Path:
+    """What results/README.md's `afford learn` makes: the default models (seed 0)."""
+    from afford.affordances.models import learn_models
+    from afford.config import load_catalogue
+
+    learn_models(load_catalogue(), models)
+    return models
+
+
+def _plan_length(result: EpisodeResult) -> int:
+    return len(result.plan or ())
 
 
 @pytest.mark.slow
-def test_rerun_of_the_paper_subset_matches_the_committed_table(tmp_path):
-    baseline_all = _episodes(BASELINE / "episodes.jsonl")
-    config = load_experiment_config(CONFIG_DIR / "experiments" / "paper.yaml").with_overrides(
-        runs=REGRESSION_RUNS
-    )
-    models = tmp_path / "models"
-    learn_models(load_catalogue(), models)  # what `afford learn` does by default (seed 0)
-    run_sweep(config, tmp_path / "run", models_dir=models, progress=False)
-    rerun = _episodes(tmp_path / "run" / "episodes.jsonl")
-    baseline = {k: v for k, v in baseline_all.items() if k[3] < REGRESSION_RUNS}
-    assert set(rerun) == set(baseline), "the subset must be episodes the baseline recorded"
-    assert all(rerun[k]["seed"] == baseline[k]["seed"] for k in rerun), "scene seeds changed"
+def test_sampled_episodes_replay_exactly(tmp_path):
+    from afford.experiments.executor import make_executor
+    from afford.experiments.sweep import default_episode_fn
 
-    flipped = sorted(k for k in rerun if rerun[k]["success"] != baseline[k]["success"])
-    moved = {cell: n - _successes(baseline)[cell] for cell, n in _successes(rerun).items()}
-    report = "\n".join(
-        f"  {k}: baseline {baseline[k]['success']} ({baseline[k]['reason']}), "
-        f"now {rerun[k]['success']} ({rerun[k]['reason']})" for k in flipped
+    config = committed_config()
+    sample = regression_sample(committed_results(), config.runs)
+    models = learn_reference_models(tmp_path / "models", config.methods)
+    specs = [EpisodeSpec.from_dict({**r.spec.to_dict(), "models_dir": str(models)}) for r in sample]
+    with make_executor("local", default_episode_fn(), workers=2, timeout=config.episode_timeout,
+                       log_path=tmp_path / "workers.log") as pool:  # fmt: skip
+        replayed = {r.key: r for r in pool.run(specs)}
+    differences = []
+    for recorded in sample:
+        now = replayed[recorded.key]
+        was = {f: getattr(recorded, f) for f in COMPARED} | {"plan_length": _plan_length(recorded)}
+        got = {f: getattr(now, f) for f in COMPARED} | {"plan_length": _plan_length(now)}
+        if was != got:
+            differences.append(f"  {recorded.key}: recorded {was} ({recorded.reason}); "
+                               f"now {got} ({now.reason})")  # fmt: skip
+    assert not differences, f"{len(differences)} of {len(sample)} episodes differ:\n" + "\n".join(
+        differences
     )
-    assert all(abs(d) <= MAX_CELL_MOVE for d in moved.values()), f"cells moved: {moved}\n{report}"
-    assert len(flipped) <= MAX_FLIPPED, f"{len(flipped)} episodes changed outcome:\n{report}"
+
+
+def test_committed_tables_are_what_the_committed_episodes_give(tmp_path):
+    from afford.experiments.tables import write_tables
+
+    config = committed_config()
+    title = f"{config.name}: success rate by task, extra objects and method"  # as run_sweep writes it
+    write_tables(committed_results(), tmp_path, title=title, tasks=config.tasks,
+                 methods=config.methods)  # fmt: skip
+    for name in ("table.csv", "table.md", "failures.csv"):
+        committed = BASELINE / name
+        if committed.exists():
+            assert (tmp_path / name).read_text() == committed.read_text(), f"{name} was not made from episodes.jsonl"
+
+
+def _claims() -> list[dict]:
+    path = BASELINE / "claims.yaml"
+    if not path.exists():
+        pytest.skip("results/paper/claims.yaml lists no claims")
+    return yaml.safe_load(path.read_text())["claims"]
+
+
+def test_every_claimed_gap_keeps_its_sign_and_significance():
+    from afford.experiments.tables import paired_comparisons, results_frame
+
+    frame = results_frame(committed_results())
+    table = paired_comparisons(frame, committed_config().methods)
+    broken = []
+    for claim in _claims():
+        better, worse = claim["better"], claim["worse"]
+        rows = table[(table.task == claim["task"]) & (table.distractors == claim["distractors"])
+                     & table.method_a.isin([better, worse]) & table.method_b.isin([better, worse])]  # fmt: skip
+        assert len(rows) == 1, f"no paired comparison for claim {claim}"
+        row = rows.iloc[0]
+        rate = {row.method_a: row.a_rate, row.method_b: row.b_rate}
+        if not rate[better] > rate[worse]:
+            broken.append(f"{claim}: {better} {rate[better]:.2f} is not above {worse} {rate[worse]:.2f}")
+        elif claim.get("significant", False) and not row.p_value < SIGNIFICANCE:
+            broken.append(f"{claim}: p = {row.p_value:.3g} is not below {SIGNIFICANCE}")
+    assert not broken, "claims in results/paper/claims.yaml no longer hold:\n" + "\n".join(broken)
+
+
+def test_claims_name_methods_and_cells_of_the_committed_run():
+    config = committed_config()
+    for claim in _claims():
+        assert claim["task"] in config.tasks and claim["distractors"] in config.distractors, claim
+        assert {claim["better"], claim["worse"]} <= set(config.methods), claim
+    json.dumps(_claims())  # plain data only
+    assert Path(BASELINE / "claims.yaml").read_text().strip()
