@@ -2,11 +2,20 @@
 
 Everything about Fast Downward (where it is, how it is called, its exit codes and its plan
 file format) lives in this module.
+
+By default the translator (the ``fast-downward.translate`` package) runs in this process and
+only the compiled search binary is started per call: a fresh Python process for the driver
+and the translator costs about 0.15 s a call, which was most of the planning time of the
+project's tasks (measured: 0.16 s per call through the driver, 0.02 s in-process, on the
+Task 1 problems of the focused algorithm). ``FastDownward(in_process=False)`` keeps the
+driver subprocess.
 """
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
+import io
 import logging
 import math
 import os
@@ -14,6 +23,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from dataclasses import dataclass
 from enum import Enum
@@ -68,6 +78,13 @@ def _driver() -> Path:
     return driver
 
 
+def _search_binary() -> Path:
+    binary = _driver().parent / "builds" / "release" / "bin" / "downward"
+    if not binary.exists():
+        raise BackendError(f"Fast Downward search binary missing at {binary}")
+    return binary
+
+
 _UNSOLVABLE = {10, 11, 12, 13}
 _TIMEOUT = {21, 23, 24}
 _MEMORY = {20, 22}
@@ -75,10 +92,16 @@ _MEMORY = {20, 22}
 
 @dataclass(frozen=True)
 class FastDownward:
-    """Fast Downward run as a subprocess in a private temporary directory."""
+    """Fast Downward in a private temporary directory.
+
+    ``in_process`` (default): the translator runs in this process (its output captured), then
+    the search binary runs as a subprocess with CPU-time and memory limits. Otherwise the whole
+    driver (``fast-downward.py``) runs as a subprocess, as the planner's first version did.
+    """
 
     planner: str = "lazy-greedy-ff-lm"
     memory_limit: str = "4G"
+    in_process: bool = True
 
     def __post_init__(self) -> None:
         if self.planner not in SEARCH_CONFIGS:
@@ -92,46 +115,157 @@ class FastDownward:
             return SearchResult(SearchStatus.TIMEOUT, None, 0.0)
         with tempfile.TemporaryDirectory(prefix="afford-fd-") as tmp:
             d = Path(tmp)
-            (d / "domain.pddl").write_text(domain_pddl)
-            (d / "problem.pddl").write_text(problem_pddl)
-            cmd = [
-                sys.executable,
-                str(_driver()),
-                "--plan-file", "sas_plan",
-                "--sas-file", "output.sas",
-                "--overall-time-limit", str(max(1, math.ceil(time_limit))),
-                "--overall-memory-limit", self.memory_limit,
-                "domain.pddl", "problem.pddl",
-                "--search", SEARCH_CONFIGS[self.planner],
-            ]  # fmt: skip
-            proc = subprocess.Popen(
-                cmd, cwd=d, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                start_new_session=True,
-            )  # fmt: skip
-            try:
-                out, _ = proc.communicate(timeout=time_limit + 0.5)
-            except subprocess.TimeoutExpired:
-                os.killpg(proc.pid, signal.SIGKILL)
-                proc.communicate()
-                log.debug("Fast Downward killed after %.1f s", time_limit)
-                return SearchResult(SearchStatus.TIMEOUT, None, time.monotonic() - start)
-            elapsed = time.monotonic() - start
-            code = proc.returncode
-            log.debug("Fast Downward exit %s in %.2f s", code, elapsed)
-            if code in (0, 1, 2, 3):
-                return SearchResult(SearchStatus.SOLVED, parse_plan((d / "sas_plan").read_text()), elapsed)
-            if code in _UNSOLVABLE:
-                return SearchResult(SearchStatus.UNSOLVABLE, None, elapsed)
-            if code in _TIMEOUT:
-                return SearchResult(SearchStatus.TIMEOUT, None, elapsed)
-            if code in _MEMORY:
-                return SearchResult(SearchStatus.OUT_OF_MEMORY, None, elapsed)
-            killed = {-signal.SIGXCPU, -signal.SIGKILL, 256 - signal.SIGXCPU, 256 - signal.SIGKILL}
-            if code in killed:  # a component hit the CPU-time limit
-                return SearchResult(SearchStatus.TIMEOUT, None, elapsed)
-            kind = {31: "rejected the generated PDDL", 33: "rejected the search configuration",
-                    34: "does not support a feature of this domain"}.get(code, "failed")  # fmt: skip
-            raise BackendError(f"Fast Downward {kind} (exit {code}):\n{out[-3000:]}")
+            if self.in_process:
+                return self._search_in_process(d, domain_pddl, problem_pddl, time_limit, start)
+            return self._search_driver(d, domain_pddl, problem_pddl, time_limit, start)
+
+    # -- translator in this process, search binary as a subprocess ---------------------------
+    def _search_in_process(
+        self, d: Path, domain_pddl: str, problem_pddl: str, time_limit: float, start: float
+    ) -> SearchResult:
+        try:
+            sas = translate(domain_pddl, problem_pddl, time_limit=time_limit)
+        except TranslateTimeout:
+            return SearchResult(SearchStatus.TIMEOUT, None, time.monotonic() - start)
+        except MemoryError:
+            return SearchResult(SearchStatus.OUT_OF_MEMORY, None, time.monotonic() - start)
+        remaining = time_limit - (time.monotonic() - start)
+        if remaining <= 0:
+            return SearchResult(SearchStatus.TIMEOUT, None, time.monotonic() - start)
+        (d / "output.sas").write_text(sas)
+        cmd = [str(_search_binary()), "--search", SEARCH_CONFIGS[self.planner],
+               "--internal-plan-file", "sas_plan"]  # fmt: skip
+        limits = _limits(math.ceil(remaining), _memory_bytes(self.memory_limit))
+        with open(d / "output.sas") as stdin:
+            return self._run(cmd, d, remaining, start, stdin=stdin, preexec_fn=limits)
+
+    # -- the whole driver as a subprocess ----------------------------------------------------
+    def _search_driver(
+        self, d: Path, domain_pddl: str, problem_pddl: str, time_limit: float, start: float
+    ) -> SearchResult:
+        (d / "domain.pddl").write_text(domain_pddl)
+        (d / "problem.pddl").write_text(problem_pddl)
+        cmd = [
+            sys.executable,
+            str(_driver()),
+            "--plan-file", "sas_plan",
+            "--sas-file", "output.sas",
+            "--overall-time-limit", str(max(1, math.ceil(time_limit))),
+            "--overall-memory-limit", self.memory_limit,
+            "domain.pddl", "problem.pddl",
+            "--search", SEARCH_CONFIGS[self.planner],
+        ]  # fmt: skip
+        return self._run(cmd, d, time_limit, start)
+
+    def _run(self, cmd: list[str], d: Path, time_limit: float, start: float, **popen) -> SearchResult:
+        proc = subprocess.Popen(
+            cmd, cwd=d, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+            start_new_session=True, **popen,
+        )  # fmt: skip
+        try:
+            out, _ = proc.communicate(timeout=time_limit + 0.5)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.communicate()
+            log.debug("Fast Downward killed after %.1f s", time_limit)
+            return SearchResult(SearchStatus.TIMEOUT, None, time.monotonic() - start)
+        elapsed = time.monotonic() - start
+        code = proc.returncode
+        log.debug("Fast Downward exit %s in %.3f s", code, elapsed)
+        if code in (0, 1, 2, 3):
+            return SearchResult(SearchStatus.SOLVED, parse_plan((d / "sas_plan").read_text()), elapsed)
+        if code in _UNSOLVABLE:
+            return SearchResult(SearchStatus.UNSOLVABLE, None, elapsed)
+        if code in _TIMEOUT:
+            return SearchResult(SearchStatus.TIMEOUT, None, elapsed)
+        if code in _MEMORY:
+            return SearchResult(SearchStatus.OUT_OF_MEMORY, None, elapsed)
+        killed = {-signal.SIGXCPU, -signal.SIGKILL, 256 - signal.SIGXCPU, 256 - signal.SIGKILL}
+        if code in killed:  # a component hit the CPU-time limit
+            return SearchResult(SearchStatus.TIMEOUT, None, elapsed)
+        kind = {31: "rejected the generated PDDL", 33: "rejected the search configuration",
+                34: "does not support a feature of this domain"}.get(code, "failed")  # fmt: skip
+        raise BackendError(f"Fast Downward {kind} (exit {code}):\n{out[-3000:]}")
+
+
+def _memory_bytes(limit: str) -> int:
+    units = {"K": 2**10, "M": 2**20, "G": 2**30}
+    text = limit.strip().upper()
+    if text and text[-1] in units:
+        return int(float(text[:-1]) * units[text[-1]])
+    return int(text)
+
+
+def _limits(cpu_seconds: int, memory: int):
+    def apply() -> None:  # runs in the child between fork and exec
+        import resource
+
+        resource.setrlimit(resource.RLIMIT_CPU, (max(1, cpu_seconds), max(1, cpu_seconds) + 1))
+        resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
+
+    return apply
+
+
+class TranslateTimeout(Exception):
+    """The in-process translator ran past its time limit."""
+
+
+_TRANSLATOR_LOCK = threading.Lock()
+
+
+def translate(domain_pddl: str, problem_pddl: str, *, time_limit: float = math.inf) -> str:
+    """Fast Downward's translator, in this process: PDDL text in, SAS text out.
+
+    The translator keeps its options in a module global and prints its progress; both are
+    handled here (a lock, captured output). In the main thread a timer interrupts it after
+    ``time_limit`` (raising :class:`TranslateTimeout`); elsewhere it runs to completion.
+    """
+    from fast_downward.translate import main as fd_main
+    from fast_downward.translate import normalize, options
+    from fast_downward.translate.pddl_parser import lisp_parser, parse_error, parsing_functions
+
+    with _TRANSLATOR_LOCK, _alarm(time_limit):
+        if options.options is None:
+            options.set_options(["domain.pddl", "problem.pddl"])
+        captured = io.StringIO()
+        try:
+            with contextlib.redirect_stdout(captured):
+                domain = lisp_parser.parse_nested_list(domain_pddl.splitlines())
+                problem = lisp_parser.parse_nested_list(problem_pddl.splitlines())
+                task = parsing_functions.parse_task(domain, problem)
+                normalize.normalize(task)
+                sas_task = fd_main.pddl_to_sas(task)
+                out = io.StringIO()
+                sas_task.output(out)
+        except (parse_error.ParseError, SystemExit, AssertionError, KeyError, ValueError) as exc:
+            raise BackendError(
+                f"Fast Downward's translator rejected the generated PDDL: {exc!r}\n"
+                f"{captured.getvalue()[-2000:]}"
+            ) from exc
+    return out.getvalue()
+
+
+@contextlib.contextmanager
+def _alarm(seconds: float):
+    usable = (
+        math.isfinite(seconds)
+        and threading.current_thread() is threading.main_thread()
+        and signal.getsignal(signal.SIGALRM) in (signal.SIG_DFL, None)
+    )
+    if not usable:
+        yield
+        return
+
+    def fire(signum, frame):
+        raise TranslateTimeout
+
+    signal.signal(signal.SIGALRM, fire)
+    signal.setitimer(signal.ITIMER_REAL, max(seconds, 1e-3))
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, signal.SIG_DFL)
 
 
 def parse_plan(text: str) -> tuple[tuple[str, tuple[str, ...]], ...]:
