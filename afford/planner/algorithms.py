@@ -7,7 +7,7 @@ from collections import deque
 from dataclasses import dataclass
 
 from afford.planner.backend import SearchStatus
-from afford.planner.engine import Check, Engine, GroundPlan, TimeUp
+from afford.planner.engine import BudgetSpent, Check, Engine, GroundPlan, TimeUp
 from afford.planner.evaluate import Evaluator, FactIndex, _typed
 from afford.planner.logic import Fact
 from afford.planner.solution import Status
@@ -139,6 +139,7 @@ class Focused:
     def run(self) -> Outcome:
         engine = self.engine
         level = 1
+        raised_with_disabled = 0  # levels raised while instances are disabled (at most 2)
         while True:
             _tick(engine, self.max_iterations)
             closure = self.closure(level)
@@ -160,9 +161,14 @@ class Focused:
             if result.status is SearchStatus.OUT_OF_MEMORY:
                 return Outcome(Status.OUT_OF_MEMORY, message="the search ran out of memory")
             if result.status is not SearchStatus.SOLVED:
-                if self.disabled:
+                if self.disabled and closure.capped and raised_with_disabled < 2 and level < self.max_level:
+                    log.debug("focused: no optimistic plan; one level up before re-enabling instances")
+                    raised_with_disabled += 1
+                    level += 1
+                elif self.disabled:
                     log.debug("focused: no optimistic plan; re-enabling %d instance(s)", len(self.disabled))
                     self.disabled.clear()
+                    raised_with_disabled = 0
                 elif self.focus is not None and self.focus_failures >= 1:
                     self.widen()
                     self.focus_failures = 0
@@ -202,9 +208,24 @@ class Focused:
                   [f.pddl() for f in check.culprits])  # fmt: skip
         culprits = {r for f in check.culprits for a in f.args for r in engine.roots.get(a, frozenset())}
         if self.focus is not None and not culprits <= self.focus:
-            log.debug("focused: plan blocked by values outside the focus; adding %d", len(culprits - self.focus))
-            self.focus |= culprits
+            # with each culprit, the values it shares init facts with (its pose, its regions)
+            added = culprits.union(*(g for g in self._groups if g & culprits)) - self.focus
+            log.debug("focused: plan blocked by values outside the focus; adding %d", len(added))
+            self.focus |= added
+        if check.failed_step is not None and check.failed_step < len(bound):
+            self.disable_makers(bound[check.failed_step][1])
         return None
+
+    def disable_makers(self, args: tuple[str, ...]) -> None:
+        """A bound step failed: stop offering further calls of the instances that made its
+        values as placeholders, until no optimistic plan is left (then every instance is
+        re-enabled). Without this the search proposes the same step again with the next sample
+        of each instance: in a boxed-in start, one more walk through the blocker per search."""
+        keys = {self.engine.made_by[a] for a in args if a in self.engine.made_by}
+        new = keys - self.disabled
+        if new:
+            log.debug("focused: the failed step's values came from %d instance(s); disabling them", len(new))
+            self.disabled |= new
 
     def stream_plan(self, support: tuple[Fact, ...], producer: dict[Fact, OptNode]) -> list[OptNode]:
         order: list[OptNode] = []
@@ -315,7 +336,7 @@ class Focused:
                 elif spec.is_test:
                     continue  # optimistic: the search domain treats it as passing
                 else:
-                    c = 1 + sum(comp.get(f, engine.complexity.get(f, 0)) for f in dom)
+                    c = 1 + max((comp.get(f, engine.complexity.get(f, 0)) for f in dom), default=0)
                 if c > level:
                     capped = True
                     continue
@@ -421,12 +442,15 @@ def shorten(engine: Engine, outcome: Outcome) -> Outcome:
         return outcome
     plan, check = list(outcome.plan), outcome.check
     i = len(plan) - 1
-    while i >= 0 and engine.remaining() > 0:
-        candidate = plan[:i] + plan[i + 1 :]
-        c = engine.check_plan(candidate, engine.real, lazy_tests=True)
-        if c.ok:
-            plan, check = candidate, c
-        i -= 1
+    try:
+        while i >= 0:
+            candidate = plan[:i] + plan[i + 1 :]
+            c = engine.check_plan(candidate, engine.real, lazy_tests=True)
+            if c.ok:
+                plan, check = candidate, c
+            i -= 1
+    except TimeUp:
+        log.debug("no time left to shorten the plan further")
     if len(plan) < len(outcome.plan):
         log.debug("removed %d unneeded step(s) from the plan", len(outcome.plan) - len(plan))
     return Outcome(outcome.status, plan, check, outcome.message)
@@ -438,6 +462,8 @@ def run_algorithm(name: str, engine: Engine, *, max_iterations: int | None) -> O
             return shorten(engine, incremental(engine, max_iterations=max_iterations))
         return shorten(engine, Focused(engine, max_iterations=max_iterations).run())
     except TimeUp:
-        return Outcome(Status.TIMEOUT, message="max_time reached")
+        return Outcome(Status.TIMEOUT, message="max_time reached (the wall-clock safety limit)")
+    except BudgetSpent as spent:
+        return Outcome(Status.BUDGET_EXHAUSTED, message=f"planning budget spent: {spent.what}")
     except IterationLimit:
         return Outcome(Status.ITERATION_LIMIT, message="max_iterations reached")

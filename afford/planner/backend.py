@@ -135,7 +135,8 @@ class FastDownward:
         (d / "output.sas").write_text(sas)
         cmd = [str(_search_binary()), "--search", SEARCH_CONFIGS[self.planner],
                "--internal-plan-file", "sas_plan"]  # fmt: skip
-        limits = _limits(math.ceil(remaining), _memory_bytes(self.memory_limit))
+        cpu = math.ceil(remaining) if math.isfinite(remaining) else None
+        limits = _limits(cpu, _memory_bytes(self.memory_limit))
         with open(d / "output.sas") as stdin:
             return self._run(cmd, d, remaining, start, stdin=stdin, preexec_fn=limits)
 
@@ -150,7 +151,8 @@ class FastDownward:
             str(_driver()),
             "--plan-file", "sas_plan",
             "--sas-file", "output.sas",
-            "--overall-time-limit", str(max(1, math.ceil(time_limit))),
+            *(("--overall-time-limit", str(max(1, math.ceil(time_limit))))
+              if math.isfinite(time_limit) else ()),
             "--overall-memory-limit", self.memory_limit,
             "domain.pddl", "problem.pddl",
             "--search", SEARCH_CONFIGS[self.planner],
@@ -163,7 +165,7 @@ class FastDownward:
             start_new_session=True, **popen,
         )  # fmt: skip
         try:
-            out, _ = proc.communicate(timeout=time_limit + 0.5)
+            out, _ = proc.communicate(timeout=time_limit + 0.5 if math.isfinite(time_limit) else None)
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, signal.SIGKILL)
             proc.communicate()
@@ -196,11 +198,12 @@ def _memory_bytes(limit: str) -> int:
     return int(text)
 
 
-def _limits(cpu_seconds: int, memory: int):
+def _limits(cpu_seconds: int | None, memory: int):
     def apply() -> None:  # runs in the child between fork and exec
         import resource
 
-        resource.setrlimit(resource.RLIMIT_CPU, (max(1, cpu_seconds), max(1, cpu_seconds) + 1))
+        if cpu_seconds is not None:
+            resource.setrlimit(resource.RLIMIT_CPU, (max(1, cpu_seconds), max(1, cpu_seconds) + 1))
         resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
 
     return apply

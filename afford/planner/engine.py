@@ -32,12 +32,39 @@ class Check:
 
 
 class TimeUp(Exception):
-    """Raised inside the engine when the deadline passes."""
+    """Raised inside the engine when the deadline passes (the hard safety limit)."""
+
+
+class BudgetSpent(Exception):
+    """Raised inside the engine when the planning budget (counted in work) is spent."""
+
+    def __init__(self, what: str):
+        super().__init__(what)
+        self.what = what
+
+
+@dataclass(frozen=True)
+class Budget:
+    """How much planner work one solve may do; ``None`` means unbounded.
+
+    Counted in work, not seconds, so the same problem and seed stop at the same point on a quiet
+    or a loaded machine. ``max_search_calls`` bounds the Fast Downward calls (each one a
+    translation plus a search: where planning time goes); ``max_stream_calls`` bounds the calls
+    of the user's stream functions, summed over every stream (sampling work). A call that
+    would exceed either is not made.
+    """
+
+    max_search_calls: int | None = None
+    max_stream_calls: int | None = None
 
 
 class Engine:
-    def __init__(self, task: Task, backend: SearchBackend, deadline: float, stats: Stats):
+    def __init__(
+        self, task: Task, backend: SearchBackend, deadline: float, stats: Stats, budget: Budget = Budget()
+    ):
         self.task = task
+        self.budget = budget
+        self.stream_calls = 0
         self.backend = backend
         self.deadline = deadline
         self.stats = stats
@@ -66,6 +93,7 @@ class Engine:
             a.predicate for spec in task.streams.values() if not spec.is_test for a in spec.domain
         )
         self.log: list[Fact] = list(task.init)  # every real fact, in the order it became known
+        self.made_by: dict[str, tuple[str, tuple[str, ...]]] = {}  # value -> key of its first instance
         for spec in task.streams.values():
             stats.streams.setdefault(spec.name, StreamStats())
 
@@ -77,6 +105,10 @@ class Engine:
         if self.remaining() <= 0:
             raise TimeUp
 
+    def streams_left(self) -> bool:
+        limit = self.budget.max_stream_calls
+        return limit is None or self.stream_calls < limit
+
     # -- streams ----------------------------------------------------------------------------
     def instance(self, spec: StreamSpec, inputs: tuple[str, ...]) -> StreamInstance:
         key = (spec.name, inputs)
@@ -84,7 +116,7 @@ class Engine:
         if inst is None:
             binding = dict(zip(spec.inputs, inputs, strict=True))
             dom = [Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)) for a in spec.domain]
-            base = sum(self.complexity.get(f, 0) for f in dom)
+            base = max((self.complexity.get(f, 0) for f in dom), default=0)
             values = tuple(self.task.table.value_of(n) for n in inputs)
             inst = StreamInstance(spec, inputs, values, self.task.stream_fns[spec.name], base)
             self.instances[key] = inst
@@ -107,6 +139,9 @@ class Engine:
     def call(self, inst: StreamInstance) -> list[tuple[str, ...]]:
         """Call a stream instance once; add its certified facts to the real facts."""
         self.check_time()
+        if not self.streams_left():
+            raise BudgetSpent(f"max_stream_calls={self.budget.max_stream_calls} stream calls made")
+        self.stream_calls += 1
         st = self.stats.streams[inst.spec.name]
         t0 = time.monotonic()
         try:
@@ -126,6 +161,7 @@ class Engine:
             names = tuple(table.name_of(v) for v in values)
             for n in names:
                 self.roots.setdefault(n, in_roots)
+                self.made_by.setdefault(n, inst.key)
             out_names.append(names)
             inst.results.append(names)
             binding = dict(zip(inst.spec.inputs, inst.inputs, strict=True))
@@ -156,7 +192,7 @@ class Engine:
             if not all(f in self.real for f in dom):
                 continue
             inst = self.instance(spec, inputs)
-            if inst.calls == 0 and self.remaining() > 0:
+            if inst.calls == 0 and self.remaining() > 0 and self.streams_left():
                 self.call(inst)
             if fact in self.real:
                 return
@@ -222,7 +258,11 @@ class Engine:
 
     # -- search -----------------------------------------------------------------------------
     def search(self, facts: Iterable[Fact]) -> SearchResult:
+        """One Fast Downward call. Its own timeout is the hard safety limit (never 'no plan')."""
         self.check_time()
+        limit = self.budget.max_search_calls
+        if limit is not None and self.stats.search_calls >= limit:
+            raise BudgetSpent(f"max_search_calls={limit} searches made")
         text = self.problem_text(facts)
         self.stats.search_calls += 1
         if self._domain_text is None:
@@ -230,7 +270,7 @@ class Engine:
         result = self.backend.search(self._domain_text, text, time_limit=self.remaining())
         self.stats.search_time += result.time
         log.debug("search %d: %s (%.2f s)", self.stats.search_calls, result.status.value, result.time)
-        if result.status is SearchStatus.TIMEOUT and self.remaining() <= 0.5:
+        if result.status is SearchStatus.TIMEOUT:
             raise TimeUp
         return result
 

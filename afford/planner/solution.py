@@ -11,7 +11,8 @@ class Status(Enum):
     SOLVED = "solved"
     UNSOLVABLE = "unsolvable"  # proven: no plan exists with the streams' possible outputs
     UNREACHABLE = "unreachable"  # the goal cannot be reached even optimistically (see message)
-    TIMEOUT = "timeout"
+    BUDGET_EXHAUSTED = "budget exhausted"  # the work budget (search or stream calls) is spent
+    TIMEOUT = "timeout"  # the wall-clock safety limit (max_time) was reached
     ITERATION_LIMIT = "iteration limit"
     OUT_OF_MEMORY = "out of memory"
 

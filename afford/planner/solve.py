@@ -11,7 +11,7 @@ import numpy as np
 from afford.planner.algorithms import run_algorithm
 from afford.planner.analysis import unreachable_goal_facts
 from afford.planner.backend import FastDownward, SearchBackend
-from afford.planner.engine import Engine
+from afford.planner.engine import Budget, Engine
 from afford.planner.errors import PlannerError
 from afford.planner.problem import PDDLProblem, compile_problem
 from afford.planner.solution import Action, Solution, Stats, Status
@@ -30,6 +30,8 @@ def solve(
     unit_costs: bool = True,
     planner: str = "lazy-greedy-ff-lm",
     max_iterations: int | None = None,
+    max_search_calls: int | None = None,
+    max_stream_calls: int | None = None,
     verbose: bool = False,
     rng: np.random.Generator | None = None,
     backend: SearchBackend | None = None,
@@ -38,6 +40,20 @@ def solve(
 
     Raises :class:`PlannerError` subclasses for problems the caller must fix (malformed PDDL,
     unbound streams, bad facts, a stream producing the wrong number of outputs).
+
+    The budget is counted in planner work, so a problem and its streams' seed give the same
+    plan and the same ``stats`` counters on a quiet or a loaded machine:
+
+    - ``max_search_calls``: Fast Downward calls. Each one is a translation plus a search, the
+      unit planning time is spent in, and the one every algorithm iterates on;
+    - ``max_stream_calls``: calls of the stream functions, summed over streams (sampling work,
+      which can dominate when samplers reject many candidates);
+    - ``max_iterations``: the algorithm's outer iterations.
+
+    Running out of any of these ends with ``Status.BUDGET_EXHAUSTED`` (``ITERATION_LIMIT`` for
+    iterations). ``max_time`` (seconds, may be ``math.inf``) is only a hard safety limit and
+    ends with ``Status.TIMEOUT``; a Fast Downward call that hits it also ends the solve with
+    TIMEOUT, never as "no plan", so whatever finishes inside ``max_time`` is independent of it.
 
     The search is deterministic; ``rng`` is accepted for API symmetry and is not drawn from
     (streams own their randomness). Plans are scored by length (``unit_costs``); the first
@@ -59,7 +75,8 @@ def solve(
         stats.total_time = time.monotonic() - start
         log.warning("%s", stats.message)
         return Solution(None, math.inf, (), stats)
-    engine = Engine(task, backend, start + max_time, stats)
+    budget = Budget(max_search_calls=max_search_calls, max_stream_calls=max_stream_calls)
+    engine = Engine(task, backend, start + max_time, stats, budget)
     outcome = run_algorithm(algorithm, engine, max_iterations=max_iterations)
     stats.status = outcome.status
     stats.message = outcome.message
