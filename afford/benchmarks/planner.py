@@ -1,11 +1,20 @@
-"""Planning time of incremental vs focused as irrelevant objects are added.
+"""Planning time on the project's tasks, and of incremental vs focused as irrelevant objects grow.
 
-    python -m afford.benchmarks.planner [--reps 3] [--sizes 0,10,30,100]
+    python -m afford.benchmarks.planner [--seeds 20] [--methods hand,learned] [--skip-toys]
 
-Problems: the 1-D blocker problem (8 steps) and the afford-shaped toy with the mid-air goal
-(a support must be dropped under the goal first, 8 steps). Each cell is the median wall time
-over ``reps`` seeds; unsolved runs count as the time limit. Incremental is only run up to
+Part 1, the project's tasks (the issue's targets): Tasks 1-3 built exactly as an episode
+builds them (scene, perception, samplers, streams), with ``--distractors`` extra objects
+(default 20), planned with the focused algorithm; per task and method the median and the
+maximum planning time over ``--seeds`` seeds, how many solved, and how many took over 5 s.
+Targets: Tasks 1 and 3 median <= 0.1 s, Task 2 median <= 0.3 s and none over 5 s.
+
+Part 2, toys (the scaling target): the 1-D blocker problem and the afford-shaped toys, with
+0 .. 100 irrelevant objects; median time over ``--reps`` seeds, and the ratio
+focused(100) / focused(0) (target <= 1.5). Incremental is only run up to
 ``--incremental-max`` extra objects, since its grounding grows quadratically.
+
+Unsolved runs count as their full time. The machine's load shows in every number: run it on a
+quiet machine, and compare medians and ratios, not single runs.
 """
 
 from __future__ import annotations
@@ -17,6 +26,56 @@ import time
 from afford.planner import Status, solve
 
 
+# -- part 1: the project's tasks -------------------------------------------------------------
+def task_problem(task: int, distractors: int, seed: int, method: str, models_dir: str | None):
+    """The PDDLProblem an episode of (task, distractors, seed, method) plans (no execution)."""
+    from afford.affordances.registry import make_sampler
+    from afford.config import load_catalogue
+    from afford.domain.problem import build_problem
+    from afford.domain.scenes import generate
+    from afford.domain.tasks import load_task, task_config_path
+    from afford.experiments.episode import episode_rngs
+    from afford.experiments.types import EpisodeSpec
+    from afford.sim import World
+
+    catalogue = load_catalogue()
+    spec = EpisodeSpec(task=task, distractors=distractors, method=method, run=0, seed=seed,
+                       models_dir=models_dir)  # fmt: skip
+    config = load_task(task_config_path(task), catalogue).model_copy(update={"distractors": distractors})
+    instance = generate(config, catalogue, seed=seed)
+    world_rng, sampler_rng = episode_rngs(spec)
+    sampler = make_sampler(method, world=config.world, models_dir=models_dir)
+    with World(instance.scene, catalogue, config.world, rng=world_rng) as world:
+        obs = world.perceive()
+    return build_problem(instance, obs, sampler, config.world, rng=sampler_rng)
+
+
+def bench_tasks(tasks, methods, distractors: int, seeds: int, max_time: float) -> None:
+    models_dir = None
+    if "learned" in methods:
+        from afford.affordances.models import ensure_models
+
+        models_dir = str(ensure_models(None))
+    print(f"Part 1: focused planning time, {distractors} extra objects, seeds 0..{seeds - 1}; "
+          f"max_time {max_time:g} s")  # fmt: skip
+    print(f"{'task':>4} {'method':<8} {'median':>8} {'max':>8} {'solved':>8} {'>5 s':>5} "
+          f"{'searches (median)':>18}")  # fmt: skip
+    for task in tasks:
+        for method in methods:
+            times, searches, solved = [], [], 0
+            for seed in range(seeds):
+                problem = task_problem(task, distractors, seed, method, models_dir)
+                t0 = time.perf_counter()
+                solution = solve(problem, "focused", max_time=max_time)
+                times.append(time.perf_counter() - t0)
+                searches.append(solution.stats.search_calls)
+                solved += solution.stats.status is Status.SOLVED
+            over = sum(t > 5.0 for t in times)
+            print(f"{task:>4} {method:<8} {statistics.median(times):7.3f}s {max(times):7.2f}s "
+                  f"{solved:>4}/{seeds:<3} {over:>5} {statistics.median(searches):>18g}", flush=True)  # fmt: skip
+
+
+# -- part 2: toys ----------------------------------------------------------------------------
 def _one_d(n: int, seed: int):
     from tests.planner.one_d import make_problem, make_world
 
@@ -46,34 +105,49 @@ def run(problem_builder, algorithm: str, n: int, reps: int, max_time: float) -> 
     return statistics.median(times), solved
 
 
+def bench_toys(problems, sizes, reps: int, max_time: float, incremental_max: int) -> None:
+    print(f"Part 2: toys, median planning time over {reps} seeds (solved/{reps}); max_time {max_time:g} s")
+    print(f"{'problem':<16} {'extra':>5}  {'incremental':>16}  {'focused':>16}")
+    for name in problems:
+        builder = PROBLEMS[name]
+        focused_at: dict[int, float] = {}
+        for n in sizes:
+            if n <= incremental_max:
+                t, ok = run(builder, "incremental", n, reps, max_time)
+                inc = f"{t:7.2f} s ({ok}/{reps})"
+            else:
+                inc = "not run (capped)"
+            t, ok = run(builder, "focused", n, reps, max_time)
+            focused_at[n] = t
+            print(f"{name:<16} {n:>5}  {inc:>16}  {t:7.2f} s ({ok}/{reps})", flush=True)
+        if sizes[0] in focused_at and sizes[-1] in focused_at and focused_at[sizes[0]] > 0:
+            ratio = focused_at[sizes[-1]] / focused_at[sizes[0]]
+            print(f"{name:<16} focused({sizes[-1]}) / focused({sizes[0]}) = {ratio:.2f}")
+    print(f"incremental is not run above {incremental_max} extra objects: its stream instances "
+          "and the facts it hands Fast Downward grow quadratically with them.")
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--tasks", default="1,2,3")
+    parser.add_argument("--methods", default="hand,learned")
+    parser.add_argument("--distractors", type=int, default=20)
+    parser.add_argument("--seeds", type=int, default=20)
+    parser.add_argument("--task-max-time", type=float, default=60.0)
+    parser.add_argument("--skip-tasks", action="store_true")
+    parser.add_argument("--skip-toys", action="store_true")
     parser.add_argument("--reps", type=int, default=3)
     parser.add_argument("--sizes", default="0,10,30,100")
     parser.add_argument("--max-time", type=float, default=15.0)
     parser.add_argument("--incremental-max", type=int, default=10)
     parser.add_argument("--problems", default=",".join(PROBLEMS))
     args = parser.parse_args(argv)
-    sizes = [int(s) for s in args.sizes.split(",")]
-    print(f"median planning time over {args.reps} seeds (solved/{args.reps}); max_time {args.max_time:g} s")
-    print(f"{'problem':<16} {'extra':>5}  {'incremental':>16}  {'focused':>16}")
-    for name in args.problems.split(","):
-        builder = PROBLEMS[name]
-        focused_at: dict[int, float] = {}
-        for n in sizes:
-            if n <= args.incremental_max:
-                t, ok = run(builder, "incremental", n, args.reps, args.max_time)
-                inc = f"{t:7.2f} s ({ok}/{args.reps})"
-            else:
-                inc = "not run (capped)"
-            t, ok = run(builder, "focused", n, args.reps, args.max_time)
-            focused_at[n] = t
-            print(f"{name:<16} {n:>5}  {inc:>16}  {t:7.2f} s ({ok}/{args.reps})", flush=True)
-        if sizes[0] in focused_at and sizes[-1] in focused_at and focused_at[sizes[0]] > 0:
-            ratio = focused_at[sizes[-1]] / focused_at[sizes[0]]
-            print(f"{name:<16} focused({sizes[-1]}) / focused({sizes[0]}) = {ratio:.2f}")
-    print(f"incremental is not run above {args.incremental_max} extra objects: its stream instances "
-          "and the facts it hands Fast Downward grow quadratically with them.")
+    if not args.skip_tasks:
+        bench_tasks([int(t) for t in args.tasks.split(",")], args.methods.split(","), args.distractors,
+                    args.seeds, args.task_max_time)  # fmt: skip
+    if not args.skip_toys:
+        bench_toys(args.problems.split(","), [int(s) for s in args.sizes.split(",")], args.reps,
+                   args.max_time, args.incremental_max)  # fmt: skip
 
 
 if __name__ == "__main__":

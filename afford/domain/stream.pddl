@@ -29,6 +29,7 @@
   (:stream plan-motion
     :inputs (?q1 ?q2)
     :domain (and (Conf ?q1) (Conf ?q2))
+    :fluents (AtPose)
     :outputs (?t)
     :certified (and (Traj ?t) (Motion ?q1 ?t ?q2)))
 

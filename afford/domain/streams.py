@@ -133,8 +133,12 @@ class StreamContext:
                 return value
         return None
 
-    def plan_motion(self, q1: AgentPose, q2: AgentPose):
+    def plan_motion(self, q1: AgentPose, q2: AgentPose, fluents=()):
         # Paths in order of preference, each avoiding the furniture:
+        #  0. given a state (`fluents`: its AtPose facts; a held object has none), first the path
+        #     around every movable where it is in that state, or nothing (a failed call: the
+        #     planner learns the move is blocked in that state). Later calls, and calls without
+        #     a state, go on with the paths that ignore the state:
         #  1. around every movable where it was perceived and where streams may put one;
         #  2. the same but through one of the movables that block the furniture-only path (the
         #     one a plan would move out of the way), then through all of them;
@@ -144,6 +148,14 @@ class StreamContext:
         all_movables = frozenset(o.name for o in self.obs.movable)
         placed = tuple(self._placed)
         seen = set()
+
+        at = [fact for fact in fluents if str(fact[0]).lower() == "atpose"]
+        if at:
+            state = tuple(self.state(o, p) for _, o, p in at)
+            path = self.grid(all_movables, state).plan(q1, q2)
+            if path is not None:
+                seen.add(tuple(path))
+            yield None if path is None else (Trajectory(tuple(path)),)
 
         def attempts():
             yield frozenset(), placed

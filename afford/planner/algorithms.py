@@ -191,11 +191,13 @@ class Focused:
             log.warning("focused: search plan fails our own check at step %s", opt_check.failed_step)
             return None
         order = self.stream_plan(opt_check.support, closure.producer)
+        states = self.fluent_states(plan, order)
+        order = _fluent_last(order, states)
         mapping: dict[str, str] = {}
         failed = False
         if order:
             log.debug("focused: evaluating %d stream result(s)", len(order))
-            failed = not self.evaluate(order, mapping)
+            failed = not self.evaluate(order, mapping, states)
             if failed:
                 log.debug("focused: a stream of the plan failed; %d instance(s) disabled", len(self.disabled))
                 return None
@@ -244,16 +246,53 @@ class Focused:
             visit(fact)
         return order
 
-    def evaluate(self, order: list[OptNode], mapping: dict[str, str]) -> bool:
+    def fluent_states(self, plan: GroundPlan, order: list[OptNode]) -> dict[int, tuple[Fact, ...]]:
+        """For each ``:fluents`` node (by id), the state before the first plan step that uses
+        one of its outputs (the initial state if none does): every initial fact of its fluent
+        predicates, in focus or not (the stream sees the whole state the step would run in),
+        changed by the plan's effects."""
+        nodes = [n for n in order if n.spec.fluents]
+        if not nodes:
+            return {}
+        domain = self.engine.task.domain
+        state: dict[Fact, None] = {f: None for f in self.engine.task.init if f.predicate in domain.fluents}
+        before: list[tuple[Fact, ...]] = []
+        for name, args in plan:
+            before.append(tuple(state))
+            schema = domain.actions[name]
+            binding = {p: a for (p, _), a in zip(schema.parameters, args, strict=True)}
+            for a in schema.delete:
+                state.pop(Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)), None)
+            for a in schema.add:
+                state[Fact(a.predicate, tuple(binding.get(x, x) for x in a.args))] = None
+        out: dict[int, tuple[Fact, ...]] = {}
+        for node in nodes:
+            step = next((i for i, (_, args) in enumerate(plan) if set(args) & set(node.outputs)), None)
+            facts = before[step] if step is not None else (before[0] if before else tuple(state))
+            out[id(node)] = tuple(f for f in facts if f.predicate in node.spec.fluents)
+        return out
+
+    def evaluate(
+        self, order: list[OptNode], mapping: dict[str, str], states: dict[int, tuple[Fact, ...]] | None = None
+    ) -> bool:
         engine = self.engine
         table = engine.task.table
+        states = states or {}
         ok = True
         for node in order:
             inputs = tuple(mapping.get(x, x) for x in node.inputs)
             if any(table.is_placeholder(x) for x in inputs):
                 ok = False
                 continue
-            inst = engine.instance(node.spec, inputs)
+            if node.spec.fluents:
+                state = tuple(Fact(f.predicate, tuple(mapping.get(a, a) for a in f.args))
+                              for f in states.get(id(node), ()))  # fmt: skip
+                if any(table.is_placeholder(a) for f in state for a in f.args):
+                    ok = False
+                    continue
+                inst = engine.instance(node.spec, inputs, state)
+            else:
+                inst = engine.instance(node.spec, inputs)
             dom = [Fact(f.predicate, tuple(mapping.get(x, x) for x in f.args)) for f in node.domain]
             if not all(f in engine.real for f in dom):
                 ok = False
@@ -275,6 +314,8 @@ class Focused:
             else:
                 new = engine.call(inst)
                 if not new:
+                    log.debug("focused: stream %s%s gave nothing", node.spec.name,
+                              tuple(f"{engine.task.table.value_of(x)!r:.40}" for x in inputs))  # fmt: skip
                     self.disabled.add(inst.key)
                     ok = False
                     continue
@@ -321,7 +362,13 @@ class Focused:
                             for a in spec.domain)  # fmt: skip
                 real_inputs = not any(table.is_placeholder(x) for x in inputs)
                 call_index = None
-                if real_inputs:
+                if real_inputs and spec.fluents:
+                    # its result depends on the state it is used in: one placeholder per input
+                    # tuple, evaluated in the plan's state when the plan is refined
+                    if key in self.disabled:
+                        continue
+                    c = 1 + max((comp.get(f, engine.complexity.get(f, 0)) for f in dom), default=0)
+                elif real_inputs:
                     inst = engine.instance(spec, inputs)
                     if spec.is_test:
                         if inst.calls == 0:
@@ -395,6 +442,22 @@ class Focused:
                 return False
             for f in new:
                 fluent.add(f)
+
+
+def _fluent_last(order: list[OptNode], states: dict[int, tuple[Fact, ...]]) -> list[OptNode]:
+    """Evaluation order: nodes that need no state first, then the ``:fluents`` nodes (whose
+    state may hold values the others make) and the nodes that depend on them."""
+    if not states:
+        return order
+    late: set[str] = set()
+    first, last = [], []
+    for node in order:
+        if id(node) in states or late & set(node.inputs):
+            late.update(node.outputs)
+            last.append(node)
+        else:
+            first.append(node)
+    return first + last
 
 
 def seed_focus(engine: Engine) -> set[str]:

@@ -110,15 +110,26 @@ class Engine:
         return limit is None or self.stream_calls < limit
 
     # -- streams ----------------------------------------------------------------------------
-    def instance(self, spec: StreamSpec, inputs: tuple[str, ...]) -> StreamInstance:
-        key = (spec.name, inputs)
+    def instance(
+        self, spec: StreamSpec, inputs: tuple[str, ...], state: Iterable[Fact] | None = None
+    ) -> StreamInstance:
+        """The instance of ``spec`` on ``inputs``; for a ``:fluents`` stream, the instance that
+        sees the fluent facts of ``state`` (the initial state if None: the incremental algorithm
+        plans in no particular state, and calls such streams as seen from the initial one)."""
+        fluent: tuple[Fact, ...] | None = None
+        if spec.fluents:
+            facts = self.task.init if state is None else state
+            fluent = tuple(sorted({f for f in facts if f.predicate in spec.fluents},
+                                  key=lambda f: (f.predicate, f.args)))  # fmt: skip
+        key = (spec.name, inputs) if fluent is None else (spec.name, inputs, fluent)
         inst = self.instances.get(key)
         if inst is None:
             binding = dict(zip(spec.inputs, inputs, strict=True))
             dom = [Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)) for a in spec.domain]
             base = max((self.complexity.get(f, 0) for f in dom), default=0)
             values = tuple(self.task.table.value_of(n) for n in inputs)
-            inst = StreamInstance(spec, inputs, values, self.task.stream_fns[spec.name], base)
+            fluent_values = None if fluent is None else tuple(self.task.display(f) for f in fluent)
+            inst = StreamInstance(spec, inputs, values, self.task.stream_fns[spec.name], base, fluent_values)
             self.instances[key] = inst
         return inst
 

@@ -28,10 +28,20 @@ class StreamFn:
     kind: StreamKind
     fn: Callable[..., Any]
 
-    def calls(self, inputs: tuple) -> Iterator[list]:
-        """Yield one batch (a list of raw output tuples) per call; stop when exhausted."""
+    def calls(self, inputs: tuple, fluents: list[tuple] | None = None) -> Iterator[list]:
+        """Yield one batch (a list of raw output tuples) per call; stop when exhausted.
+
+        ``fluents`` (for a stream declared with ``:fluents``) is passed as the keyword
+        ``fluents``: the state's facts of those predicates, as PDDLStream passes them."""
+        if fluents is not None:
+            fn = self.fn
+
+            def call(*args):
+                return fn(*args, fluents=fluents)
+        else:
+            call = self.fn
         if self.kind is StreamKind.GENERATOR:
-            for item in self.fn(*inputs):
+            for item in call(*inputs):
                 if item is None:
                     yield []
                 elif isinstance(item, list):
@@ -39,16 +49,16 @@ class StreamFn:
                 else:
                     yield [item]
         elif self.kind is StreamKind.FUNCTION:
-            out = self.fn(*inputs)
+            out = call(*inputs)
             yield [] if out is None else [out]
         elif self.kind is StreamKind.LIST_FUNCTION:
-            out = self.fn(*inputs)
+            out = call(*inputs)
             yield [] if out is None else list(out)
         elif self.kind is StreamKind.TEST:
-            yield [()] if self.fn(*inputs) else []
+            yield [()] if call(*inputs) else []
         else:
             while True:
-                out = self.fn(*inputs)
+                out = call(*inputs)
                 yield [] if out is None else [out]
 
 
@@ -88,6 +98,7 @@ class StreamSpec:
     certified: tuple[Atom, ...]
     input_types: tuple[str, ...] = ()
     output_types: tuple[str, ...] = ()
+    fluents: tuple[str, ...] = ()  # predicates whose facts in the current state the stream sees
 
     @property
     def is_test(self) -> bool:
@@ -103,6 +114,7 @@ class StreamInstance:
     values: tuple
     fn: StreamFn
     base_complexity: int
+    fluent_values: tuple[tuple, ...] | None = None  # the state's fluent facts, for :fluents streams
     calls: int = 0
     exhausted: bool = False
     results: list[tuple[str, ...]] = field(default_factory=list)
@@ -121,7 +133,8 @@ class StreamInstance:
         if self.exhausted:
             return []
         if self._iterator is None:
-            self._iterator = self.fn.calls(self.values)
+            fluents = None if self.fluent_values is None else list(self.fluent_values)
+            self._iterator = self.fn.calls(self.values, fluents)
         self.calls += 1
         try:
             batch = next(self._iterator)
@@ -202,6 +215,20 @@ def parse_streams(text: str, source: str, domain: Domain) -> dict[str, StreamSpe
                 "so the stream can never be instantiated",
                 decl,
             )
+        fluent_preds: list[str] = []
+        if ":fluents" in fields:
+            node = fields[":fluents"]
+            if not isinstance(node, SList):
+                raise err(f"stream {name!r}: :fluents takes a list of predicate names", decl)
+            for item in node:
+                pred = str(item) if isinstance(item, Sym) else None
+                if pred is None or pred not in domain.predicates:
+                    raise err(f"stream {name!r}: :fluents names {item!r}, not a predicate of the domain", decl)
+                if pred not in fluents:
+                    raise err(f"stream {name!r}: :fluents names {pred}, which no action changes", decl)
+                fluent_preds.append(pred)
+            if not out_names:
+                raise err(f"stream {name!r}: tests with :fluents are not supported", decl)
         for atom in cert_atoms:
             if atom.predicate in derived:
                 raise err(f"stream {name!r} certifies derived predicate {atom.predicate}", decl)
@@ -217,18 +244,17 @@ def parse_streams(text: str, source: str, domain: Domain) -> dict[str, StreamSpe
             cert_atoms,
             tuple(t for _, t in inputs),
             tuple(t for _, t in outputs),
+            tuple(fluent_preds),
         )
     return specs
 
 
 def _fields(decl: SList, err) -> dict:
     fields: dict = {}
-    allowed = {":inputs", ":domain", ":outputs", ":certified"}
+    allowed = {":inputs", ":domain", ":outputs", ":certified", ":fluents"}
     i = 2
     while i < len(decl):
         key = decl[i]
-        if key == ":fluents":
-            raise err(f"stream {decl[1]}: :fluents is not supported", key)
         if not isinstance(key, Sym) or key not in allowed:
             raise err(f"stream {decl[1]}: unknown field {key!r} (expected {', '.join(sorted(allowed))})", key)
         if i + 1 >= len(decl):
