@@ -61,6 +61,8 @@ def incremental(engine: Engine, *, max_iterations: int | None = None) -> Outcome
 
 def _expand(engine: Engine, known: dict, cursor: int, level: int) -> tuple[int, bool]:
     """Call instances (repeatedly) while their complexity <= level; True if more remain."""
+    for spec in engine.sources:  # streams with no inputs
+        known.setdefault((spec.name, ()), engine.instance(spec, ()))
     while True:
         while cursor < len(engine.log):
             fact = engine.log[cursor]
@@ -308,6 +310,7 @@ class Focused:
                 outs = inst.results[node.call_index]
             elif inst.exhausted:
                 if not inst.results:
+                    self.disabled.add(inst.key)
                     ok = False
                     continue
                 outs = inst.results[0]
@@ -334,24 +337,27 @@ class Focused:
         capped = False
         placeholders = 0
         real_db = FactIndex(db)  # tests are grounded on real values only
-        queue = deque(db)
+        queue: deque[Fact | None] = deque([None, *db])  # None: the streams with no inputs
         pops = 0
         while queue:
             fact = queue.popleft()
             pops += 1
             if pops % 64 == 0:
                 engine.check_time()
-            is_real = not any(table.is_placeholder(a) for a in fact.args)
-            if is_real:
-                real_db.add(fact)
-            fc = comp.get(fact, engine.complexity.get(fact, 0))
-            if fc < level:
-                found = list(engine.triggered(db, fact, tests=False))
+            if fact is None:
+                found = [(spec, ()) for spec in engine.sources]
             else:
-                found = []
-                capped = capped or fact.predicate in engine.stream_predicates
-            if is_real:
-                found += list(engine.triggered(real_db, fact, tests=True))
+                is_real = not any(table.is_placeholder(a) for a in fact.args)
+                if is_real:
+                    real_db.add(fact)
+                fc = comp.get(fact, engine.complexity.get(fact, 0))
+                if fc < level:
+                    found = list(engine.triggered(db, fact, tests=False))
+                else:
+                    found = []
+                    capped = capped or fact.predicate in engine.stream_predicates
+                if is_real:
+                    found += list(engine.triggered(real_db, fact, tests=True))
             for spec, inputs in found:
                 key = (spec.name, inputs)
                 if key in seen:

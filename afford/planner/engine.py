@@ -89,6 +89,7 @@ class Engine:
         for spec in task.streams.values():
             for i, atom in enumerate(spec.domain):
                 self._triggers.setdefault(atom.predicate, []).append((spec, i))
+        self.sources = [spec for spec in task.streams.values() if not spec.domain]  # no inputs
         self.stream_predicates = frozenset(
             a.predicate for spec in task.streams.values() if not spec.is_test for a in spec.domain
         )
@@ -255,16 +256,22 @@ class Engine:
         return Check(True, None, tuple(support), ())
 
     def _culprits(self, ev: Evaluator, formula: Formula, binding: dict) -> tuple[Fact, ...]:
-        """Facts that make a negated part of ``formula`` true (why a precondition fails)."""
-        from afford.planner.logic import Not
+        """Facts that make a part of ``formula`` false (why a precondition fails): those that
+        satisfy a negated part, or a counterexample of a ``forall`` (for ``(forall (?x) (imply
+        A B))``, the facts of A where B fails)."""
+        from afford.planner.logic import Exists, Forall, Not
 
         parts = formula.parts if isinstance(formula, And) else (formula,)
         out: list[Fact] = []
         for part in parts:
             if isinstance(part, Not) and not ev.holds(part, binding):
                 sol = ev.first(part.body, binding)
-                if sol is not None:
-                    out.extend(sol[1])
+            elif isinstance(part, Forall) and not ev.holds(part, binding):
+                sol = ev.first(Exists(part.variables, negate(part.body)), binding)
+            else:
+                continue
+            if sol is not None:
+                out.extend(sol[1])
         return tuple(out)
 
     # -- search -----------------------------------------------------------------------------
@@ -313,6 +320,24 @@ class Engine:
             ")",
         ]
         return "\n".join(lines) + "\n"
+
+
+def negate(formula: Formula) -> Formula:
+    """The negation of ``formula`` with ``not`` pushed down to atoms (so that its solutions
+    carry the facts that falsify ``formula``)."""
+    from afford.planner.logic import Equals, Exists, Forall, Not, Or
+
+    if isinstance(formula, Atom | Equals):
+        return Not(formula)
+    if isinstance(formula, Not):
+        return formula.body
+    if isinstance(formula, And):
+        return Or(tuple(negate(p) for p in formula.parts))
+    if isinstance(formula, Or):
+        return And(tuple(negate(p) for p in formula.parts))
+    if isinstance(formula, Exists):
+        return Forall(formula.variables, negate(formula.body))
+    return Exists(formula.variables, negate(formula.body))
 
 
 def _empty(goal: Formula) -> bool:

@@ -26,6 +26,10 @@ class PDDLProblem:
     init: Sequence[tuple]
     goal: tuple
 
+    def __iter__(self):
+        """Unpacks like PDDLStream's namedtuple, in the constructor's order."""
+        return iter((self.domain_pddl, self.constant_map, self.stream_pddl, self.stream_map, self.init, self.goal))
+
 
 def _read(pddl: str | Path, default_name: str) -> tuple[str, str]:
     if isinstance(pddl, Path):

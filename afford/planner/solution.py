@@ -61,3 +61,13 @@ class Solution:
     @property
     def solved(self) -> bool:
         return self.plan is not None
+
+    def __iter__(self):
+        """Unpacks as PDDLStream's solution: ``plan, cost, certificate = solution``."""
+        return iter((self.plan, self.cost, self.certificate))
+
+    def __getitem__(self, index: int):
+        return (self.plan, self.cost, self.certificate)[index]
+
+    def __len__(self) -> int:
+        return 3

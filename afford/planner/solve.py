@@ -5,12 +5,14 @@ from __future__ import annotations
 import logging
 import math
 import time
+from typing import Any
 
 import numpy as np
 
 from afford.planner.algorithms import run_algorithm
 from afford.planner.analysis import unreachable_goal_facts
 from afford.planner.backend import FastDownward, SearchBackend
+from afford.planner.compat import check_algorithm, pddlstream_keywords
 from afford.planner.engine import Budget, Engine
 from afford.planner.errors import PlannerError
 from afford.planner.problem import PDDLProblem, compile_problem
@@ -35,6 +37,7 @@ def solve(
     verbose: bool = False,
     rng: np.random.Generator | None = None,
     backend: SearchBackend | None = None,
+    **pddlstream_options: Any,
 ) -> Solution:
     """Solve a :class:`PDDLProblem`; never raises for 'no plan' (see ``Solution.stats.status``).
 
@@ -58,8 +61,18 @@ def solve(
     The search is deterministic; ``rng`` is accepted for API symmetry and is not drawn from
     (streams own their randomness). Plans are scored by length (``unit_costs``); the first
     verified plan is returned, so ``success_cost`` only documents intent.
+
+    PDDLStream's other keywords (``stream_info``, ``constraints``, ``max_planner_time``, ...)
+    are accepted: see :mod:`afford.planner.compat` for which are honoured and which ignored;
+    an unknown keyword, or one afford cannot honour (skeleton constraints), raises.
     """
     del rng, success_cost
+    pddlstream_keywords(pddlstream_options)
+    if pddlstream_options.get("debug"):
+        verbose = True
+    if max_iterations is not None and not math.isfinite(max_iterations):
+        max_iterations = None
+    check_algorithm(algorithm)
     if algorithm not in ALGORITHMS:
         raise PlannerError(f"unknown algorithm {algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
     if not unit_costs:

@@ -225,7 +225,8 @@ def parse_streams(text: str, source: str, domain: Domain) -> dict[str, StreamSpe
                 if pred is None or pred not in domain.predicates:
                     raise err(f"stream {name!r}: :fluents names {item!r}, not a predicate of the domain", decl)
                 if pred not in fluents:
-                    raise err(f"stream {name!r}: :fluents names {pred}, which no action changes", decl)
+                    shown = domain.predicates[pred].display
+                    raise err(f"stream {name!r}: :fluents names {shown}, which no action changes", decl)
                 fluent_preds.append(pred)
             if not out_names:
                 raise err(f"stream {name!r}: tests with :fluents are not supported", decl)

@@ -1,0 +1,260 @@
+"""PDDLStream's names, so that a user's ``run.py`` ports by changing its import lines.
+
+Everything here is a thin layer over :func:`afford.planner.solve` and the adapters. What
+afford does not implement is named, not silently dropped:
+
+- honoured: ``max_time`` (a safety limit; ``math.inf`` allowed), ``max_iterations``,
+  ``verbose``/``debug`` (log level), ``planner`` when it names one of ``SEARCH_CONFIGS``,
+  ``constraints=PlanConstraints()`` without skeletons;
+- accepted and ignored (they tune PDDLStream's own search, which afford does not copy; afford's
+  search is deterministic and scored by plan length): ``stream_info``, ``replan_actions``,
+  ``unit_costs``, ``success_cost``, ``max_memory``, ``initial_complexity``, ``complexity_step``,
+  ``max_complexity``, ``max_skeletons``, ``search_sample_ratio``, ``max_planner_time``,
+  ``unit_efforts``, ``max_effort``, ``effort_weight``, ``reorder``, ``visualize``,
+  ``bind``, ``use_unique``, ``max_failures``, ``debug``;
+- refused with a :class:`PlannerError`: skeleton constraints, the ``adaptive`` and ``binding``
+  algorithms (not built yet), and any keyword PDDLStream does not have either.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import math
+import sys
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Any, TextIO
+
+from afford.planner.backend import SEARCH_CONFIGS
+from afford.planner.errors import PlannerError
+from afford.planner.problem import PDDLProblem
+from afford.planner.sexpr import SList, parse_sexpr
+from afford.planner.solution import Solution
+from afford.planner.streams import StreamFn, from_list_fn, from_test
+
+log = logging.getLogger("afford.planner")
+
+# -- the s-expression builders of pddlstream.language.constants ------------------------------
+TOTAL_COST = "total-cost"
+INF = math.inf
+
+
+def And(*expressions) -> tuple:  # noqa: N802 - PDDLStream's spelling
+    return ("and", *expressions)
+
+
+def Or(*expressions) -> tuple:  # noqa: N802
+    return ("or", *expressions)
+
+
+def Not(expression) -> tuple:  # noqa: N802
+    return ("not", expression)
+
+
+def Imply(expression1, expression2) -> tuple:  # noqa: N802
+    return ("imply", expression1, expression2)
+
+
+def Equal(expression1, expression2) -> tuple:  # noqa: N802
+    return ("=", expression1, expression2)
+
+
+def Exists(args, expression) -> tuple:  # noqa: N802
+    return ("exists", tuple(args), expression)
+
+
+def ForAll(args, expression) -> tuple:  # noqa: N802
+    return ("forall", tuple(args), expression)
+
+
+def Output(*args) -> tuple:  # noqa: N802
+    """A stream's output tuple, as PDDLStream's generators yield them."""
+    return tuple(args)
+
+
+def get_cost_scale() -> float:
+    """PDDLStream scales costs to integers for Fast Downward; afford scores plans by length."""
+    return 1.0
+
+
+# -- stream adapters that PDDLStream has and afford's core does not ---------------------------
+def from_constant(constant: Sequence[Any]) -> StreamFn:
+    """A stream whose one output tuple is ``constant`` whatever its inputs."""
+    outputs = tuple(constant)
+    return from_list_fn(lambda *args: [outputs])
+
+
+universe_test: StreamFn = from_test(lambda *args: True)
+empty_test: StreamFn = from_test(lambda *args: False)
+
+
+# -- stream information (PDDLStream's search tuning; accepted, not used) ----------------------
+class StreamInfo:
+    """Accepted for compatibility (any of PDDLStream's keywords); afford's algorithms do not
+    read it. The keywords are kept, read-only, in ``options``."""
+
+    __slots__ = ("options",)
+
+    def __init__(self, **options: Any):
+        object.__setattr__(self, "options", MappingProxyType(dict(options)))
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"{type(self).__name__} is read-only")
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({', '.join(f'{k}={v!r}' for k, v in self.options.items())})"
+
+
+class FunctionInfo(StreamInfo):
+    """Accepted for compatibility; afford does not evaluate ``(:function ...)`` streams."""
+
+    __slots__ = ()
+
+
+def never_defer(*args, **kwargs) -> bool:
+    return False
+
+
+def defer_unique(result, *args, **kwargs) -> bool:
+    return True
+
+
+def defer_shared(result, *args, **kwargs) -> bool:
+    return True
+
+
+def get_defer_all_unbound(inputs: str = "") -> Callable[..., bool]:
+    return lambda *args, **kwargs: True
+
+
+def get_defer_any_unbound(inputs: str = "") -> Callable[..., bool]:
+    return lambda *args, **kwargs: True
+
+
+# -- plan constraints ------------------------------------------------------------------------
+WILD = "*"
+
+
+@dataclass(frozen=True)
+class PlanConstraints:
+    """PDDLStream's constraints. Only the empty ones are supported (no skeletons)."""
+
+    skeletons: Any = None
+    groups: Any = None
+    exact: bool = True
+    hint: bool = False
+    max_cost: float = math.inf
+
+    @property
+    def empty(self) -> bool:
+        return not self.skeletons and self.max_cost == math.inf
+
+
+# -- solving ---------------------------------------------------------------------------------
+IGNORED_KEYWORDS = frozenset({
+    "stream_info", "replan_actions", "unit_costs", "success_cost", "max_memory",
+    "initial_complexity", "complexity_step", "max_complexity", "max_skeletons",
+    "search_sample_ratio", "max_planner_time", "unit_efforts", "max_effort", "effort_weight",
+    "reorder", "visualize", "bind", "use_unique", "max_failures", "debug",
+})  # fmt: skip
+UNBUILT_ALGORITHMS = ("adaptive", "binding")
+
+
+def pddlstream_keywords(kwargs: dict[str, Any]) -> None:
+    """Check PDDLStream's extra keywords of ``solve``; raise for what cannot be honoured."""
+    for key, value in kwargs.items():
+        if key == "constraints":
+            if value is not None and not getattr(value, "empty", True):
+                raise PlannerError("PlanConstraints with skeletons or max_cost are not supported by afford.planner")
+        elif key in IGNORED_KEYWORDS:
+            log.debug("solve(%s=...): accepted for PDDLStream compatibility and ignored", key)
+        else:
+            raise PlannerError(f"solve() got an unknown keyword {key!r}")
+
+
+def check_algorithm(algorithm: str) -> None:
+    if algorithm in UNBUILT_ALGORITHMS:
+        raise PlannerError(
+            f"algorithm {algorithm!r} is not built in afford.planner yet; use 'focused' (optimistic) "
+            "or 'incremental'"
+        )
+
+
+def solve_incremental(problem: PDDLProblem, **kwargs) -> Solution:
+    from afford.planner.solve import solve
+
+    return solve(problem, "incremental", **kwargs)
+
+
+def solve_focused(problem: PDDLProblem, **kwargs) -> Solution:
+    from afford.planner.solve import solve
+
+    return solve(problem, "focused", **kwargs)
+
+
+def solve_adaptive(problem: PDDLProblem, **kwargs) -> Solution:
+    check_algorithm("adaptive")
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+def solve_from_pddl(domain_pddl: str, problem_pddl: str, **kwargs) -> tuple[list | None, float]:
+    """A plain PDDL problem (no streams): ``(plan, cost)`` as PDDLStream returns them, with
+    ``plan`` a list of ``Action(name, args)`` over object names."""
+    from afford.planner.solve import solve
+
+    init, goal = _read_problem(problem_pddl)
+    problem = PDDLProblem(domain_pddl, {}, None, {}, init, goal)
+    if kwargs.get("planner") not in SEARCH_CONFIGS:
+        kwargs.pop("planner", None)  # PDDLStream's planner names mean nothing to afford
+    solution = solve(problem, "incremental", **kwargs)
+    return solution.plan, solution.cost
+
+
+def _read_problem(text: str) -> tuple[list[tuple], tuple]:
+    tree = parse_sexpr(text, "problem.pddl")
+    init: list[tuple] = []
+    goal: tuple = ("and",)
+    for section in tree[2:]:
+        if isinstance(section, SList) and section and section[0] == ":init":
+            for fact in section[1:]:
+                if isinstance(fact, SList) and fact and fact[0] == "=":
+                    raise PlannerError("problem.pddl: numeric (= ...) facts (action costs) are not supported")
+                init.append(_tuple(fact))
+        elif isinstance(section, SList) and section and section[0] == ":goal":
+            goal = _tuple(section[1])
+        elif isinstance(section, SList) and section and section[0] == ":metric":
+            log.debug("problem.pddl: :metric ignored (plans are scored by length)")
+    return init, goal
+
+
+def _tuple(node) -> Any:
+    if isinstance(node, SList):
+        return tuple(_tuple(x) for x in node)
+    return str(node)
+
+
+def print_solution(solution: Solution | tuple | None, file: TextIO | None = None) -> None:
+    """PDDLStream's summary of a solution: each step, then the length and cost."""
+    out = file or sys.stdout
+    plan, cost = (solution[0], solution[1]) if solution is not None else (None, math.inf)
+    if plan is None:
+        out.write(f"Solved: False\nCost: {cost}\n")
+        return
+    out.write(f"Solved: True\nCost: {cost:.3f}\nLength: {len(plan)}\n")
+    for i, action in enumerate(plan, 1):
+        name, args = action if isinstance(action, tuple) else (action.name, action.args)
+        out.write(f"{i:2}) {name} {' '.join(map(str, args))}\n")
+
+
+def create_parser(default_algorithm: str = "focused", default_unit: bool = False) -> argparse.ArgumentParser:
+    """The command-line parser PDDLStream's examples start from (``-a``, ``-u``, ...)."""
+    parser = argparse.ArgumentParser()
+    parser.add_argument("-a", "--algorithm", default=default_algorithm, help="incremental or focused")
+    parser.add_argument("-u", "--unit", action="store_true", default=default_unit, help="unit costs")
+    parser.add_argument("-c", "--cfree", action="store_true", help="disable collisions (example-defined)")
+    parser.add_argument("-d", "--deterministic", action="store_true", help="fix the random seed")
+    parser.add_argument("-t", "--max_time", type=float, default=math.inf, help="maximum time in seconds")
+    parser.add_argument("-v", "--visualize", action="store_true", help="ignored")
+    return parser
