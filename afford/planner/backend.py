@@ -240,7 +240,9 @@ def translate(domain_pddl: str, problem_pddl: str, *, time_limit: float = math.i
                 sas_task = fd_main.pddl_to_sas(task)
                 out = io.StringIO()
                 sas_task.output(out)
-        except (parse_error.ParseError, SystemExit, AssertionError, KeyError, ValueError) as exc:
+        except (TranslateTimeout, MemoryError):
+            raise
+        except (parse_error.ParseError, SystemExit, Exception) as exc:  # its errors have no family
             raise BackendError(
                 f"Fast Downward's translator rejected the generated PDDL: {exc!r}\n"
                 f"{captured.getvalue()[-2000:]}"
