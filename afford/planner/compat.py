@@ -4,7 +4,8 @@ Everything here is a thin layer over :func:`afford.planner.solve` and the adapte
 afford does not implement is named, not silently dropped:
 
 - honoured: ``max_time`` (a safety limit; ``math.inf`` allowed), ``max_iterations``,
-  ``verbose``/``debug`` (log level), ``planner`` when it names one of ``SEARCH_CONFIGS``,
+  ``verbose``/``debug`` (log level), ``planner`` when it names one of ``SEARCH_CONFIGS`` (a
+  PDDLStream configuration name such as ``ff-astar`` means afford's default),
   ``constraints=PlanConstraints()`` without skeletons;
 - accepted and ignored (they tune PDDLStream's own search, which afford does not copy; afford's
   search is deterministic and scored by plan length): ``stream_info``, ``replan_actions``,
@@ -160,6 +161,22 @@ IGNORED_KEYWORDS = frozenset({
     "reorder", "visualize", "bind", "use_unique", "max_failures", "debug",
 })  # fmt: skip
 UNBUILT_ALGORITHMS = ("adaptive", "binding")
+# PDDLStream's names of Fast Downward configurations; afford uses its own default for them
+PDDLSTREAM_PLANNERS = frozenset({
+    "ff-astar", "ff-astar1", "ff-astar2", "ff-wastar1", "ff-wastar2", "ff-wastar3", "ff-wastar4",
+    "ff-wastar5", "ff-eager", "ff-eager-pref", "ff-lazy", "ff-ehc", "goal-lazy", "dijkstra",
+    "max-astar", "lmcut-astar", "cea-lazy", "cg-lazy", "add-random-lazy", "ff-eager-tiebreak",
+    "ff-lazy-tiebreak",
+})  # fmt: skip
+
+
+def search_planner(name: str, default: str) -> str:
+    """afford's search configuration for ``planner``: itself, or the default for a PDDLStream
+    configuration name (logged); anything else is left to the backend to reject."""
+    if name in PDDLSTREAM_PLANNERS and name not in SEARCH_CONFIGS:
+        log.debug("planner=%r is PDDLStream's; afford searches with %r", name, default)
+        return default
+    return name
 
 
 def pddlstream_keywords(kwargs: dict[str, Any]) -> None:
@@ -206,8 +223,6 @@ def solve_from_pddl(domain_pddl: str, problem_pddl: str, **kwargs) -> tuple[list
 
     init, goal = _read_problem(problem_pddl)
     problem = PDDLProblem(domain_pddl, {}, None, {}, init, goal)
-    if kwargs.get("planner") not in SEARCH_CONFIGS:
-        kwargs.pop("planner", None)  # PDDLStream's planner names mean nothing to afford
     solution = solve(problem, "incremental", **kwargs)
     return solution.plan, solution.cost
 

@@ -12,7 +12,7 @@ import numpy as np
 from afford.planner.algorithms import run_algorithm
 from afford.planner.analysis import unreachable_goal_facts
 from afford.planner.backend import FastDownward, SearchBackend
-from afford.planner.compat import check_algorithm, pddlstream_keywords
+from afford.planner.compat import check_algorithm, pddlstream_keywords, search_planner
 from afford.planner.engine import Budget, Engine
 from afford.planner.errors import PlannerError
 from afford.planner.problem import PDDLProblem, compile_problem
@@ -78,7 +78,7 @@ def solve(
     if not unit_costs:
         log.debug("unit_costs=False: action costs are not supported; plans are scored by length")
     start = time.monotonic()
-    backend = backend or FastDownward(planner=planner)
+    backend = backend or FastDownward(planner=search_planner(planner, "lazy-greedy-ff-lm"))
     task = compile_problem(problem)
     stats = Stats(algorithm=algorithm)
     missing = unreachable_goal_facts(task)

@@ -96,7 +96,8 @@ def test_pddlstream_keywords_are_accepted_and_unknown_ones_named():
     problem = PDDLProblem(BLOCKS, {}, None, {}, INIT, ("on", "a", "b"))
     solution = solve_incremental(problem, stream_info={}, constraints=PlanConstraints(), unit_costs=True,
                                  success_cost=math.inf, max_time=math.inf, max_iterations=math.inf,
-                                 max_planner_time=5, initial_complexity=0, verbose=False)  # fmt: skip
+                                 max_planner_time=5, initial_complexity=0, verbose=False,
+                                 planner="ff-astar")  # fmt: skip
     assert solution.stats.status is Status.SOLVED
     with pytest.raises(PlannerError, match="max_wibble"):
         solve(problem, max_wibble=3)
