@@ -7,7 +7,7 @@ from collections import deque
 from dataclasses import dataclass
 
 from afford.planner.backend import SearchStatus
-from afford.planner.engine import Check, Engine, GroundPlan, TimeUp
+from afford.planner.engine import BudgetSpent, Check, Engine, GroundPlan, TimeUp
 from afford.planner.evaluate import Evaluator, FactIndex, _typed
 from afford.planner.logic import Fact
 from afford.planner.solution import Status
@@ -61,6 +61,8 @@ def incremental(engine: Engine, *, max_iterations: int | None = None) -> Outcome
 
 def _expand(engine: Engine, known: dict, cursor: int, level: int) -> tuple[int, bool]:
     """Call instances (repeatedly) while their complexity <= level; True if more remain."""
+    for spec in engine.sources:  # streams with no inputs
+        known.setdefault((spec.name, ()), engine.instance(spec, ()))
     while True:
         while cursor < len(engine.log):
             fact = engine.log[cursor]
@@ -139,6 +141,7 @@ class Focused:
     def run(self) -> Outcome:
         engine = self.engine
         level = 1
+        raised_with_disabled = 0  # levels raised while instances are disabled (at most 2)
         while True:
             _tick(engine, self.max_iterations)
             closure = self.closure(level)
@@ -160,9 +163,14 @@ class Focused:
             if result.status is SearchStatus.OUT_OF_MEMORY:
                 return Outcome(Status.OUT_OF_MEMORY, message="the search ran out of memory")
             if result.status is not SearchStatus.SOLVED:
-                if self.disabled:
+                if self.disabled and closure.capped and raised_with_disabled < 2 and level < self.max_level:
+                    log.debug("focused: no optimistic plan; one level up before re-enabling instances")
+                    raised_with_disabled += 1
+                    level += 1
+                elif self.disabled:
                     log.debug("focused: no optimistic plan; re-enabling %d instance(s)", len(self.disabled))
                     self.disabled.clear()
+                    raised_with_disabled = 0
                 elif self.focus is not None and self.focus_failures >= 1:
                     self.widen()
                     self.focus_failures = 0
@@ -185,11 +193,13 @@ class Focused:
             log.warning("focused: search plan fails our own check at step %s", opt_check.failed_step)
             return None
         order = self.stream_plan(opt_check.support, closure.producer)
+        states = self.fluent_states(plan, order)
+        order = _fluent_last(order, states)
         mapping: dict[str, str] = {}
         failed = False
         if order:
             log.debug("focused: evaluating %d stream result(s)", len(order))
-            failed = not self.evaluate(order, mapping)
+            failed = not self.evaluate(order, mapping, states)
             if failed:
                 log.debug("focused: a stream of the plan failed; %d instance(s) disabled", len(self.disabled))
                 return None
@@ -202,9 +212,24 @@ class Focused:
                   [f.pddl() for f in check.culprits])  # fmt: skip
         culprits = {r for f in check.culprits for a in f.args for r in engine.roots.get(a, frozenset())}
         if self.focus is not None and not culprits <= self.focus:
-            log.debug("focused: plan blocked by values outside the focus; adding %d", len(culprits - self.focus))
-            self.focus |= culprits
+            # with each culprit, the values it shares init facts with (its pose, its regions)
+            added = culprits.union(*(g for g in self._groups if g & culprits)) - self.focus
+            log.debug("focused: plan blocked by values outside the focus; adding %d", len(added))
+            self.focus |= added
+        if check.failed_step is not None and check.failed_step < len(bound):
+            self.disable_makers(bound[check.failed_step][1])
         return None
+
+    def disable_makers(self, args: tuple[str, ...]) -> None:
+        """A bound step failed: stop offering further calls of the instances that made its
+        values as placeholders, until no optimistic plan is left (then every instance is
+        re-enabled). Without this the search proposes the same step again with the next sample
+        of each instance: in a boxed-in start, one more walk through the blocker per search."""
+        keys = {self.engine.made_by[a] for a in args if a in self.engine.made_by}
+        new = keys - self.disabled
+        if new:
+            log.debug("focused: the failed step's values came from %d instance(s); disabling them", len(new))
+            self.disabled |= new
 
     def stream_plan(self, support: tuple[Fact, ...], producer: dict[Fact, OptNode]) -> list[OptNode]:
         order: list[OptNode] = []
@@ -223,16 +248,53 @@ class Focused:
             visit(fact)
         return order
 
-    def evaluate(self, order: list[OptNode], mapping: dict[str, str]) -> bool:
+    def fluent_states(self, plan: GroundPlan, order: list[OptNode]) -> dict[int, tuple[Fact, ...]]:
+        """For each ``:fluents`` node (by id), the state before the first plan step that uses
+        one of its outputs (the initial state if none does): every initial fact of its fluent
+        predicates, in focus or not (the stream sees the whole state the step would run in),
+        changed by the plan's effects."""
+        nodes = [n for n in order if n.spec.fluents]
+        if not nodes:
+            return {}
+        domain = self.engine.task.domain
+        state: dict[Fact, None] = {f: None for f in self.engine.task.init if f.predicate in domain.fluents}
+        before: list[tuple[Fact, ...]] = []
+        for name, args in plan:
+            before.append(tuple(state))
+            schema = domain.actions[name]
+            binding = {p: a for (p, _), a in zip(schema.parameters, args, strict=True)}
+            for a in schema.delete:
+                state.pop(Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)), None)
+            for a in schema.add:
+                state[Fact(a.predicate, tuple(binding.get(x, x) for x in a.args))] = None
+        out: dict[int, tuple[Fact, ...]] = {}
+        for node in nodes:
+            step = next((i for i, (_, args) in enumerate(plan) if set(args) & set(node.outputs)), None)
+            facts = before[step] if step is not None else (before[0] if before else tuple(state))
+            out[id(node)] = tuple(f for f in facts if f.predicate in node.spec.fluents)
+        return out
+
+    def evaluate(
+        self, order: list[OptNode], mapping: dict[str, str], states: dict[int, tuple[Fact, ...]] | None = None
+    ) -> bool:
         engine = self.engine
         table = engine.task.table
+        states = states or {}
         ok = True
         for node in order:
             inputs = tuple(mapping.get(x, x) for x in node.inputs)
             if any(table.is_placeholder(x) for x in inputs):
                 ok = False
                 continue
-            inst = engine.instance(node.spec, inputs)
+            if node.spec.fluents:
+                state = tuple(Fact(f.predicate, tuple(mapping.get(a, a) for a in f.args))
+                              for f in states.get(id(node), ()))  # fmt: skip
+                if any(table.is_placeholder(a) for f in state for a in f.args):
+                    ok = False
+                    continue
+                inst = engine.instance(node.spec, inputs, state)
+            else:
+                inst = engine.instance(node.spec, inputs)
             dom = [Fact(f.predicate, tuple(mapping.get(x, x) for x in f.args)) for f in node.domain]
             if not all(f in engine.real for f in dom):
                 ok = False
@@ -248,12 +310,15 @@ class Focused:
                 outs = inst.results[node.call_index]
             elif inst.exhausted:
                 if not inst.results:
+                    self.disabled.add(inst.key)
                     ok = False
                     continue
                 outs = inst.results[0]
             else:
                 new = engine.call(inst)
                 if not new:
+                    log.debug("focused: stream %s%s gave nothing", node.spec.name,
+                              tuple(f"{engine.task.table.value_of(x)!r:.40}" for x in inputs))  # fmt: skip
                     self.disabled.add(inst.key)
                     ok = False
                     continue
@@ -272,24 +337,27 @@ class Focused:
         capped = False
         placeholders = 0
         real_db = FactIndex(db)  # tests are grounded on real values only
-        queue = deque(db)
+        queue: deque[Fact | None] = deque([None, *db])  # None: the streams with no inputs
         pops = 0
         while queue:
             fact = queue.popleft()
             pops += 1
             if pops % 64 == 0:
                 engine.check_time()
-            is_real = not any(table.is_placeholder(a) for a in fact.args)
-            if is_real:
-                real_db.add(fact)
-            fc = comp.get(fact, engine.complexity.get(fact, 0))
-            if fc < level:
-                found = list(engine.triggered(db, fact, tests=False))
+            if fact is None:
+                found = [(spec, ()) for spec in engine.sources]
             else:
-                found = []
-                capped = capped or fact.predicate in engine.stream_predicates
-            if is_real:
-                found += list(engine.triggered(real_db, fact, tests=True))
+                is_real = not any(table.is_placeholder(a) for a in fact.args)
+                if is_real:
+                    real_db.add(fact)
+                fc = comp.get(fact, engine.complexity.get(fact, 0))
+                if fc < level:
+                    found = list(engine.triggered(db, fact, tests=False))
+                else:
+                    found = []
+                    capped = capped or fact.predicate in engine.stream_predicates
+                if is_real:
+                    found += list(engine.triggered(real_db, fact, tests=True))
             for spec, inputs in found:
                 key = (spec.name, inputs)
                 if key in seen:
@@ -300,7 +368,13 @@ class Focused:
                             for a in spec.domain)  # fmt: skip
                 real_inputs = not any(table.is_placeholder(x) for x in inputs)
                 call_index = None
-                if real_inputs:
+                if real_inputs and spec.fluents:
+                    # its result depends on the state it is used in: one placeholder per input
+                    # tuple, evaluated in the plan's state when the plan is refined
+                    if key in self.disabled:
+                        continue
+                    c = 1 + max((comp.get(f, engine.complexity.get(f, 0)) for f in dom), default=0)
+                elif real_inputs:
                     inst = engine.instance(spec, inputs)
                     if spec.is_test:
                         if inst.calls == 0:
@@ -315,7 +389,7 @@ class Focused:
                 elif spec.is_test:
                     continue  # optimistic: the search domain treats it as passing
                 else:
-                    c = 1 + sum(comp.get(f, engine.complexity.get(f, 0)) for f in dom)
+                    c = 1 + max((comp.get(f, engine.complexity.get(f, 0)) for f in dom), default=0)
                 if c > level:
                     capped = True
                     continue
@@ -376,6 +450,22 @@ class Focused:
                 fluent.add(f)
 
 
+def _fluent_last(order: list[OptNode], states: dict[int, tuple[Fact, ...]]) -> list[OptNode]:
+    """Evaluation order: nodes that need no state first, then the ``:fluents`` nodes (whose
+    state may hold values the others make) and the nodes that depend on them."""
+    if not states:
+        return order
+    late: set[str] = set()
+    first, last = [], []
+    for node in order:
+        if id(node) in states or late & set(node.inputs):
+            late.update(node.outputs)
+            last.append(node)
+        else:
+            first.append(node)
+    return first + last
+
+
 def seed_focus(engine: Engine) -> set[str]:
     """Initial focus: goal values, their neighbours in init facts, and values that stand alone
     (in facts with no other value, such as an initial configuration or a region).
@@ -421,12 +511,15 @@ def shorten(engine: Engine, outcome: Outcome) -> Outcome:
         return outcome
     plan, check = list(outcome.plan), outcome.check
     i = len(plan) - 1
-    while i >= 0 and engine.remaining() > 0:
-        candidate = plan[:i] + plan[i + 1 :]
-        c = engine.check_plan(candidate, engine.real, lazy_tests=True)
-        if c.ok:
-            plan, check = candidate, c
-        i -= 1
+    try:
+        while i >= 0:
+            candidate = plan[:i] + plan[i + 1 :]
+            c = engine.check_plan(candidate, engine.real, lazy_tests=True)
+            if c.ok:
+                plan, check = candidate, c
+            i -= 1
+    except TimeUp:
+        log.debug("no time left to shorten the plan further")
     if len(plan) < len(outcome.plan):
         log.debug("removed %d unneeded step(s) from the plan", len(outcome.plan) - len(plan))
     return Outcome(outcome.status, plan, check, outcome.message)
@@ -438,6 +531,8 @@ def run_algorithm(name: str, engine: Engine, *, max_iterations: int | None) -> O
             return shorten(engine, incremental(engine, max_iterations=max_iterations))
         return shorten(engine, Focused(engine, max_iterations=max_iterations).run())
     except TimeUp:
-        return Outcome(Status.TIMEOUT, message="max_time reached")
+        return Outcome(Status.TIMEOUT, message="max_time reached (the wall-clock safety limit)")
+    except BudgetSpent as spent:
+        return Outcome(Status.BUDGET_EXHAUSTED, message=f"planning budget spent: {spent.what}")
     except IterationLimit:
         return Outcome(Status.ITERATION_LIMIT, message="max_iterations reached")

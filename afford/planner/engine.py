@@ -32,12 +32,39 @@ class Check:
 
 
 class TimeUp(Exception):
-    """Raised inside the engine when the deadline passes."""
+    """Raised inside the engine when the deadline passes (the hard safety limit)."""
+
+
+class BudgetSpent(Exception):
+    """Raised inside the engine when the planning budget (counted in work) is spent."""
+
+    def __init__(self, what: str):
+        super().__init__(what)
+        self.what = what
+
+
+@dataclass(frozen=True)
+class Budget:
+    """How much planner work one solve may do; ``None`` means unbounded.
+
+    Counted in work, not seconds, so the same problem and seed stop at the same point on a quiet
+    or a loaded machine. ``max_search_calls`` bounds the Fast Downward calls (each one a
+    translation plus a search: where planning time goes); ``max_stream_calls`` bounds the calls
+    of the user's stream functions, summed over every stream (sampling work). A call that
+    would exceed either is not made.
+    """
+
+    max_search_calls: int | None = None
+    max_stream_calls: int | None = None
 
 
 class Engine:
-    def __init__(self, task: Task, backend: SearchBackend, deadline: float, stats: Stats):
+    def __init__(
+        self, task: Task, backend: SearchBackend, deadline: float, stats: Stats, budget: Budget = Budget()
+    ):
         self.task = task
+        self.budget = budget
+        self.stream_calls = 0
         self.backend = backend
         self.deadline = deadline
         self.stats = stats
@@ -62,10 +89,12 @@ class Engine:
         for spec in task.streams.values():
             for i, atom in enumerate(spec.domain):
                 self._triggers.setdefault(atom.predicate, []).append((spec, i))
+        self.sources = [spec for spec in task.streams.values() if not spec.domain]  # no inputs
         self.stream_predicates = frozenset(
             a.predicate for spec in task.streams.values() if not spec.is_test for a in spec.domain
         )
         self.log: list[Fact] = list(task.init)  # every real fact, in the order it became known
+        self.made_by: dict[str, tuple[str, tuple[str, ...]]] = {}  # value -> key of its first instance
         for spec in task.streams.values():
             stats.streams.setdefault(spec.name, StreamStats())
 
@@ -77,16 +106,31 @@ class Engine:
         if self.remaining() <= 0:
             raise TimeUp
 
+    def streams_left(self) -> bool:
+        limit = self.budget.max_stream_calls
+        return limit is None or self.stream_calls < limit
+
     # -- streams ----------------------------------------------------------------------------
-    def instance(self, spec: StreamSpec, inputs: tuple[str, ...]) -> StreamInstance:
-        key = (spec.name, inputs)
+    def instance(
+        self, spec: StreamSpec, inputs: tuple[str, ...], state: Iterable[Fact] | None = None
+    ) -> StreamInstance:
+        """The instance of ``spec`` on ``inputs``; for a ``:fluents`` stream, the instance that
+        sees the fluent facts of ``state`` (the initial state if None: the incremental algorithm
+        plans in no particular state, and calls such streams as seen from the initial one)."""
+        fluent: tuple[Fact, ...] | None = None
+        if spec.fluents:
+            facts = self.task.init if state is None else state
+            fluent = tuple(sorted({f for f in facts if f.predicate in spec.fluents},
+                                  key=lambda f: (f.predicate, f.args)))  # fmt: skip
+        key = (spec.name, inputs) if fluent is None else (spec.name, inputs, fluent)
         inst = self.instances.get(key)
         if inst is None:
             binding = dict(zip(spec.inputs, inputs, strict=True))
             dom = [Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)) for a in spec.domain]
-            base = sum(self.complexity.get(f, 0) for f in dom)
+            base = max((self.complexity.get(f, 0) for f in dom), default=0)
             values = tuple(self.task.table.value_of(n) for n in inputs)
-            inst = StreamInstance(spec, inputs, values, self.task.stream_fns[spec.name], base)
+            fluent_values = None if fluent is None else tuple(self.task.display(f) for f in fluent)
+            inst = StreamInstance(spec, inputs, values, self.task.stream_fns[spec.name], base, fluent_values)
             self.instances[key] = inst
         return inst
 
@@ -107,6 +151,9 @@ class Engine:
     def call(self, inst: StreamInstance) -> list[tuple[str, ...]]:
         """Call a stream instance once; add its certified facts to the real facts."""
         self.check_time()
+        if not self.streams_left():
+            raise BudgetSpent(f"max_stream_calls={self.budget.max_stream_calls} stream calls made")
+        self.stream_calls += 1
         st = self.stats.streams[inst.spec.name]
         t0 = time.monotonic()
         try:
@@ -126,6 +173,7 @@ class Engine:
             names = tuple(table.name_of(v) for v in values)
             for n in names:
                 self.roots.setdefault(n, in_roots)
+                self.made_by.setdefault(n, inst.key)
             out_names.append(names)
             inst.results.append(names)
             binding = dict(zip(inst.spec.inputs, inst.inputs, strict=True))
@@ -156,7 +204,7 @@ class Engine:
             if not all(f in self.real for f in dom):
                 continue
             inst = self.instance(spec, inputs)
-            if inst.calls == 0 and self.remaining() > 0:
+            if inst.calls == 0 and self.remaining() > 0 and self.streams_left():
                 self.call(inst)
             if fact in self.real:
                 return
@@ -208,21 +256,31 @@ class Engine:
         return Check(True, None, tuple(support), ())
 
     def _culprits(self, ev: Evaluator, formula: Formula, binding: dict) -> tuple[Fact, ...]:
-        """Facts that make a negated part of ``formula`` true (why a precondition fails)."""
-        from afford.planner.logic import Not
+        """Facts that make a part of ``formula`` false (why a precondition fails): those that
+        satisfy a negated part, or a counterexample of a ``forall`` (for ``(forall (?x) (imply
+        A B))``, the facts of A where B fails)."""
+        from afford.planner.logic import Exists, Forall, Not
 
         parts = formula.parts if isinstance(formula, And) else (formula,)
         out: list[Fact] = []
         for part in parts:
             if isinstance(part, Not) and not ev.holds(part, binding):
                 sol = ev.first(part.body, binding)
-                if sol is not None:
-                    out.extend(sol[1])
+            elif isinstance(part, Forall) and not ev.holds(part, binding):
+                sol = ev.first(Exists(part.variables, negate(part.body)), binding)
+            else:
+                continue
+            if sol is not None:
+                out.extend(sol[1])
         return tuple(out)
 
     # -- search -----------------------------------------------------------------------------
     def search(self, facts: Iterable[Fact]) -> SearchResult:
+        """One Fast Downward call. Its own timeout is the hard safety limit (never 'no plan')."""
         self.check_time()
+        limit = self.budget.max_search_calls
+        if limit is not None and self.stats.search_calls >= limit:
+            raise BudgetSpent(f"max_search_calls={limit} searches made")
         text = self.problem_text(facts)
         self.stats.search_calls += 1
         if self._domain_text is None:
@@ -230,7 +288,7 @@ class Engine:
         result = self.backend.search(self._domain_text, text, time_limit=self.remaining())
         self.stats.search_time += result.time
         log.debug("search %d: %s (%.2f s)", self.stats.search_calls, result.status.value, result.time)
-        if result.status is SearchStatus.TIMEOUT and self.remaining() <= 0.5:
+        if result.status is SearchStatus.TIMEOUT:
             raise TimeUp
         return result
 
@@ -262,6 +320,24 @@ class Engine:
             ")",
         ]
         return "\n".join(lines) + "\n"
+
+
+def negate(formula: Formula) -> Formula:
+    """The negation of ``formula`` with ``not`` pushed down to atoms (so that its solutions
+    carry the facts that falsify ``formula``)."""
+    from afford.planner.logic import Equals, Exists, Forall, Not, Or
+
+    if isinstance(formula, Atom | Equals):
+        return Not(formula)
+    if isinstance(formula, Not):
+        return formula.body
+    if isinstance(formula, And):
+        return Or(tuple(negate(p) for p in formula.parts))
+    if isinstance(formula, Or):
+        return And(tuple(negate(p) for p in formula.parts))
+    if isinstance(formula, Exists):
+        return Forall(formula.variables, negate(formula.body))
+    return Exists(formula.variables, negate(formula.body))
 
 
 def _empty(goal: Formula) -> bool:
