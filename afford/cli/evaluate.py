@@ -29,7 +29,8 @@ def evaluate(
     workers: int | None = typer.Option(None, "--workers", "-w", help="Worker processes (default: the config's)."),
     models: Path | None = typer.Option(None, "--models", help="Affordance models directory for the learned method (default: models/, learned on first use)."),
     out: Path | None = typer.Option(None, "--out", "-o", help="Run directory (default: runs/<config name>). Rerunning with the same directory resumes."),
-    max_planning_time: float | None = typer.Option(None, "--max-planning-time", help="Planner time budget per episode, in seconds."),
+    max_planning_time: float | None = typer.Option(None, "--max-planning-time", help="Planning safety limit per episode, in seconds (the budget is --max-search-calls)."),
+    max_search_calls: int | None = typer.Option(None, "--max-search-calls", help="Planning budget per episode: Fast Downward calls (default: the config's)."),
     replan: int | None = typer.Option(None, "--replan", help="Replans allowed per episode after a failed or missed step (default: the config's)."),
     executor: str = typer.Option("local", "--executor", "-e", help="Where episodes run: local (worker processes) or ray (Ray actors; pip install 'afford[ray]')."),
     address: str | None = typer.Option(None, "--address", help="Ray cluster to join (e.g. ray://head:10001 or auto); default: a private local Ray instance. Only with --executor ray."),
@@ -59,6 +60,7 @@ def evaluate(
     _positive("--runs", runs)
     _positive("--workers", workers)
     _positive("--max-planning-time", max_planning_time)
+    _positive("--max-search-calls", max_search_calls)
     if replan is not None and replan < 0:
         raise fail(f"--replan must be 0 or more, got {replan}")
     try:
@@ -75,6 +77,7 @@ def evaluate(
             runs=runs,
             workers=workers,
             max_planning_time=max_planning_time,
+            max_search_calls=max_search_calls,
             replan=replan,
         )
         out_dir = out if out is not None else Path("runs") / experiment.name

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import logging
 from pathlib import Path
@@ -12,6 +13,7 @@ from rich.table import Table
 from afford.cli.app import app
 from afford.cli.output import console, err_console, fail
 from afford.config import ConfigError
+from afford.experiments.budget import DEFAULT_MAX_SEARCH_CALLS
 from afford.tasks import TASKS, choices_text
 
 
@@ -24,7 +26,8 @@ def plan(
     method: str = typer.Option("hand", "--method", "-m", help="Affordance samplers: hand or learned."),
     models: Path | None = typer.Option(None, "--models", help="Models directory for --method learned (default: models/, learned on first use)."),
     algorithm: str | None = typer.Option(None, "--algorithm", help="Planner algorithm: focused or incremental (default: the config's)."),
-    max_planning_time: float | None = typer.Option(None, "--max-planning-time", help="Planning time limit in seconds."),
+    max_planning_time: float | None = typer.Option(None, "--max-planning-time", help="Planning safety limit in seconds (the budget is --max-search-calls)."),
+    max_search_calls: int = typer.Option(DEFAULT_MAX_SEARCH_CALLS, "--max-search-calls", help="Planning budget: Fast Downward calls per episode (planner work, so results do not depend on the machine's load)."),
     replan: int = typer.Option(0, "--replan", help="After a failed or missed step, perceive and replan from the current state, up to N times."),
     render: Path | None = typer.Option(None, "--render", help="Write a storyboard PNG: the scene, then one panel per executed step."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object instead of tables."),
@@ -39,9 +42,12 @@ def plan(
     if verbose:
         logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
     _check_flags(task, config, method, algorithm, distractors, max_planning_time, replan)
+    if max_search_calls < 1:
+        raise fail("--max-search-calls must be positive")
     path = config or task_config_path(task)
     try:
         spec = _spec(path, seed, distractors, method, models, max_planning_time, replan)
+        spec = dataclasses.replace(spec, max_search_calls=max_search_calls)
         trace = _play(spec, path, algorithm, render, as_json)
     except ConfigError as exc:
         raise fail(str(exc)) from None

@@ -12,6 +12,7 @@ from typing import Any, Literal
 from pydantic import ConfigDict, Field, ValidationInfo, field_validator
 
 from afford.config import CONFIG_DIR, ConfigError, Strict, load_model, validate
+from afford.experiments.budget import DEFAULT_MAX_SEARCH_CALLS, DEFAULT_MAX_STREAM_CALLS
 from afford.tasks import TASKS, choices_text, task_ids
 
 EXPERIMENTS_DIR = CONFIG_DIR / "experiments"
@@ -19,7 +20,7 @@ DEFAULT_CONFIG = EXPERIMENTS_DIR / "paper.yaml"
 
 Method = Literal["hand", "learned"]
 
-EPISODE_FIELDS = ("seed", "max_planning_time", "replan")
+EPISODE_FIELDS = ("seed", "max_planning_time", "replan", "max_search_calls", "max_stream_calls")
 """Config fields that change what an episode does: a run directory recorded with other values
 cannot be resumed. (`runs`, `tasks`, ... only extend or filter the set of episodes.)"""
 
@@ -35,7 +36,10 @@ class ExperimentConfig(Strict):
     methods: list[Method] = Field(default=["hand", "learned"], min_length=1)
     runs: int = Field(default=10, gt=0)
     seed: int = Field(default=0, ge=0)
-    max_planning_time: float = Field(default=30.0, gt=0)  # seconds, the planner's budget
+    max_planning_time: float = Field(default=30.0, gt=0)  # seconds: a safety limit, not the budget
+    # the planning budget per episode, in planner work (afford.experiments.budget)
+    max_search_calls: int = Field(default=DEFAULT_MAX_SEARCH_CALLS, gt=0)
+    max_stream_calls: int = Field(default=DEFAULT_MAX_STREAM_CALLS, gt=0)
     replan: int = Field(default=0, ge=0)  # replans allowed after a failed or missed step
     episode_timeout: float = Field(default=120.0, gt=0)  # seconds, hard limit per episode
     workers: int = Field(default=2, gt=0)

@@ -8,7 +8,9 @@ from the current state (the new Observation, including what is held), for two re
 - the method asked for it: the sampler's ``replan_after`` names actions after whose success it
   wants a fresh look (at most ``MAX_METHOD_REPLANS`` per episode).
 
-The planning budget ``spec.max_planning_time`` is the episode's, shared by every plan it makes.
+The planning budget (``spec.max_search_calls`` and ``spec.max_stream_calls``, planner work; see
+:mod:`afford.experiments.budget`) is the episode's, shared by every plan it makes;
+``spec.max_planning_time`` is only a safety limit in seconds.
 With ``replan=0`` and no ``replan_after`` (the defaults) an episode plans once and runs its plan
 to the end (a missed drop does not stop it; a refused step does), as it always has.
 """
@@ -28,6 +30,7 @@ from afford.affordances.registry import make_sampler
 from afford.config import load_catalogue
 from afford.domain.execution import Execution, StepRecord, describe, execute_step
 from afford.domain.problem import build_problem
+from afford.experiments.budget import remaining
 from afford.experiments.types import EpisodeResult, EpisodeSpec
 from afford.seeding import Stream, rng
 from afford.tasks import generate, judge, task_of
@@ -111,14 +114,17 @@ class _Runner:
     def _plan(self, obs):
         from afford.planner import solve
 
-        budget = self.spec.max_planning_time - self.run.planning_time
-        if self.run.plans and budget <= 0:
+        seconds = self.spec.max_planning_time - self.run.planning_time
+        searches = remaining(self.spec.max_search_calls, self.run.search_calls)
+        streams = remaining(self.spec.max_stream_calls, sum(self.run.stream_calls.values()))
+        if self.run.plans and (seconds <= 0 or searches == 0 or streams == 0):
             self.run.no_plan = "planning budget spent"
             return None
         config = self.instance.config
         problem = build_problem(self.instance, obs, self.sampler, config.world, rng=self.rng)
         t0 = time.perf_counter()
-        solution = solve(problem, algorithm=self.algorithm, max_time=budget)
+        solution = solve(problem, algorithm=self.algorithm, max_time=seconds,
+                         max_search_calls=searches, max_stream_calls=streams)
         self.run.add_stats(solution, time.perf_counter() - t0)
         if solution.plan is None:
             self.run.no_plan = solution.stats.status.value.lower()

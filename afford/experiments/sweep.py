@@ -106,6 +106,8 @@ def plan_episodes(
             models_dir=models,
             max_planning_time=config.max_planning_time,
             replan=config.replan,
+            max_search_calls=config.max_search_calls,
+            max_stream_calls=config.max_stream_calls,
         )
         for task in config.tasks
         for distractors in config.distractors
@@ -152,7 +154,7 @@ def _check_recorded(
         old = recorded.get(spec.key)
         if old is None:
             continue
-        for name in ("seed", "max_planning_time"):
+        for name in ("seed", "max_planning_time", "max_search_calls", "max_stream_calls"):
             if getattr(old, name) != getattr(spec, name):
                 raise RunDirError(
                     f"{where}: episode {spec.key} was recorded with {name}={getattr(old, name)!r}, "

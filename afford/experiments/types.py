@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any
 
+from afford.experiments.budget import DEFAULT_MAX_SEARCH_CALLS, DEFAULT_MAX_STREAM_CALLS
+
 EpisodeKey = tuple[int, int, str, int]
 """(task, distractors, method, run): the identity of an episode within a sweep."""
 
@@ -39,8 +41,11 @@ class EpisodeSpec:
     run: int
     seed: int
     models_dir: str | None = None
-    max_planning_time: float = 30.0
+    max_planning_time: float = 30.0  # s: a hard safety limit on planning, not the budget
     replan: int = 0  # replans allowed after a failed or missed step
+    # The planning budget, in planner work (see afford.experiments.budget): None means unlimited.
+    max_search_calls: int | None = DEFAULT_MAX_SEARCH_CALLS
+    max_stream_calls: int | None = DEFAULT_MAX_STREAM_CALLS
 
     @property
     def key(self) -> EpisodeKey:
@@ -92,6 +97,8 @@ class EpisodeResult:
     replan: int = 0  # the spec's: replans allowed after a failed or missed step
     replans: int = 0  # replans used after a failed or missed step
     method_replans: int = 0  # replans the method asked for (its sampler's replan_after)
+    max_search_calls: int | None = None  # the spec's planning budget (None in records made before it)
+    max_stream_calls: int | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "plan", tuple(str(a) for a in self.plan))
