@@ -1,4 +1,4 @@
-"""The samplers by method name: the one place `--method hand|learned` is resolved."""
+"""The samplers by method name: the one place `--method hand|careful|learned` is resolved."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from pathlib import Path
 from afford.affordances.base import AffordanceSampler
 from afford.config import ConfigError, WorldConfig
 
-METHODS = ("hand", "learned")
+METHODS = ("hand", "careful", "learned")
 
 
 def make_sampler(method: str, *, world: WorldConfig, models_dir: Path | str | None = None) -> AffordanceSampler:
@@ -15,6 +15,10 @@ def make_sampler(method: str, *, world: WorldConfig, models_dir: Path | str | No
         from afford.affordances.hand import HandSampler
 
         return HandSampler(world)
+    if method == "careful":
+        from afford.affordances.careful import CarefulSampler
+
+        return CarefulSampler(world)
     if method == "learned":
         from afford.affordances.files import load_models
         from afford.affordances.learned import LearnedSampler

@@ -21,7 +21,7 @@ def plan(
     config: Path | None = typer.Option(None, "--config", "-c", help="A task config YAML file."),
     seed: int = typer.Option(0, "--seed", "-s", help="Scene seed: the same seed gives the same episode."),
     distractors: int | None = typer.Option(None, "--distractors", "-d", help="Extra objects scattered in the room (default: the config's)."),
-    method: str = typer.Option("hand", "--method", "-m", help="Affordance samplers: hand or learned."),
+    method: str = typer.Option("hand", "--method", "-m", help="Affordance samplers: hand, careful or learned."),
     models: Path | None = typer.Option(None, "--models", help="Models directory for --method learned (default: models/, learned on first use)."),
     algorithm: str | None = typer.Option(None, "--algorithm", help="Planner algorithm: focused or incremental (default: the config's)."),
     max_planning_time: float | None = typer.Option(None, "--max-planning-time", help="Planning time limit in seconds."),

@@ -17,7 +17,7 @@ from afford.tasks import TASKS, choices_text, task_ids
 EXPERIMENTS_DIR = CONFIG_DIR / "experiments"
 DEFAULT_CONFIG = EXPERIMENTS_DIR / "paper.yaml"
 
-Method = Literal["hand", "learned"]
+Method = Literal["hand", "careful", "learned"]
 
 EPISODE_FIELDS = ("seed", "max_planning_time", "replan")
 """Config fields that change what an episode does: a run directory recorded with other values

@@ -1,0 +1,99 @@
+"""The careful samplers: what a careful engineer writes from everything that can be perceived,
+with no trials.
+
+- Pickup: as the hand design (a ring around the object's centre, facing it).
+- Drop: the object's pose in the hand is computed, not assumed.
+  - Once the object is held, its perceived pose (box centre and axes) relative to the agent's
+    hand is read from the Observation: that offset is where the hand holds it, whatever its grip.
+    The method asks the episode runner to perceive again and replan after every pickup
+    (``replan_after``), so the drop of the rest of the plan is computed from the held pose itself.
+  - Before the pickup it predicts that pose from the perceived pivot (AI2-Thor's metadata
+    ``position``: the point the hand will hold) and the hand's published canonical hold (the
+    object's x axis along the heading, z up); with no pivot reported it assumes the centre.
+  - The agent's heading is chosen so that the held box's axes line up with the target's (either
+    of the two headings half a turn apart), and the hand releases as low as it can go: the lowest
+    height at which the object's bottom clears the target's, and never below the hand's limit.
+
+It never reads simulator state: no grip, centre of mass, mass or mesh; only the Observation.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+
+from afford.affordances.hand import HandSampler
+from afford.config import WorldConfig
+from afford.geometry.agent import agent_for_hand, hand_point
+from afford.geometry.poses import AgentPose, Pose, wrap_angle
+from afford.scene import ObjectState, Observation
+
+
+@dataclass(frozen=True)
+class HeldOffset:
+    """Where an object sits in the hand, in the agent's frame: its box centre relative to the hand
+    point (x forward, y left, z up) and its yaw relative to the agent's heading."""
+
+    centre: tuple[float, float, float]
+    yaw: float
+
+
+def held_offset(obj: ObjectState, obs: Observation, world: WorldConfig, hand_height: float) -> HeldOffset:
+    """The offset of the held `obj` from the hand, read from its perceived pose (the agent holds
+    it at `hand_height`)."""
+    agent = obs.agent
+    hand = hand_point(agent, world.hand_reach, hand_height)
+    d = np.asarray(obj.pose.position, dtype=float) - hand
+    c, s = math.cos(agent.yaw), math.sin(agent.yaw)
+    local = (c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2])
+    return HeldOffset(tuple(float(v) for v in local), wrap_angle(obj.pose.yaw - agent.yaw))
+
+
+def predicted_offset(obj: ObjectState) -> HeldOffset:
+    """The offset the hand's canonical hold will give `obj` (resting upright), from its perceived
+    pivot: the centre sits at hand - R(heading) @ pivot_local, its x axis along the heading."""
+    if obj.pivot is None:
+        return HeldOffset((0.0, 0.0, 0.0), 0.0)
+    d = np.asarray(obj.pivot, dtype=float) - np.asarray(obj.pose.position, dtype=float)
+    local = obj.pose.rotation().T @ d  # the pivot in the object's own frame
+    return HeldOffset(tuple(float(-v) for v in local), 0.0)
+
+
+@dataclass(frozen=True)
+class CarefulSampler:
+    world: WorldConfig = WorldConfig()
+    clearance: float = 0.02  # m between the object's bottom and the target's at release
+    name: str = "careful"
+    replan_after: frozenset[str] = frozenset({"pick"})
+
+    def can(self, obj: ObjectState, action: str) -> bool:
+        return obj.pickupable
+
+    def pick_positions(
+        self, obj: ObjectState, obs: Observation, *, rng: np.random.Generator
+    ) -> Iterator[AgentPose]:
+        return HandSampler(self.world).pick_positions(obj, obs, rng=rng)
+
+    def offset(self, obj: ObjectState, obs: Observation) -> HeldOffset:
+        """The held pose of `obj` if it is held now, else the one its pivot predicts."""
+        seen = obs.object(obj.name)  # the streams pass `obj` at the target pose: read it afresh
+        if obs.holding == obj.name:
+            return held_offset(seen, obs, self.world, self.world.default_hand_height)
+        return predicted_offset(seen)
+
+    def drop_positions(
+        self, obj: ObjectState, target: Pose, obs: Observation, *, rng: np.random.Generator
+    ) -> Iterator[tuple[AgentPose, float]]:
+        off = self.offset(obj, obs)
+        # the centre must rest at target.z; at release it is `clearance` higher
+        lowest = target.z + self.clearance - off.centre[2]
+        hand_height = min(max(lowest, self.world.min_hand_height), self.world.max_hand_height)
+        dx, dy = off.centre[0], off.centre[1]
+        while True:
+            yaw = wrap_angle(target.yaw - off.yaw + math.pi * int(rng.integers(2)))
+            c, s = math.cos(yaw), math.sin(yaw)
+            hand_xy = np.array((target.x - (c * dx - s * dy), target.y - (s * dx + c * dy)))
+            yield agent_for_hand(hand_xy, yaw, self.world.hand_reach), float(hand_height)
