@@ -19,7 +19,7 @@ DEFAULT_CONFIG = EXPERIMENTS_DIR / "paper.yaml"
 
 Method = Literal["hand", "careful", "learned"]
 
-EPISODE_FIELDS = ("seed", "max_planning_time", "replan")
+EPISODE_FIELDS = ("seed", "max_planning_time", "replan", "world")
 """Config fields that change what an episode does: a run directory recorded with other values
 cannot be resumed. (`runs`, `tasks`, ... only extend or filter the set of episodes.)"""
 
@@ -39,6 +39,20 @@ class ExperimentConfig(Strict):
     replan: int = Field(default=0, ge=0)  # replans allowed after a failed or missed step
     episode_timeout: float = Field(default=120.0, gt=0)  # seconds, hard limit per episode
     workers: int = Field(default=2, gt=0)
+    # world parameters overridden in every episode (afford.config.WorldConfig fields), e.g.
+    # {release_noise: 0.1}; a sensitivity sweep sets one per sub-directory
+    world: dict[str, float] = Field(default_factory=dict)
+
+    @field_validator("world")
+    @classmethod
+    def _world_fields(cls, values: dict[str, float]) -> dict[str, float]:
+        from afford.config import WorldConfig
+
+        unknown = sorted(set(values) - set(WorldConfig.model_fields))
+        if unknown:
+            raise ValueError(f"unknown world parameter(s) {unknown} (known: {', '.join(WorldConfig.model_fields)})")
+        WorldConfig(**values)  # each value must be one the world accepts
+        return values
 
     @field_validator("tasks", "distractors", "methods")
     @classmethod

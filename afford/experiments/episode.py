@@ -174,7 +174,7 @@ def play_episode(
     t0 = time.perf_counter()
     catalogue = load_catalogue()
     config = load_task(config_path or task_config_path(spec.task), catalogue)
-    config = config.model_copy(update={"distractors": spec.distractors})
+    config = episode_config(config, spec)
     instance = generate(config, catalogue, seed=spec.seed)
     world_rng, sampler_rng = episode_rngs(spec)
     sampler = make_sampler(spec.method, world=config.world, models_dir=spec.models_dir)
@@ -202,12 +202,27 @@ def play_episode(
     return _trace(spec, instance, run, verdict, scene_time)
 
 
+def episode_config(config, spec: EpisodeSpec):
+    """The task config of `spec`: its distractor count, its target type if it names one (a
+    balanced sweep's), and its world overrides (a sensitivity sweep's), validated."""
+    from afford.config import WorldConfig, validate
+
+    update = {"distractors": spec.distractors}
+    if spec.target_type is not None:
+        update["targets"] = [spec.target_type]
+    if spec.world:
+        update["world"] = validate(WorldConfig, {**config.world.model_dump(), **spec.world},
+                                   "episode world overrides")
+    return config.model_copy(update=update)
+
+
 def _trace(spec: EpisodeSpec, instance: TaskInstance, run: _Run, verdict, scene_time: float) -> EpisodeTrace:
-    times = {"planning_time_s": run.planning_time, "execution_time_s": run.execution_time,
-             "scene_time_s": scene_time}
+    extra = {"planning_time_s": run.planning_time, "execution_time_s": run.execution_time,
+             "scene_time_s": scene_time, "target": instance.scene.object(instance.target).type,
+             "rules": verdict.rules if verdict is not None else {}}
     if not run.plans:  # the first search found no plan
         result = EpisodeResult.from_spec(spec, success=False, failed_action="plan",
-                                         reason=f"no plan found ({run.no_plan})", **times, **run.stats())
+                                         reason=f"no plan found ({run.no_plan})", **extra, **run.stats())
         return EpisodeTrace(result, instance, None, None)
     execution = Execution(tuple(run.steps))
     if verdict is None:  # a replan found no plan
@@ -221,7 +236,7 @@ def _trace(spec: EpisodeSpec, instance: TaskInstance, run: _Run, verdict, scene_
         success = verdict.success
     result = EpisodeResult.from_spec(
         spec, success=success, failed_step=failed_step, failed_action=failed_action, reason=reason,
-        plan=tuple(describe(a) for a in run.actions), **times, **run.stats(),
+        plan=tuple(describe(a) for a in run.actions), **extra, **run.stats(),
     )
     return EpisodeTrace(result, instance, tuple(run.actions), execution)
 

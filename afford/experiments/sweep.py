@@ -96,6 +96,7 @@ def plan_episodes(
     """Every episode of the config, in run order: for each cell and run, the methods side by
     side (so paired results arrive together). Seeds depend on (task, distractors, run) only."""
     models = str(models_dir) if models_dir is not None else None
+    targets = _balanced_targets(config)
     return [
         EpisodeSpec(
             task=task,
@@ -106,12 +107,32 @@ def plan_episodes(
             models_dir=models,
             max_planning_time=config.max_planning_time,
             replan=config.replan,
+            target_type=targets[task, distractors, run],
+            world=dict(config.world),
         )
         for task in config.tasks
         for distractors in config.distractors
         for run in range(config.runs)
         for method in config.methods
     ]
+
+
+def _balanced_targets(config: ExperimentConfig) -> dict[tuple[int, int, int], str]:
+    """(task, distractors, run) -> the run's target type: each task's eligible types in turn, in
+    an order drawn from the experiment seed (:mod:`afford.tasks.balance`), the same for every method."""
+    from afford.config import load_catalogue
+    from afford.tasks.balance import balanced_target
+    from afford.tasks.config import load_task, task_config_path
+
+    catalogue = load_catalogue()
+    out = {}
+    for task in config.tasks:
+        task_config = load_task(task_config_path(task), catalogue)
+        for distractors in config.distractors:
+            for run in range(config.runs):
+                out[task, distractors, run] = balanced_target(
+                    task_config, experiment_seed=config.seed, distractors=distractors, run=run)
+    return out
 
 
 def check_run_dir(config: ExperimentConfig, out_dir: Path | str) -> None:
@@ -152,7 +173,7 @@ def _check_recorded(
         old = recorded.get(spec.key)
         if old is None:
             continue
-        for name in ("seed", "max_planning_time"):
+        for name in ("seed", "max_planning_time", "target_type", "world"):
             if getattr(old, name) != getattr(spec, name):
                 raise RunDirError(
                     f"{where}: episode {spec.key} was recorded with {name}={getattr(old, name)!r}, "

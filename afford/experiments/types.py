@@ -41,6 +41,8 @@ class EpisodeSpec:
     models_dir: str | None = None
     max_planning_time: float = 30.0
     replan: int = 0  # replans allowed after a failed or missed step
+    target_type: str | None = None  # the target's type (a balanced sweep's); None: the scene draws it
+    world: dict[str, float] = field(default_factory=dict)  # WorldConfig overrides (a sensitivity sweep)
 
     @property
     def key(self) -> EpisodeKey:
@@ -92,6 +94,10 @@ class EpisodeResult:
     replan: int = 0  # the spec's: replans allowed after a failed or missed step
     replans: int = 0  # replans used after a failed or missed step
     method_replans: int = 0  # replans the method asked for (its sampler's replan_after)
+    target_type: str | None = None  # the spec's
+    world: dict[str, float] = field(default_factory=dict)  # the spec's
+    target: str | None = None  # the type the scene's target had
+    rules: dict[str, bool] = field(default_factory=dict)  # every success rule's verdict (task 1: footprint, centre)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "plan", tuple(str(a) for a in self.plan))
@@ -100,6 +106,8 @@ class EpisodeResult:
         )
         object.__setattr__(self, "error", EpisodeError(self.error))
         object.__setattr__(self, "success", bool(self.success))
+        object.__setattr__(self, "rules", {str(k): bool(v) for k, v in self.rules.items()})
+        object.__setattr__(self, "world", {str(k): float(v) for k, v in self.world.items()})
 
     @classmethod
     def from_spec(cls, spec: EpisodeSpec, *, success: bool, **outcome: Any) -> EpisodeResult:

@@ -3,7 +3,7 @@ judgement of its goal from the final physical state, and the markers renders dra
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -18,8 +18,13 @@ REGION_TOLERANCE = 0.01  # m: how far a footprint may reach past a goal region's
 
 @dataclass(frozen=True)
 class Verdict:
+    """The judgement of a goal. `success` is the task's stated rule; `rules` holds the verdict
+    of every rule the task reports (its stated one included), so tables can show how much the
+    choice of rule matters."""
+
     success: bool
     reason: str
+    rules: dict[str, bool] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)

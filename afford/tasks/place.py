@@ -46,17 +46,31 @@ class PlaceInRegion(Task):
         return ("In", instance.target, instance.goal_region.name)
 
     def judge(self, world, instance: TaskInstance) -> Verdict:
+        """The footprint rule decides: the target, not held, lies with its whole floor footprint in
+        the goal region (within REGION_TOLERANCE). The centre rule (its box centre above the
+        region) is recorded beside it, as `rules["centre"]`."""
         target = world.perceive().object(instance.target)
         region = instance.goal_region
         if world.holding == instance.target:
-            return Verdict(False, "target still held")
-        if not region.contains_footprint(target.pose, target.half_extents, tol=REGION_TOLERANCE):
-            return Verdict(False, f"target does not lie in the goal region ({_beyond(target, region)})")
-        return Verdict(True, "target lies in the goal region")
+            return Verdict(False, "target still held", {"footprint": False, "centre": False})
+        rules = {"footprint": footprint_rule(target, region), "centre": centre_rule(target, region)}
+        if not rules["footprint"]:
+            return Verdict(False, f"target does not lie in the goal region ({_beyond(target, region)})", rules)
+        return Verdict(True, "target lies in the goal region", rules)
 
     def markers(self, instance: TaskInstance, obs: Observation) -> list[Marker]:
         r = instance.goal_region
         return [Marker(Pose((r.center[0], r.center[1], r.z + 0.002)), (*r.half_size, 0.002))]
+
+
+def footprint_rule(target, region: Region) -> bool:
+    """Task 1's rule: the whole floor footprint of the target's box lies in the region."""
+    return bool(region.contains_footprint(target.pose, target.half_extents, tol=REGION_TOLERANCE))
+
+
+def centre_rule(target, region: Region) -> bool:
+    """The looser rule: the target's box centre lies above the region."""
+    return region.contains_point(target.pose.xy)
 
 
 def _beyond(target, region) -> str:
