@@ -15,7 +15,14 @@ from afford.experiments.stats import compare_paired, wilson_interval
 from afford.experiments.store import atomic_write_text
 from afford.experiments.types import EpisodeResult
 
-TABLE_COLUMNS = ["task", "distractors", "method", "n", "successes", "rate", "ci_low", "ci_high"]
+TABLE_COLUMNS = [
+    "task", "distractors", "method", "n", "successes", "rate", "ci_low", "ci_high",
+    "centre_n", "centre_successes",
+]  # fmt: skip
+"""`centre_*`: the episodes that recorded Task 1's centre rule, and how many passed it (the
+stated footprint rule decides `successes`)."""
+BY_TYPE_COLUMNS = ["task", "target", "method", "n", "successes", "rate", "ci_low", "ci_high"]
+STEP_COLUMNS = ["task", "method", "failed_step", "failed_action", "count"]
 FAILURE_COLUMNS = [
     "task", "distractors", "method", "failed_step", "failed_action", "reason", "count",
 ]  # fmt: skip
@@ -28,7 +35,8 @@ def results_frame(results: Iterable[EpisodeResult]) -> pd.DataFrame:
     columns = list(EpisodeResult.__dataclass_fields__)
     frame = pd.DataFrame(rows, columns=columns)
     if frame.empty:
-        return frame
+        return frame.assign(centre=pd.Series(dtype=object))
+    frame["centre"] = [r.get("centre") if isinstance(r, dict) else None for r in frame["rules"]]
     return frame.sort_values(KEY, kind="stable").reset_index(drop=True)
 
 
@@ -49,7 +57,9 @@ def success_table(frame: pd.DataFrame, methods: Sequence[str] | None = None) -> 
         ):
             n, k = len(cell), int(cell["success"].sum())
             low, high = wilson_interval(k, n)
-            rows.append((task, distractors, method, n, k, k / n, low, high, order[method]))
+            centre = cell["centre"].dropna().astype(bool)
+            rows.append((task, distractors, method, n, k, k / n, low, high, len(centre),
+                         int(centre.sum()), order[method]))  # fmt: skip
     table = pd.DataFrame(rows, columns=[*TABLE_COLUMNS, "_order"])
     table = table.sort_values(["task", "distractors", "_order"], kind="stable")
     return table.drop(columns="_order").reset_index(drop=True)
@@ -98,6 +108,66 @@ def failure_table(frame: pd.DataFrame) -> pd.DataFrame:
     return counts[FAILURE_COLUMNS].reset_index(drop=True)
 
 
+def by_type_table(frame: pd.DataFrame, methods: Sequence[str] | None = None) -> pd.DataFrame:
+    """Per task, target type and method (over both distractor counts): n, successes, rate and
+    its 95% Wilson interval. Episodes that recorded no target type are left out."""
+    rows = []
+    known = frame[frame["target"].notna()] if not frame.empty else frame
+    if not known.empty:
+        order = {m: i for i, m in enumerate(_method_order(frame, methods))}
+        for (task, target, method), cell in known.groupby(["task", "target", "method"], sort=False):
+            n, k = len(cell), int(cell["success"].sum())
+            low, high = wilson_interval(k, n)
+            rows.append((task, target, method, n, k, k / n, low, high, order[method]))
+    table = pd.DataFrame(rows, columns=[*BY_TYPE_COLUMNS, "_order"])
+    table = table.sort_values(["task", "target", "_order"], kind="stable")
+    return table.drop(columns="_order").reset_index(drop=True)
+
+
+def step_table(frame: pd.DataFrame) -> pd.DataFrame:
+    """Failed episodes per task, method, failing step and action (the stage "plan" when no plan
+    was found; an empty action when the harness recorded the failure)."""
+    if frame.empty:
+        return pd.DataFrame(columns=STEP_COLUMNS)
+    failed = frame.loc[~frame["success"].astype(bool), STEP_COLUMNS[:-1]].copy()
+    failed["failed_step"] = failed["failed_step"].astype("Int64")
+    failed = failed.fillna({"failed_action": ""})
+    counts = failed.groupby(STEP_COLUMNS[:-1], dropna=False, sort=True).size().reset_index(name="count")
+    return counts[STEP_COLUMNS].reset_index(drop=True)
+
+
+def render_by_type(by_type: pd.DataFrame, steps: pd.DataFrame, *, title: str,
+                   methods: Sequence[str]) -> str:
+    """Success by target type x method per task, then where the failures happened."""
+    lines = [
+        f"# {title}",
+        "",
+        "Success per task and target type, over both extra-object counts: `rate% [lo–hi] (n)` with "
+        "the 95% Wilson interval. Target types are balanced over a cell's runs.",
+    ]
+    cells = {(r.task, r.target, r.method): (r.successes, r.n) for r in by_type.itertuples()}
+    for task in sorted(by_type["task"].unique()):
+        lines += ["", f"## Task {task}", "", "| Target type | " + " | ".join(methods) + " |",
+                  "|:---|" + ":---:|" * len(methods)]  # fmt: skip
+        for target in sorted(by_type.loc[by_type["task"] == task, "target"].unique()):
+            values = [format_cell(*cells[task, target, m]) if (task, target, m) in cells else "—"
+                      for m in methods]  # fmt: skip
+            lines.append(f"| {target} | " + " | ".join(values) + " |")
+    lines += ["", "## Failures by step and action", "",
+              "Failed episodes per task and method: `action@step: count` (step counted in the "
+              "executed plan; `plan` when no plan was found).", "",
+              "| Task | Method | Failures | Where |", "|---:|:---|---:|:---|"]  # fmt: skip
+    for (task, method), group in steps.groupby(["task", "method"], sort=True):
+        where = ", ".join(f"{_where(r.failed_action, r.failed_step)}: {r.count}" for r in group.itertuples())
+        lines.append(f"| {task} | {method} | {int(group['count'].sum())} | {where} |")
+    return "\n".join(lines) + "\n"
+
+
+def _where(action: str, step) -> str:
+    action = action or "harness"
+    return action if pd.isna(step) else f"{action}@{step}"
+
+
 def timing_table(frame: pd.DataFrame, methods: Sequence[str] | None = None) -> pd.DataFrame:
     """Per cell: median, mean and 90th percentile of planning and execution time (seconds), over
     the episodes that report them (a timed-out or crashed episode has none)."""
@@ -141,15 +211,25 @@ def render_markdown(
 ) -> str:
     """The paper's layout: rows distractors x method, columns tasks; then the paired tests."""
     tasks = list(tasks) if tasks is not None else sorted(table["task"].unique())
+    centre = {(r.task, r.distractors, r.method): (r.centre_successes, r.centre_n)
+              for r in table.itertuples() if r.centre_n}  # fmt: skip
+    centre_tasks = sorted({t for t, _, _ in centre})
     lines = [
         f"# {title}",
         "",
         "Success rate per cell: `rate% [lo–hi] (n)`, with the 95% Wilson interval and the number "
         "of runs n.",
         "",
-        "| Extra objects | Method | " + " | ".join(f"Task {t}" for t in tasks) + " |",
-        "|---:|:---|" + ":---:|" * len(tasks),
+        "| Extra objects | Method | " + " | ".join(f"Task {t}" for t in tasks)
+        + "".join(f" | Task {t} (centre rule)" for t in centre_tasks) + " |",
+        "|---:|:---|" + ":---:|" * (len(tasks) + len(centre_tasks)),
     ]
+    if centre_tasks:
+        lines[2:2] = [
+            "Task 1 is judged by the footprint rule (the whole footprint in the goal region); the "
+            "centre-rule column judges the same episodes by the box centre alone.",
+            "",
+        ]
     cells = {(r.task, r.distractors, r.method): (r.successes, r.n) for r in table.itertuples()}
     rows = list(dict.fromkeys((r.distractors, r.method) for r in table.itertuples()))
     rows.sort(key=lambda dm: dm[0])  # stable: methods keep the table's order
@@ -157,6 +237,9 @@ def render_markdown(
         values = []
         for t in tasks:
             cell = cells.get((t, distractors, method))
+            values.append(format_cell(*cell) if cell else "—")
+        for t in centre_tasks:
+            cell = centre.get((t, distractors, method))
             values.append(format_cell(*cell) if cell else "—")
         lines.append(f"| {distractors} | {method} | " + " | ".join(values) + " |")
     for (a, b), group in comparisons.groupby(["method_a", "method_b"], sort=False):
@@ -191,7 +274,8 @@ def write_tables(
     tasks: Sequence[int] | None = None,
     methods: Sequence[str] | None = None,
 ) -> dict[str, Path]:
-    """Write table.csv, table.md, failures.csv and timing.csv atomically; return their paths."""
+    """Write table.csv, table.md, failures.csv, failure_steps.csv, by_type.csv, by_type.md and
+    timing.csv atomically; return their paths."""
     out_dir = Path(out_dir)
     frame = results_frame(results)
     table = success_table(frame, methods)
@@ -204,4 +288,12 @@ def write_tables(
         "failures_csv": atomic_write_text(out_dir / "failures.csv", _csv(failure_table(frame))),
         "timing_csv": atomic_write_text(out_dir / "timing.csv", _csv(timing_table(frame, methods))),
     }
+    by_type, steps = by_type_table(frame, methods), step_table(frame)
+    order = _method_order(frame, methods)
+    paths["by_type_csv"] = atomic_write_text(out_dir / "by_type.csv", _csv(by_type))
+    paths["failure_steps_csv"] = atomic_write_text(out_dir / "failure_steps.csv", _csv(steps))
+    paths["by_type_md"] = atomic_write_text(
+        out_dir / "by_type.md",
+        render_by_type(by_type, steps, title=f"{title}: by target type", methods=order),
+    )
     return paths

@@ -118,3 +118,44 @@ def test_plots_are_pngs(tmp_path):
     ):
         assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["planning_time.png", "success.png"]
+
+
+def _typed(task, method, run, target, ok, *, centre=None, step=None, action=None):
+    spec = EpisodeSpec(task=task, distractors=0, method=method, run=run, seed=run, target_type=target)
+    rules = {} if centre is None else {"footprint": ok, "centre": centre}
+    return EpisodeResult.from_spec(spec, success=ok, target=target, rules=rules,
+                                   failed_step=step, failed_action=action)
+
+
+def test_by_type_table_counts_each_target_type_per_method_with_wilson_intervals(tmp_path):
+    results = [
+        _typed(1, "hand", 0, "plank", False, centre=True, step=4, action="drop"),
+        _typed(1, "hand", 1, "cube", True, centre=True),
+        _typed(1, "careful", 0, "plank", True, centre=True),
+        _typed(1, "careful", 1, "cube", True, centre=True),
+        _typed(2, "hand", 0, "duck", False, step=None, action="plan"),
+    ]
+    paths = tables.write_tables(results, tmp_path, title="T", methods=["hand", "careful"])
+    by_type = pd.read_csv(paths["by_type_csv"])
+    assert list(by_type.columns) == tables.BY_TYPE_COLUMNS
+    plank = by_type[(by_type.task == 1) & (by_type.target == "plank")]
+    assert list(plank.method) == ["hand", "careful"] and list(plank.successes) == [0, 1]
+    assert list(plank.n) == [1, 1]
+    md = paths["by_type_md"].read_text()
+    assert "| plank | 0% [0–79] (1) | 100% [21–100] (1) |" in md
+    assert "| 1 | hand | 1 | drop@4: 1 |" in md and "| 2 | hand | 1 | plan: 1 |" in md
+    steps = pd.read_csv(paths["failure_steps_csv"])
+    assert list(steps.columns) == tables.STEP_COLUMNS and steps["count"].sum() == 2
+
+
+def test_task_1_tables_report_the_centre_rule_beside_the_footprint_rule(tmp_path):
+    results = [
+        _typed(1, "hand", 0, "plank", False, centre=True, step=4, action="drop"),
+        _typed(1, "hand", 1, "cube", True, centre=True),
+    ]
+    paths = tables.write_tables(results, tmp_path, title="T", tasks=[1], methods=["hand"])
+    table = pd.read_csv(paths["table_csv"])
+    assert (table.successes[0], table.centre_successes[0], table.centre_n[0]) == (1, 2, 2)
+    md = paths["table_md"].read_text()
+    assert "| Extra objects | Method | Task 1 | Task 1 (centre rule) |" in md
+    assert "| 0 | hand | 50% [9–91] (2) | 100% [34–100] (2) |" in md

@@ -34,6 +34,15 @@ def test_task1_needs_the_whole_footprint_in_the_region(x, inside):
     assert verdict.success is inside, verdict.reason
 
 
+@pytest.mark.parametrize("x,footprint,centre", [(1.0, True, True), (1.1, False, True), (1.3, False, False)])
+def test_task1_records_the_centre_rule_beside_the_footprint_rule_that_decides(x, footprint, centre):
+    scene, world = world_with("plank", Pose.from_xyz_yaw(x, 1.0, 0.02, 0.0))
+    with world:
+        verdict = judge(world, task1(scene))
+    assert verdict.rules == {"footprint": footprint, "centre": centre}
+    assert verdict.success is verdict.rules["footprint"]
+
+
 def test_task2_succeeds_only_when_the_target_is_held():
     scene, world = world_with("cube", Pose.from_xyz_yaw(-1.5, -2.0, 0.05))
     config = load_task(task_config_path(2), CATALOGUE)
