@@ -16,16 +16,21 @@ from afford.tasks.config import TaskConfig, TaskInstance
 from afford.tasks.scenes import WALL_MARGIN, SceneBuilder, SceneError, disc_radius
 
 # The enclosure, in its own frame: the gap faces +x. Pieces: (furniture type, x, y, yaw).
+# It is tight: the free floor inside is 1.4 x 1.2 m, so the agent (0.4 m across) has little room
+# beside a dropped blocker; a blocker that bounces, rolls or topples away from where it was planned
+# can land in the agent's way out or back in the gap.
 _ENCLOSURE = (
-    ("sofa", 0.0, -1.2, 0.0),
-    ("sofa", 0.0, 1.2, 0.0),
-    ("sofa", -1.2, 0.0, math.pi / 2),
-    ("bench", 1.0, -0.8, math.pi / 2),
+    ("sofa", -0.1, -1.0, 0.0),  # x in [-1.0, 0.8], y in [-1.4, -0.6]
+    ("sofa", -0.1, 1.0, 0.0),
+    ("sofa", -1.0, 0.0, math.pi / 2),  # x in [-1.4, -0.6]
+    ("bench", 1.0, -0.8, math.pi / 2),  # x in [0.8, 1.2], y in [-1.3, -0.3]
     ("bench", 1.0, 0.8, math.pi / 2),
 )
-_ENCLOSURE_RADIUS = 1.85  # bounding disc of the whole enclosure
-_INTERIOR_HALF = 0.78  # the free floor inside is about 1.6 x 1.6 m
+_ENCLOSURE_RADIUS = 2.0  # bounding disc of the whole enclosure
+_INTERIOR = ((0.1, 0.0), (0.68, 0.58))  # the free floor inside: centre and half sizes, in the frame
+_INTERIOR_REACH = 0.8  # farthest the inside reaches from the frame's origin along either axis
 _GAP_X = 1.0  # the gap (0.6 m wide, between the benches) is centred at (1.0, 0) in the frame
+_AGENT_START = ((-0.35, 0.3), (-0.35, 0.35))  # where the agent may start inside (x, y ranges)
 
 
 class ReachPastBlocker(Task):
@@ -41,17 +46,18 @@ class ReachPastBlocker(Task):
         gx, gy = ex + _GAP_X * c, ey + _GAP_X * s
         for ftype, fx, fy, fyaw in _ENCLOSURE:
             b.add_furniture(ftype, ex + c * fx - s * fy, ey + s * fx + c * fy, yaw + fyaw)
-        b.layout.add(ex, ey, _INTERIOR_HALF * math.sqrt(2))  # nothing else may start inside
-        interior = Region("interior", (ex, ey), (_INTERIOR_HALF, _INTERIOR_HALF), 0.0)
+        (ix, iy), (hx, hy) = _INTERIOR
+        centre = (ex + c * ix - s * iy, ey + s * ix + c * iy)
+        b.layout.add(*centre, math.hypot(hx, hy))  # nothing else may start inside
+        half = (hx, hy) if abs(s) < 0.5 else (hy, hx)  # the frame turns by quarter turns only
+        interior = Region("interior", centre, half, 0.0)
         # the blocker fills the gap; the agent stands inside, facing anywhere
         blocker_type = str(rng.choice(config.blockers))
         blocker = f"blocker_{len(b.objects)}"
         size = catalogue.objects[blocker_type].size
         b.objects.append(ObjectSpec(blocker, blocker_type, Pose.from_xyz_yaw(gx, gy, size[2] / 2, yaw)))
-        for _ in range(500):
-            ax, ay = (float(v) for v in rng.uniform(-0.45, 0.45, size=2))
-            if ax < 0.3:  # keep clear of the blocker in the gap
-                break
+        (x0, x1), (y0, y1) = _AGENT_START
+        ax, ay = float(rng.uniform(x0, x1)), float(rng.uniform(y0, y1))
         agent = AgentPose(ex + c * ax - s * ay, ey + s * ax + c * ay, float(rng.uniform(-math.pi, math.pi)))
         target = _place_target(b, config, catalogue, (ex, ey, yaw), rng=rng)
         b.scatter_distractors()
@@ -99,7 +105,7 @@ def _place_target(b: SceneBuilder, config: TaskConfig, catalogue: Catalogue,
     for _ in range(200):
         tx, ty = b.layout.sample(radius, rng=rng, margin=0.3, near=(gx, gy, 1.4, 2.2))
         lx, ly = c * (tx - ex) + s * (ty - ey), -s * (tx - ex) + c * (ty - ey)
-        inner = _INTERIOR_HALF - config.world.agent_radius
+        inner = _INTERIOR_REACH - config.world.agent_radius
         if math.hypot(max(0.0, abs(lx) - inner), max(0.0, abs(ly) - inner)) > reach:
             return b.add_object(target_type, tx, ty, rng.uniform(-math.pi, math.pi), prefix="target")
     raise SceneError("could not place the target out of reach of the enclosure")
