@@ -33,19 +33,21 @@ def evaluate(
     replan: int | None = typer.Option(None, "--replan", help="Replans allowed per episode after a failed or missed step (default: the config's)."),
     executor: str = typer.Option("local", "--executor", "-e", help="Where episodes run: local (worker processes) or ray (Ray actors; pip install 'afford[ray]')."),
     address: str | None = typer.Option(None, "--address", help="Ray cluster to join (e.g. ray://head:10001 or auto); default: a private local Ray instance. Only with --executor ray."),
+    sweep: str | None = typer.Option(None, "--sweep", help="Sensitivity: NAME=V1,V2,... runs the config once per value of a world parameter (e.g. release_noise=0,0.05,0.1,0.2 or min_hand_height=0.3,0.75) into OUT/NAME=V/, then writes OUT/sensitivity.csv and OUT/sensitivity.png."),
     verbose: bool = typer.Option(False, "--verbose", "-v", help="Log the sweep's progress."),
 ) -> None:
     """Run every cell (task x extra objects x method) x runs, then write the results table.
 
     Run r of a cell uses the same scene seed for both methods, so the comparison is paired. Flags override the config's values.
 
-    Writes to the run directory: episodes.jsonl (one line per finished episode), table.csv, table.md, failures.csv, timing.csv, success.png, planning_time.png, config.yaml and run.json. Rerunning with the same --out skips recorded episodes.
+    Writes to the run directory: episodes.jsonl (one line per finished episode), table.csv, table.md, by_type.csv, by_type.md, failures.csv, failure_steps.csv, timing.csv, success.png, planning_time.png, config.yaml and run.json. Rerunning with the same --out skips recorded episodes. With --sweep, one such directory per value, and sensitivity.csv and sensitivity.png beside them.
 
     Exit code 0 when the sweep finishes (whatever the success rates); 2 for bad input.
     """
     from afford.experiments.config import DEFAULT_CONFIG, load_experiment_config
     from afford.experiments.executor import ExecutorError, ExecutorKind
     from afford.experiments.lock import RunDirLock
+    from afford.experiments.sensitivity import parse_sweep, run_sensitivity, value_config
     from afford.experiments.sweep import SweepError, check_run_dir, run_sweep
 
     if verbose:
@@ -77,23 +79,28 @@ def evaluate(
             max_planning_time=max_planning_time,
             replan=replan,
         )
+        parameter = parse_sweep(sweep) if sweep is not None else None
         out_dir = out if out is not None else Path("runs") / experiment.name
-        check_run_dir(experiment, out_dir)  # before learning models: refuse early
+        if parameter is not None:
+            if out is None:
+                out_dir = Path("runs") / f"{experiment.name}-{parameter.name}"
+            for value in parameter.values:  # before learning models: refuse early
+                check_run_dir(value_config(experiment, parameter, value), out_dir / parameter.directory(value))
+        else:
+            check_run_dir(experiment, out_dir)  # before learning models: refuse early
         with RunDirLock(out_dir):  # one writer per run directory, from here to the end
             models_dir: Path | None = models
             if "learned" in experiment.methods:
                 from afford.affordances.models import ensure_models
 
                 models_dir = ensure_models(models, console=err_console)
-            summary = run_sweep(
-                experiment,
-                out_dir,
-                progress=True,
-                console=err_console,
-                models_dir=models_dir.resolve() if models_dir is not None else None,
-                executor=executor,
-                address=address,
-            )
+            options = {"progress": True, "console": err_console, "executor": executor, "address": address,
+                       "models_dir": models_dir.resolve() if models_dir is not None else None}
+            if parameter is not None:
+                sensitivity = run_sensitivity(experiment, out_dir, parameter, **options)
+                summary = None
+            else:
+                summary = run_sweep(experiment, out_dir, **options)
     except ConfigError as exc:
         raise fail(str(exc)) from None
     except (SweepError, ExecutorError) as exc:
@@ -101,6 +108,9 @@ def evaluate(
     except KeyboardInterrupt:
         raise fail("interrupted; rerun the same command to resume", code=130) from None
 
+    if summary is None:
+        _report_sensitivity(sensitivity)
+        return
     console.print(Markdown(summary.table_md))
     console.print(
         f"\n{summary.planned} episodes ({summary.skipped} already recorded, {summary.ran} run now), "
@@ -109,6 +119,19 @@ def evaluate(
         highlight=False,
     )
     console.print(f"run directory: {summary.out_dir}", highlight=False, soft_wrap=True)
-    for name in ("table_md", "table_csv", "failures_csv", "timing_csv", "success_png",
-                 "planning_time_png", "episodes", "run_json"):  # fmt: skip
+    for name in ("table_md", "table_csv", "by_type_md", "by_type_csv", "failures_csv", "failure_steps_csv",
+                 "timing_csv", "success_png", "planning_time_png", "episodes", "run_json"):  # fmt: skip
         console.print(f"  {summary.files[name]}", highlight=False, soft_wrap=True)
+
+
+def _report_sensitivity(sensitivity) -> None:
+    p = sensitivity.parameter
+    table = sensitivity.table
+    console.print(f"success against {p.name} (extra objects pooled):", highlight=False)
+    for row in table.itertuples():
+        console.print(f"  {p.name}={row.value:g}  task {row.task}  {row.method:<8} "
+                      f"{row.successes}/{row.n} [{100 * row.ci_low:.0f}-{100 * row.ci_high:.0f}%]",
+                      highlight=False)  # fmt: skip
+    console.print(f"run directory: {sensitivity.out_dir}", highlight=False, soft_wrap=True)
+    for path in sensitivity.files.values():
+        console.print(f"  {path}", highlight=False, soft_wrap=True)

@@ -15,8 +15,8 @@ import pandas as pd  # noqa: E402
 
 from afford.experiments.store import atomic_write_bytes  # noqa: E402
 
-COLORS = {"hand": "#4C72B0", "learned": "#DD8452"}
-FALLBACK = ["#55A868", "#C44E52", "#8172B3", "#937860"]
+COLORS = {"hand": "#4C72B0", "careful": "#55A868", "learned": "#DD8452"}
+FALLBACK = ["#C44E52", "#8172B3", "#937860", "#64B5CD"]
 
 
 def _color(method: str, i: int) -> str:
@@ -112,4 +112,37 @@ def plot_planning_time(
         ax.legend(handles=handles, loc="upper left", fontsize=8)
     ax.grid(axis="y", alpha=0.3)
     ax.set_axisbelow(True)
+    return _save(fig, Path(path))
+
+
+def plot_sensitivity(
+    table: pd.DataFrame, path: Path | str, *, parameter: str, methods: Sequence[str], title: str
+) -> Path:
+    """Success per method against a world parameter: one panel per task (both extra-object counts
+    pooled), 95% Wilson intervals as error bars. `table` has the columns of
+    :func:`afford.experiments.sensitivity.sensitivity_table`."""
+    tasks = sorted(int(t) for t in table["task"].unique()) if not table.empty else []
+    fig, axes = plt.subplots(1, max(1, len(tasks)), figsize=(4.2 * max(1, len(tasks)), 3.8),
+                             sharey=True, squeeze=False)  # fmt: skip
+    values = sorted(table["value"].unique()) if not table.empty else []
+    span = (max(values) - min(values)) if len(values) > 1 else 1.0
+    for ax, task in zip(axes[0], tasks, strict=False):
+        for i, method in enumerate(methods):
+            rows = table[(table["task"] == task) & (table["method"] == method)].sort_values("value")
+            if rows.empty:
+                continue
+            shift = (i - (len(methods) - 1) / 2) * 0.012 * span  # keep the bars apart
+            rate = 100 * rows["rate"].to_numpy()
+            yerr = 100 * np.vstack([rows["rate"] - rows["ci_low"], rows["ci_high"] - rows["rate"]])
+            ax.errorbar(rows["value"] + shift, rate, yerr=yerr, marker="o", capsize=3,
+                        color=_color(method, i), label=method)  # fmt: skip
+        n = sorted(set(table.loc[table["task"] == task, "n"]))
+        ax.set_title(f"Task {task} (n={'/'.join(map(str, n))} per point)")
+        ax.set_xlabel(parameter)
+        ax.set_xticks(values)
+        ax.set_ylim(-5, 109)
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("success rate (%)")
+    axes[0][0].legend(loc="lower left", fontsize=8)
+    fig.suptitle(f"{title}: success against {parameter} (95% Wilson intervals)")
     return _save(fig, Path(path))

@@ -72,3 +72,12 @@ def faulty(spec: EpisodeSpec) -> EpisodeResult:
 
 def wrong_type(spec: EpisodeSpec) -> EpisodeResult:
     return {"success": True}  # type: ignore[return-value]
+
+
+def noisy(spec: EpisodeSpec) -> EpisodeResult:
+    """Succeeds when the world's release noise is low: hand below 0.1 m/s, the others always
+    (a known dependence on the swept parameter, to test the sensitivity sweep's bookkeeping)."""
+    noise = spec.world.get("release_noise", 0.05)
+    ok = spec.method != "hand" or noise < 0.1
+    return EpisodeResult.from_spec(spec, success=ok, target=spec.target_type,
+                                   failed_step=None if ok else 4, failed_action=None if ok else "drop")

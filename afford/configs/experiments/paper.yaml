@@ -1,10 +1,12 @@
-# The paper's setting (Table 1): every task, with 0 and 20 extra objects, both samplers,
-# 10 runs per cell. Run r of a cell uses the same scene seed for both methods (paired).
+# The paper's setting (Table 1): every task, with 0 and 20 extra objects, the three methods
+# (hand: the paper's baseline; careful: the held pose re-read after pickup; learned: the KDEs),
+# 10 runs per cell. Run r of a cell uses the same scene seed and target type for every method
+# (paired); target types are balanced over a cell's runs.
 #   afford evaluate --task all            # -> runs/paper/
 name: paper
 tasks: [1, 2, 3]
 distractors: [0, 20]
-methods: [hand, learned]
+methods: [hand, careful, learned]
 runs: 10
 seed: 0
 max_planning_time: 60.0   # s, the planner's budget per episode (the same for both methods)

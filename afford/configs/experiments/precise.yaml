@@ -3,7 +3,7 @@
 name: precise
 tasks: [1, 2, 3]
 distractors: [0, 20]
-methods: [hand, learned]
+methods: [hand, careful, learned]
 runs: 100
 seed: 0
 max_planning_time: 30.0
