@@ -23,7 +23,7 @@ def _positive(flag: str, value: float | None) -> None:
 
 @app.command()
 def evaluate(
-    config: str | None = typer.Option(None, "--config", "-c", help="A shipped experiment config by name (paper, precise, smoke) or a YAML file's path (default: paper)."),
+    config: str | None = typer.Option(None, "--config", "-c", help="A shipped experiment config by name (paper, precise, sensitivity, smoke) or a YAML file's path (default: paper)."),
     task: str | None = typer.Option(None, "--task", "-t", help=f"{choices_text(TASK_CHOICES)} (default: the config's tasks)."),
     runs: int | None = typer.Option(None, "--runs", "-n", help="Runs per cell (default: the config's)."),
     workers: int | None = typer.Option(None, "--workers", "-w", help="Worker processes (default: the config's)."),

@@ -249,7 +249,7 @@ def test_unknown_config_name_exits_2_listing_the_shipped_names(tmp_path, models,
     monkeypatch.chdir(tmp_path)
     result = runner.invoke(app, ["evaluate", "--config", "papr", "--out", str(tmp_path / "r")])
     _assert_one_line_error(result, "no config named 'papr'")
-    assert "paper, precise, smoke" in result.output
+    assert "paper, precise, sensitivity, smoke" in result.output
     assert not (tmp_path / "r").exists()
 
 
@@ -281,3 +281,24 @@ def test_evaluate_on_ray_writes_the_same_episodes_as_local(tmp_path, small, fake
         runs[executor] = sorted(rows, key=lambda e: (e["task"], e["method"], e["run"]))
         assert (out / "table.md").is_file()
     assert len(runs["ray"]) == 8 and runs["ray"] == runs["local"]
+
+
+def test_sweep_runs_the_config_per_value_and_writes_the_sensitivity_plot(tmp_path, small, fakes, models):
+    out = tmp_path / "noise"
+    result = runner.invoke(app, ["evaluate", "--config", str(small), "--out", str(out),
+                                 "--sweep", "release_noise=0,0.1"])  # fmt: skip
+    assert result.exit_code == 0, result.output
+    for value in ("0", "0.1"):
+        assert (out / f"release_noise={value}" / "table.md").is_file()
+        assert (out / f"release_noise={value}" / "by_type.md").is_file()
+    assert (out / "sensitivity.csv").is_file() and (out / "sensitivity.png").is_file()
+    assert "release_noise=0.1" in result.output
+
+
+@pytest.mark.parametrize("sweep_arg,needle", [("colour=1,2", "not a numeric world parameter"),
+                                              ("release_noise=0,-1", "release_noise")])
+def test_bad_sweep_exits_2_with_one_line_and_writes_nothing(tmp_path, small, models, sweep_arg, needle):
+    out = tmp_path / "run"
+    result = runner.invoke(app, ["evaluate", "--config", str(small), "--out", str(out), "--sweep", sweep_arg])
+    _assert_one_line_error(result, needle)
+    assert not out.exists()

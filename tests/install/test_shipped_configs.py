@@ -25,7 +25,7 @@ def test_an_unknown_name_lists_the_shipped_names(tmp_path, monkeypatch):
     with pytest.raises(ConfigError) as info:
         resolve_config("papr", "experiments")
     message = str(info.value)
-    assert "'papr'" in message and "paper, precise, smoke" in message
+    assert "'papr'" in message and "paper, precise, sensitivity, smoke" in message
 
 
 def test_a_missing_path_is_named_with_the_shipped_names(tmp_path):
