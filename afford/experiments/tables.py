@@ -294,6 +294,7 @@ def write_tables(
     paths["failure_steps_csv"] = atomic_write_text(out_dir / "failure_steps.csv", _csv(steps))
     paths["by_type_md"] = atomic_write_text(
         out_dir / "by_type.md",
-        render_by_type(by_type, steps, title=f"{title}: by target type", methods=order),
+        render_by_type(by_type, steps, title=f"{title.split(':')[0]}: success by target type",
+                       methods=order),
     )
     return paths
