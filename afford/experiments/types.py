@@ -46,6 +46,8 @@ class EpisodeSpec:
     # The planning budget, in planner work (see afford.experiments.budget): None means unlimited.
     max_search_calls: int | None = DEFAULT_MAX_SEARCH_CALLS
     max_stream_calls: int | None = DEFAULT_MAX_STREAM_CALLS
+    target_type: str | None = None  # the target's type (a balanced sweep's); None: the scene draws it
+    world: dict[str, float] = field(default_factory=dict)  # WorldConfig overrides (a sensitivity sweep)
 
     @property
     def key(self) -> EpisodeKey:
@@ -99,6 +101,10 @@ class EpisodeResult:
     method_replans: int = 0  # replans the method asked for (its sampler's replan_after)
     max_search_calls: int | None = None  # the spec's planning budget (None in records made before it)
     max_stream_calls: int | None = None
+    target_type: str | None = None  # the spec's
+    world: dict[str, float] = field(default_factory=dict)  # the spec's
+    target: str | None = None  # the type the scene's target had
+    rules: dict[str, bool] = field(default_factory=dict)  # every success rule's verdict (task 1: footprint, centre)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "plan", tuple(str(a) for a in self.plan))
@@ -107,6 +113,8 @@ class EpisodeResult:
         )
         object.__setattr__(self, "error", EpisodeError(self.error))
         object.__setattr__(self, "success", bool(self.success))
+        object.__setattr__(self, "rules", {str(k): bool(v) for k, v in self.rules.items()})
+        object.__setattr__(self, "world", {str(k): float(v) for k, v in self.world.items()})
 
     @classmethod
     def from_spec(cls, spec: EpisodeSpec, *, success: bool, **outcome: Any) -> EpisodeResult:
