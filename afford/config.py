@@ -68,9 +68,31 @@ class FurnitureType(Strict):
     color: RGBA = (0.45, 0.35, 0.3, 1.0)
 
 
+class CabinetType(Strict):
+    """Static furniture with a hinged door (afford.sim.articulated). `size` is the carcass's outer
+    extent: depth along its x axis (the front faces +x), width along y, height along z. The door,
+    `door_thickness` thick, covers the front and turns about a vertical hinge at the front's -y edge
+    by up to `max_open_deg`. A `transparent` (glass) door shows what is inside when closed."""
+
+    size: Vec3
+    wall: float = Field(default=0.02, gt=0)
+    door_thickness: float = Field(default=0.02, gt=0)
+    max_open_deg: float = Field(default=90.0, gt=0, le=180)
+    transparent: bool = False
+    color: RGBA = (0.55, 0.45, 0.35, 1.0)
+    door_color: RGBA = (0.65, 0.5, 0.35, 1.0)
+
+    @model_validator(mode="after")
+    def _check(self) -> CabinetType:
+        if min(self.size) <= 2 * self.wall:
+            raise ValueError("size must exceed twice the wall thickness on every axis")
+        return self
+
+
 class Catalogue(Strict):
     objects: dict[str, ObjectType]
     furniture: dict[str, FurnitureType]
+    cabinets: dict[str, CabinetType] = Field(default_factory=dict)  # furniture with a hinged door
 
     def digest(self) -> str:
         """A stable hash of the catalogue's physical content (models record it)."""

@@ -56,6 +56,12 @@ class ObjectState:
     movable: bool
     pickupable: bool
     shape: str = "box"
+    openable: bool = False  # a cabinet with a hinged door (AI2-Thor's `openable`)
+    openness: float = 0.0  # AI2-Thor's `openness`: 0 closed, 1 fully open; `is_open` = openness > 0
+
+    @property
+    def is_open(self) -> bool:
+        return self.openness > 0.0
 
 
 @dataclass(frozen=True)

@@ -3,10 +3,12 @@ read. Adding an action touches its module, this table, the PDDL and its tests.""
 
 from __future__ import annotations
 
-from afford.actions import drop, move, pickup
+from afford.actions import close, drop, move, open, pickup, reach_in
 from afford.actions.base import ActionType, Learning, Step, UnknownStep
 
-ACTIONS: dict[str, ActionType] = {a.name: a for a in (move.ACTION, pickup.ACTION, drop.ACTION)}
+ACTIONS: dict[str, ActionType] = {
+    a.name: a for a in (move.ACTION, pickup.ACTION, drop.ACTION, open.ACTION, close.ACTION, reach_in.ACTION)
+}
 """PDDL action name -> its parts."""
 
 AFFORDANCES: dict[str, Learning] = {

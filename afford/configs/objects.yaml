@@ -75,3 +75,14 @@ furniture:       # static (mass 0)
   bench:         # low: a held object passes over it, the agent does not
     size: [1.0, 0.4, 0.45]
     color: [0.5, 0.42, 0.3, 1.0]
+
+cabinets:        # static furniture with a hinged door (tasks 4 and 5); the front faces the cabinet's +x
+  cabinet:       # opaque door: what is inside is not perceived while it is closed
+    size: [0.45, 0.55, 0.6]
+    color: [0.5, 0.4, 0.3, 1.0]
+    door_color: [0.7, 0.45, 0.25, 1.0]
+  glasscabinet:  # glass door: its contents are seen, but reached only with the door open
+    size: [0.45, 0.55, 0.6]
+    transparent: true
+    color: [0.5, 0.4, 0.3, 1.0]
+    door_color: [0.6, 0.8, 0.9, 0.5]

@@ -8,6 +8,7 @@ import numpy as np
 
 from afford.affordances.base import AffordanceSampler
 from afford.config import WorldConfig
+from afford.domain import cabinets
 from afford.domain.streams import StreamContext
 from afford.planner import PDDLProblem, from_fn, from_gen_fn, from_test
 from afford.scene import Observation
@@ -32,11 +33,12 @@ def initial_facts(task: TaskInstance, obs: Observation) -> list[tuple]:
             init += [("Pose", obj.name, obj.pose), ("AtPose", obj.name, obj.pose)]
         if obj.pickupable:
             init.append(("Graspable", obj.name))
-    return init + task_of(task).facts(task)
+    return init + cabinets.facts(obs) + task_of(task).facts(task)
 
 
-def goal_formula(task: TaskInstance) -> tuple:
-    return task_of(task).goal(task)
+def goal_formula(task: TaskInstance, obs: Observation | None = None) -> tuple:
+    """The task's goal; given what is perceived when the task's goal depends on it (task 5)."""
+    return task_of(task).goal(task) if obs is None else task_of(task).goal_given(task, obs)
 
 
 def build_problem(task: TaskInstance, obs: Observation, sampler: AffordanceSampler,
@@ -51,5 +53,7 @@ def build_problem(task: TaskInstance, obs: Observation, sampler: AffordanceSampl
         "plan-motion": from_gen_fn(ctx.plan_motion),
         "test-cfree-traj-pose": from_test(ctx.test_cfree_traj_pose),
         "test-cfree-pose-pose": from_test(ctx.test_cfree_pose_pose),
+        **cabinets.stream_map(ctx),
     }
-    return PDDLProblem(DOMAIN_PDDL, {}, STREAM_PDDL, stream_map, initial_facts(task, obs), goal_formula(task))
+    return PDDLProblem(DOMAIN_PDDL, {}, STREAM_PDDL, stream_map, initial_facts(task, obs),
+                       goal_formula(task, obs))

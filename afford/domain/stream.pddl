@@ -37,6 +37,30 @@
     :domain (and (Traj ?t) (Pose ?o ?p))
     :certified (CFreeTrajPose ?t ?o ?p))
 
+  ; Cabinets (afford/domain/cabinets.py): "agent positions for opening and closing an object".
+  (:stream sample-openable-position
+    :inputs (?c)
+    :domain (Openable ?c)
+    :outputs (?q)
+    :certified (and (Conf ?q) (OpenConf ?c ?q)))
+
+  (:stream sample-closable-position
+    :inputs (?c)
+    :domain (Openable ?c)
+    :outputs (?q)
+    :certified (and (Conf ?q) (CloseConf ?c ?q)))
+
+  (:stream sample-reach-in-position
+    :inputs (?o ?p ?c)
+    :domain (InsideAt ?o ?p ?c)
+    :outputs (?q)
+    :certified (and (Conf ?q) (ReachConf ?o ?p ?c ?q)))
+
+  (:stream test-cfree-traj-door
+    :inputs (?t ?c)
+    :domain (and (Traj ?t) (Openable ?c))
+    :certified (CFreeTrajDoor ?t ?c))
+
   (:stream test-cfree-pose-pose
     :inputs (?o ?p ?o2 ?p2)
     :domain (and (Pose ?o ?p) (Pose ?o2 ?p2))

@@ -95,6 +95,7 @@ class _Runner:
         self.world, self.instance, self.sampler, self.spec = world, instance, sampler, spec
         self.algorithm, self.rng, self.on_step = algorithm, sampler_rng, on_step
         self.replan_after = replan_after(sampler)
+        self.observe_after = task_of(instance).observe_after  # the task looks again after these
         self.run = _Run()
 
     def play(self, obs) -> _Run:
@@ -147,6 +148,8 @@ class _Runner:
             self.run.execution_time += time.perf_counter() - t0
 
     def _replan_due(self, record: StepRecord, more: bool) -> bool:
+        if record.ok and record.action in self.observe_after:
+            return True  # a partially observed task: look at what the action revealed, replan
         if not record.ok or record.missed:
             if self.run.replans < self.spec.replan:
                 self.run.replans += 1

@@ -3,7 +3,8 @@
 One DIRECT client per World, passed as physicsClientId on every call. The room spans
 [-room_size/2, room_size/2]^2 around the origin with the floor's top at z = 0.
 
-Actions (checked, return an Outcome): move_agent, pickup, drop. Setup helpers (unchecked, for
+Actions (checked, return an Outcome): move_agent, pickup, drop, open_object, close_object (cabinets:
+afford.sim.articulated). Setup helpers (unchecked, for
 affordance learning and tests): set_agent, set_object_pose, hold, settle, snapshot/restore.
 """
 
@@ -22,6 +23,7 @@ from afford.config import Catalogue, WorldConfig
 from afford.geometry.agent import held_object_pose
 from afford.geometry.poses import AgentPose, Pose, wrap_angle
 from afford.scene import ObjectState, Observation, Outcome, SceneSpec
+from afford.sim import articulated as A
 from afford.sim import bodies as B
 from afford.sim.collision import colliding_bodies
 from afford.sim.perception import Visibility, sight
@@ -81,6 +83,8 @@ class World:
         # Bodies that may be awake. restoreState does not restore activation states, and a body
         # woken at rest replays differently, so snapshots record this and restore re-applies it.
         self._awake: set[int] = set()
+        self._cabinets: dict[str, A.Cabinet] = {}  # furniture with a hinged door
+        self.opened: list[str] = []  # cabinets opened by OpenObject, in order (task 5 counts them)
         self.last_settle_steps = 0  # physics steps the last drop took to come to rest
         try:
             self._build(scene)
@@ -97,6 +101,11 @@ class World:
         for body in B.build_room(c, self.room_size, self.config.wall_height):
             self._register(body)
         for spec in scene.furniture:
+            if spec.type in self.catalogue.cabinets:
+                body, cab = A.build_cabinet(c, spec.name, spec.type, self.catalogue.cabinets[spec.type], spec.pose)
+                self._register(body)
+                self._cabinets[spec.name] = cab
+                continue
             kind = _catalogue_entry(self.catalogue.furniture, spec, "furniture")
             self._register(B.build_furniture(c, spec.name, spec.type, kind, spec.pose))
         shapes: dict[str, tuple[int, int]] = {}
@@ -171,22 +180,65 @@ class World:
     def perceive(self) -> Observation:
         """Every furniture piece and movable object as an oriented box; the agent; the hold."""
         states = []
+        openness = {name: A.openness(self._client, cab) for name, cab in self._cabinets.items()}
         for name in self.names():
             body = self._bodies[name]
+            pose = self._pose(body.body_id)
+            if body.movable and name != self._held and self._hidden(pose):
+                continue  # inside a closed opaque cabinet: not perceived
             states.append(
                 ObjectState(
                     name=name,
                     type=body.type,
-                    pose=self._pose(body.body_id),
+                    pose=pose,
                     half_extents=body.half_extents,
                     movable=body.movable,
                     pickupable=body.pickupable,
                     shape=body.shape,
+                    openable=name in self._cabinets,
+                    openness=openness.get(name, 0.0),
                 )
             )
+            if name in self._cabinets:
+                states.append(A.door_state(self._cabinets[name], openness[name]))
         return Observation(tuple(states), self._agent, self._held, self.room_size)
 
+    def _hidden(self, pose: Pose) -> bool:
+        return any(not cab.kind.transparent and A.openness(self._client, cab) == 0.0
+                   and cab.contains(pose.position) for cab in self._cabinets.values())
+
+    def cabinet(self, name: str) -> A.Cabinet | None:
+        """The simulator's record of an openable piece of furniture (None if `name` is not one)."""
+        return self._cabinets.get(name)
+
+    def openness(self, name: str) -> float:
+        """A cabinet's true openness (0 closed .. 1 open)."""
+        return A.openness(self._client, self._cabinets[name])
+
+    def swing_obstacles(self) -> dict[int, str]:
+        """What a door must not hit as it swings: the agent and every movable object."""
+        out = {self._agent_body.body_id: "the agent"}
+        out.update({b.body_id: b.name for b in self._bodies.values() if b.movable})
+        return out
+
     # ---- actions ------------------------------------------------------------------------
+    def open_object(self, name: str, openness: float = 1.0) -> Outcome:
+        """OpenObject: turn a cabinet's door to `openness` (AI2-Thor semantics: afford.sim.articulated)."""
+        if not 0.0 < openness <= 1.0:
+            return Outcome.failure(f"openness {openness} outside (0, 1]")
+        outcome = A.operate(self, name, openness)
+        if outcome.ok:
+            self.opened.append(name)
+            self._wake_around(self._cabinets[name].body_id)
+        return outcome
+
+    def close_object(self, name: str) -> Outcome:
+        """CloseObject: turn a cabinet's door shut (fails if the door would hit the agent)."""
+        outcome = A.operate(self, name, 0.0)
+        if outcome.ok:
+            self._wake_around(self._cabinets[name].body_id)
+        return outcome
+
     def move_agent(self, path: Sequence[AgentPose]) -> Outcome:
         """Follow the waypoints from the current pose. Each waypoint and points at most
         MOTION_STEP apart between them are checked against the world as it is now; on a collision

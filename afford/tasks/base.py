@@ -38,6 +38,9 @@ class Task:
     id: int
     name: str
     steps: int
+    # Actions after whose success the episode runner perceives again and replans (task 5 looks
+    # into a cabinet it opened). Empty: the task is fully observed.
+    observe_after: frozenset[str] = frozenset()
 
     def generate(self, config: TaskConfig, catalogue: Catalogue, *, seed: int,
                  rng: np.random.Generator) -> TaskInstance:
@@ -54,6 +57,11 @@ class Task:
 
     def goal(self, instance: TaskInstance) -> tuple:
         raise NotImplementedError
+
+    def goal_given(self, instance: TaskInstance, obs: Observation) -> tuple:
+        """The goal to plan for, given what is perceived (a partially observed task's next
+        subgoal); the goal itself by default."""
+        return self.goal(instance)
 
     def judge(self, world, instance: TaskInstance) -> Verdict:
         """Is the goal true in the final physical state?"""

@@ -27,6 +27,8 @@ class TaskConfig(Strict):
     blockers: list[str] = Field(default_factory=lambda: ["crate"], min_length=1)
     supports: list[str] = Field(default_factory=lambda: ["crate"], min_length=1)
     region_size: tuple[float, float] = (0.5, 0.5)
+    cabinets: list[str] = Field(default_factory=lambda: ["cabinet"], min_length=1)  # tasks 4, 5
+    cabinet_count: tuple[int, int] = (1, 1)  # tasks 4, 5: drawn uniformly in [min, max]
     tolerance_xy: float = Field(default=0.05, gt=0)
     tolerance_z: float = Field(default=0.03, gt=0)
     algorithm: Literal["focused", "incremental"] = "focused"
@@ -46,6 +48,8 @@ class TaskConfig(Strict):
     def _check(self) -> TaskConfig:
         if min(self.region_size) <= 0:
             raise ValueError("region_size must be positive")
+        if not 1 <= self.cabinet_count[0] <= self.cabinet_count[1] <= 6:
+            raise ValueError("cabinet_count must be [min, max] with 1 <= min <= max <= 6")
         return self
 
     def check_types(self, catalogue: Catalogue, source: str) -> None:
@@ -56,6 +60,7 @@ class TaskConfig(Strict):
             "blockers": (self.blockers, catalogue.objects),
             "supports": (self.supports, catalogue.objects),
             "furniture": (self.furniture, catalogue.furniture),
+            "cabinets": (self.cabinets, catalogue.cabinets),
         }
         for field, (names, known) in fields.items():
             for name in names:
@@ -89,6 +94,7 @@ class TaskInstance:
     blocker: str | None = None  # task 2
     support: str | None = None  # task 3
     goal_pose: Pose | None = None  # task 3: the mid-air pose
+    cabinets: tuple[str, ...] = ()  # tasks 4, 5: the cabinets' names (task 4: the target is in the first)
 
     @property
     def task(self) -> int:

@@ -10,9 +10,13 @@ from afford.tasks.config import TaskConfig, TaskInstance
 from afford.tasks.place import PlaceInRegion
 from afford.tasks.scenes import SceneError
 from afford.tasks.stack import StackInMidAir
+from afford.tasks.task4_cabinet import CabinetTask
+from afford.tasks.task5_search import SearchCabinets
 from afford.tasks.unblock import ReachPastBlocker
 
-TASKS: dict[int, Task] = {t.id: t for t in (PlaceInRegion(), ReachPastBlocker(), StackInMidAir())}
+TASKS: dict[int, Task] = {
+    t.id: t for t in (PlaceInRegion(), ReachPastBlocker(), StackInMidAir(), CabinetTask(), SearchCabinets())
+}
 """Task number -> its class."""
 
 SCENE_RETRIES = 20  # generation attempts per seed before a SceneError reaches the caller
