@@ -31,6 +31,10 @@ RING = (0.5, 1.3)  # m from the handle: where the hand design stands to open or 
 REACH_IN = (0.35, 0.9)  # m in front of the opening: where it stands to pick from inside
 VIEW_MARGIN = 0.05  # m kept inside the visibility range
 SWING_CLEARANCE = 0.05  # m between the agent's disc and the swinging door
+# Held objects hide what lies behind them (AI2-Thor: the hand is always in the camera's view), and
+# the eye looks down on a handle over the hand. So the agent faces the handle turned by this much
+# to one side, and the ray to the handle passes beside whatever it holds (within a 90 deg view).
+ASIDE = (math.radians(30), math.radians(40))
 
 
 def door_name(cabinet: str) -> str:
@@ -110,8 +114,8 @@ class CabinetStreams:
         return [o for o in self.ctx.obs.objects if o.name != door_name(c)]
 
     def _at_handle(self, c: str, openness: float):
-        """Endless agent poses facing the handle (door at `openness`) from its outer side, within
-        the visibility range, clear of the door's swing and of everything perceived."""
+        """Endless agent poses facing the handle (door at `openness`, turned ASIDE) from its outer
+        side, within the visibility range, clear of the door's swing and of everything perceived."""
         cab, door = self._parts(c)
         handle, normal = handle_at(cab, door, openness)
         reach = min(RING[1], self.ctx.world.visibility_range - VIEW_MARGIN)
@@ -126,7 +130,8 @@ class CabinetStreams:
                 if offset @ normal < 0.2:  # behind the door, or edge-on: the door hides its handle
                     continue
                 x, y = handle + radius * offset
-                q = AgentPose(float(x), float(y), float(math.atan2(-offset[1], -offset[0])))
+                aside = rng.choice((-1.0, 1.0)) * rng.uniform(*ASIDE)
+                q = AgentPose(float(x), float(y), float(math.atan2(-offset[1], -offset[0]) + aside))
                 if self._clear_of_swing(q, cab, door) and self.ctx.conf_free(q, obstacles):
                     found = (q,)
                     break

@@ -482,6 +482,8 @@ class World:
             self._constraint = None
         self._held = None
         p.restoreState(snap.state_id, physicsClientId=self._client)
+        for cab in self._cabinets.values():  # restoreState leaves links' collision transforms stale
+            A.set_openness(self._client, cab, A.openness(self._client, cab))
         for body in self._bodies.values():
             if body.movable:
                 if body.body_id in snap.awake:

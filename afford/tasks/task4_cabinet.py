@@ -12,7 +12,7 @@ from afford.config import Catalogue
 from afford.geometry.boxes import footprint
 from afford.geometry.placement import Region
 from afford.geometry.poses import Pose
-from afford.scene import FurnitureSpec, Observation, ObjectSpec
+from afford.scene import FurnitureSpec, ObjectSpec, Observation
 from afford.tasks.base import REGION_TOLERANCE, Marker, Task, Verdict
 from afford.tasks.config import TaskConfig, TaskInstance
 from afford.tasks.scenes import SceneBuilder, SceneError, disc_radius, reserve_region

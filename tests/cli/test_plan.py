@@ -32,7 +32,7 @@ def test_plan_prints_each_step_and_writes_a_storyboard(tmp_path):
 
 @pytest.mark.parametrize("args,message", [
     (["--seed", "0"], "exactly one of --task"),
-    (["--task", "4"], "--task must be 1, 2 or 3"),
+    (["--task", "9"], "--task must be 1, 2, 3, 4 or 5"),
     (["--task", "1", "--method", "magic"], "--method must be one of"),
     (["--task", "1", "--distractors", "-3"], "--distractors must be 0 or more"),
     (["--task", "1", "--algorithm", "astar"], "--algorithm must be"),

@@ -32,5 +32,11 @@ def test_each_task_generates_a_scene_with_its_goal(number):
     instance = generate(config, CATALOGUE, seed=3)
     task = task_of(instance)
     assert task.id == number and instance.target in {o.name for o in instance.scene.objects}
-    assert task.goal(instance)[1] == instance.target
+    assert instance.target in _symbols(task.goal(instance))
     assert instance == generate(config, CATALOGUE, seed=3)  # same seed, same scene
+
+
+def _symbols(formula) -> set:
+    if isinstance(formula, tuple):
+        return set().union(*(_symbols(f) for f in formula))
+    return {formula}
