@@ -147,7 +147,7 @@ def render_markdown(
         "Success rate per cell: `rate% [lo–hi] (n)`, with the 95% Wilson interval and the number "
         "of runs n.",
         "",
-        "| Extra objects | Method | " + " | ".join(f"Task {t}" for t in tasks) + " |",
+        "| Extra objects | Method | " + " | ".join(_column(t) for t in tasks) + " |",
         "|---:|:---|" + ":---:|" * len(tasks),
     ]
     cells = {(r.task, r.distractors, r.method): (r.successes, r.n) for r in table.itertuples()}
@@ -177,6 +177,13 @@ def render_markdown(
                 f"{round(100 * r.b_rate)}% | {r.a_only} | {r.b_only} | {format_p(r.p_value)} |"
             )
     return "\n".join(lines) + "\n"
+
+
+def _column(task: int) -> str:
+    from afford.tasks import TASKS
+
+    known = TASKS.get(task)
+    return f"Task {task} (beyond the paper)" if known is not None and known.beyond_paper else f"Task {task}"
 
 
 def _csv(frame: pd.DataFrame) -> str:

@@ -41,6 +41,7 @@ class Task:
     # Actions after whose success the episode runner perceives again and replans (task 5 looks
     # into a cabinet it opened). Empty: the task is fully observed.
     observe_after: frozenset[str] = frozenset()
+    beyond_paper: bool = False  # not one of the paper's three tasks (tables mark its column)
 
     def generate(self, config: TaskConfig, catalogue: Catalogue, *, seed: int,
                  rng: np.random.Generator) -> TaskInstance:

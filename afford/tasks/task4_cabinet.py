@@ -69,6 +69,7 @@ class CabinetTask(Task):
     id = 4
     name = "take out of a cabinet"
     steps = 8
+    beyond_paper = True
 
     def generate(self, config: TaskConfig, catalogue: Catalogue, *, seed: int,
                  rng: np.random.Generator) -> TaskInstance:

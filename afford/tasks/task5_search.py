@@ -25,6 +25,7 @@ class SearchCabinets(Task):
     name = "search closed cabinets"
     steps = 4  # when the first cabinet opened holds the target: move, open, move, pick-inside
     observe_after = frozenset({"open"})
+    beyond_paper = True
 
     def generate(self, config: TaskConfig, catalogue: Catalogue, *, seed: int,
                  rng: np.random.Generator) -> TaskInstance:

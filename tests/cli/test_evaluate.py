@@ -143,7 +143,7 @@ def test_bad_config_exits_2_with_one_line_and_writes_nothing(tmp_path, models, c
     ("args", "needle"),
     [
         (["--config", "no/such/file.yaml"], "no such file"),
-        (["--task", "5"], "--task"),
+        (["--task", "9"], "--task"),
         (["--runs", "0"], "--runs"),
         (["--runs", "-3"], "--runs"),
         (["--workers", "0"], "--workers"),

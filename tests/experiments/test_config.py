@@ -7,7 +7,7 @@ from afford.experiments.config import EXPERIMENTS_DIR, ExperimentConfig, load_ex
 def test_shipped_configs_load():
     paper = load_experiment_config()
     assert (paper.tasks, paper.distractors, paper.methods, paper.runs) == (
-        [1, 2, 3], [0, 20], ["hand", "learned"], 10,
+        [1, 2, 3, 4, 5], [0, 20], ["hand", "learned"], 10,
     )  # fmt: skip
     assert load_experiment_config(EXPERIMENTS_DIR / "precise.yaml").runs == 100
     smoke = load_experiment_config(EXPERIMENTS_DIR / "smoke.yaml")
@@ -22,7 +22,7 @@ def test_shipped_configs_load():
         ("name: x\nruns: '3'\n", "runs"),
         ("name: x\nruns: 0\n", "runs"),
         ("name: x\nworkers: -1\n", "workers"),
-        ("name: x\ntasks: [4]\n", "tasks"),
+        ("name: x\ntasks: [9]\n", "tasks"),
         ("name: x\nmethods: [magic]\n", "methods"),
         ("name: x\ndistractors: [-3]\n", "distractors"),
         ("name: x\nmax_planning_time: 0\n", "max_planning_time"),

@@ -118,3 +118,10 @@ def test_plots_are_pngs(tmp_path):
     ):
         assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["planning_time.png", "success.png"]
+
+
+def test_task_columns_beyond_the_paper_are_marked(tmp_path):
+    rows = _results({(1, 0, "hand"): [True, False], (4, 0, "hand"): [True, True]})
+    paths = tables.write_tables(rows, tmp_path, title="t", tasks=[1, 4])
+    header = next(line for line in paths["table_md"].read_text().splitlines() if line.startswith("| Extra"))
+    assert "| Task 1 |" in header and "| Task 4 (beyond the paper) |" in header

@@ -45,7 +45,7 @@ def _successes(episodes: dict[tuple, dict]) -> Counter:
 def test_rerun_of_the_paper_subset_matches_the_committed_table(tmp_path):
     baseline_all = _episodes(BASELINE / "episodes.jsonl")
     config = load_experiment_config(CONFIG_DIR / "experiments" / "paper.yaml").with_overrides(
-        runs=REGRESSION_RUNS
+        runs=REGRESSION_RUNS, tasks=sorted({key[0] for key in baseline_all}),  # the tasks recorded
     )
     models = tmp_path / "models"
     learn_models(load_catalogue(), models)  # what `afford learn` does by default (seed 0)

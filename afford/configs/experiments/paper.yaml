@@ -1,8 +1,9 @@
 # The paper's setting (Table 1): every task, with 0 and 20 extra objects, both samplers,
 # 10 runs per cell. Run r of a cell uses the same scene seed for both methods (paired).
 #   afford evaluate --task all            # -> runs/paper/
+# Tasks 4 (cabinet) and 5 (search closed cabinets) are beyond the paper: extra columns, marked so.
 name: paper
-tasks: [1, 2, 3]
+tasks: [1, 2, 3, 4, 5]
 distractors: [0, 20]
 methods: [hand, learned]
 runs: 10
