@@ -1,7 +1,7 @@
 """Task 5 (beyond the paper: its future work, partial observability): the target is inside one
 of 2-4 closed opaque cabinets, and the agent does not know which (perception does not report
 what is inside a closed cabinet). It plans over its belief: while the target is unseen, the goal
-is to open the nearest cabinet not yet opened; after each OpenObject it looks again and replans
+is to open the nearest cabinet not yet opened (hand empty); after each OpenObject it looks again and replans
 (`observe_after`); once the target is seen, the goal is to hold it. Judged by success and by the
 number of cabinets opened (in the verdict's reason).
 """
@@ -51,7 +51,8 @@ class SearchCabinets(Task):
         if not closed:
             return self.goal(instance)  # nowhere left to look: the planner finds no plan
         nearest = min(closed, key=lambda c: math.hypot(c.pose.x - obs.agent.x, c.pose.y - obs.agent.y))
-        return ("IsOpen", nearest.name)
+        # with the hand empty: task 5 has nowhere to put down what a plan might pick up on the way
+        return ("and", ("IsOpen", nearest.name), ("HandEmpty",))
 
     def judge(self, world, instance: TaskInstance) -> Verdict:
         opened = len(dict.fromkeys(world.opened))

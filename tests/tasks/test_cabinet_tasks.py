@@ -48,7 +48,7 @@ def test_task5_hides_the_target_in_one_of_two_to_four_closed_cabinets(seed):
     goal = task.goal_given(inst, obs)
     nearest = min(inst.cabinets, key=lambda c: np.hypot(obs.object(c).pose.x - obs.agent.x,
                                                         obs.object(c).pose.y - obs.agent.y))
-    assert goal == ("IsOpen", nearest)
+    assert goal == ("and", ("IsOpen", nearest), ("HandEmpty",))
 
 
 def test_task5_plans_for_the_target_once_it_is_seen():
