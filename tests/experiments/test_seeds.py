@@ -1,4 +1,5 @@
 from afford.experiments.config import ExperimentConfig
+from afford.tasks import TASKS
 from afford.experiments.seeds import episode_seed
 from afford.experiments.sweep import plan_episodes
 
@@ -13,7 +14,7 @@ def test_seeds_are_stable_across_versions():
 def test_every_run_of_every_cell_gets_its_own_seed():
     config = ExperimentConfig(name="t", runs=20)
     seeds = {(s.task, s.distractors, s.run): s.seed for s in plan_episodes(config)}
-    assert len(set(seeds.values())) == len(seeds) == 3 * 2 * 20
+    assert len(set(seeds.values())) == len(seeds) == len(TASKS) * 2 * 20
 
 
 def test_seeds_are_paired_across_methods():
