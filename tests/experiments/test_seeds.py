@@ -1,7 +1,7 @@
 from afford.experiments.config import ExperimentConfig
-from afford.tasks import TASKS
 from afford.experiments.seeds import episode_seed
 from afford.experiments.sweep import plan_episodes
+from afford.tasks import TASKS
 
 
 def test_seeds_are_stable_across_versions():
