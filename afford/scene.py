@@ -56,6 +56,9 @@ class ObjectState:
     movable: bool
     pickupable: bool
     shape: str = "box"
+    # the pivot's world position (AI2-Thor metadata's `position`), for movable objects: the point
+    # the hand holds; the box's axes are the pivot frame's. None where a producer does not report it.
+    pivot: Vec3 | None = None
     openable: bool = False  # a cabinet with a hinged door (AI2-Thor's `openable`)
     openness: float = 0.0  # AI2-Thor's `openness`: 0 closed, 1 fully open; `is_open` = openness > 0
 

@@ -10,7 +10,7 @@ from rich.markdown import Markdown
 
 from afford.cli.app import app
 from afford.cli.output import console, err_console, fail
-from afford.config import ConfigError
+from afford.config import ConfigError, resolve_config
 from afford.tasks import TASKS, choices_text, task_ids
 
 TASK_CHOICES = {**{str(i): [i] for i in TASKS}, "all": list(task_ids())}
@@ -23,7 +23,7 @@ def _positive(flag: str, value: float | None) -> None:
 
 @app.command()
 def evaluate(
-    config: Path | None = typer.Option(None, "--config", "-c", help="Experiment config YAML (default: afford/configs/experiments/paper.yaml)."),
+    config: str | None = typer.Option(None, "--config", "-c", help="A shipped experiment config by name (paper, precise, smoke) or a YAML file's path (default: paper)."),
     task: str | None = typer.Option(None, "--task", "-t", help=f"{choices_text(TASK_CHOICES)} (default: the config's tasks)."),
     runs: int | None = typer.Option(None, "--runs", "-n", help="Runs per cell (default: the config's)."),
     workers: int | None = typer.Option(None, "--workers", "-w", help="Worker processes (default: the config's)."),
@@ -31,6 +31,8 @@ def evaluate(
     out: Path | None = typer.Option(None, "--out", "-o", help="Run directory (default: runs/<config name>). Rerunning with the same directory resumes."),
     max_planning_time: float | None = typer.Option(None, "--max-planning-time", help="Planner time budget per episode, in seconds."),
     replan: int | None = typer.Option(None, "--replan", help="Replans allowed per episode after a failed or missed step (default: the config's)."),
+    executor: str = typer.Option("local", "--executor", "-e", help="Where episodes run: local (worker processes) or ray (Ray actors; pip install 'afford[ray]')."),
+    address: str | None = typer.Option(None, "--address", help="Ray cluster to join (e.g. ray://head:10001 or auto); default: a private local Ray instance. Only with --executor ray."),
     verbose: bool = typer.Option(False, "--verbose", "-v", help="Log the sweep's progress."),
 ) -> None:
     """Run every cell (task x extra objects x method) x runs, then write the results table.
@@ -42,20 +44,26 @@ def evaluate(
     Exit code 0 when the sweep finishes (whatever the success rates); 2 for bad input.
     """
     from afford.experiments.config import DEFAULT_CONFIG, load_experiment_config
-    from afford.experiments.executor import ExecutorError
+    from afford.experiments.executor import ExecutorError, ExecutorKind
+    from afford.experiments.lock import RunDirLock
     from afford.experiments.sweep import SweepError, check_run_dir, run_sweep
 
     if verbose:
         logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
     if task is not None and task.strip().lower() not in TASK_CHOICES:
         raise fail(f"--task must be {choices_text(TASK_CHOICES)}, not {task!r}")
+    if executor not in {k.value for k in ExecutorKind}:
+        raise fail(f"--executor must be local or ray, not {executor!r}")
+    if address is not None and executor != ExecutorKind.RAY:
+        raise fail("--address is for --executor ray only")
     _positive("--runs", runs)
     _positive("--workers", workers)
     _positive("--max-planning-time", max_planning_time)
     if replan is not None and replan < 0:
         raise fail(f"--replan must be 0 or more, got {replan}")
     try:
-        experiment = load_experiment_config(config if config is not None else DEFAULT_CONFIG)
+        path = resolve_config(config, "experiments") if config is not None else DEFAULT_CONFIG
+        experiment = load_experiment_config(path)
         if max_planning_time is not None and max_planning_time >= experiment.episode_timeout:
             raise fail(
                 f"--max-planning-time ({max_planning_time:g} s) must be below the config's "
@@ -71,18 +79,21 @@ def evaluate(
         )
         out_dir = out if out is not None else Path("runs") / experiment.name
         check_run_dir(experiment, out_dir)  # before learning models: refuse early
-        models_dir: Path | None = models
-        if "learned" in experiment.methods:
-            from afford.affordances.models import ensure_models
+        with RunDirLock(out_dir):  # one writer per run directory, from here to the end
+            models_dir: Path | None = models
+            if "learned" in experiment.methods:
+                from afford.affordances.models import ensure_models
 
-            models_dir = ensure_models(models, console=err_console)
-        summary = run_sweep(
-            experiment,
-            out_dir,
-            progress=True,
-            console=err_console,
-            models_dir=models_dir.resolve() if models_dir is not None else None,
-        )
+                models_dir = ensure_models(models, console=err_console)
+            summary = run_sweep(
+                experiment,
+                out_dir,
+                progress=True,
+                console=err_console,
+                models_dir=models_dir.resolve() if models_dir is not None else None,
+                executor=executor,
+                address=address,
+            )
     except ConfigError as exc:
         raise fail(str(exc)) from None
     except (SweepError, ExecutorError) as exc:

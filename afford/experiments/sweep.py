@@ -7,7 +7,9 @@
 Episodes already in `episodes.jsonl` are skipped, so rerunning an interrupted sweep finishes it,
 and rerunning with more runs or other tasks extends or filters it (tables cover the episodes of
 the current config only). A run directory recorded with a different seed or planning budget is
-refused: its episodes would not be the ones this config asks for.
+refused: its episodes would not be the ones this config asks for. A run directory has one writer
+at a time (:class:`afford.experiments.lock.RunDirLock`). Episodes run on the local process pool or
+on Ray (`executor="ray"`), behind one executor interface, with the same records either way.
 """
 
 from __future__ import annotations
@@ -36,7 +38,8 @@ from rich.progress import (
 
 from afford.config import REPO_ROOT, ConfigError
 from afford.experiments.config import EPISODE_FIELDS, ExperimentConfig
-from afford.experiments.executor import EpisodeFn, Executor
+from afford.experiments.executor import EpisodeFn, ExecutorKind, make_executor
+from afford.experiments.lock import RunDirLock
 from afford.experiments.seeds import episode_seed
 from afford.experiments.store import (
     EPISODES_FILE,
@@ -203,16 +206,40 @@ def run_sweep(
     progress: bool = True,
     console: Console | None = None,
     models_dir: Path | str | None = None,
+    executor: ExecutorKind | str = ExecutorKind.LOCAL,
+    address: str | None = None,
 ) -> SweepSummary:
     """Run (or finish) every episode of `config` into `out_dir`, then write tables and plots.
 
     `episode_fn` must be a module-level function (workers import it); by default the real
     episode. `workers` overrides `config.workers`. `models_dir` reaches every EpisodeSpec.
+    `executor` is "local" (worker processes) or "ray" (Ray actors; `address` names a cluster).
+    The run directory is locked for the whole sweep (:class:`RunDirLock`): a second sweep on it
+    fails with RunDirLockedError while this one runs.
     """
-    from afford.experiments import plots, tables  # pandas/matplotlib only when sweeping
-
     out_dir = Path(out_dir)
     check_run_dir(config, out_dir)
+    with RunDirLock(out_dir):
+        return _run_locked(config, out_dir, episode_fn=episode_fn, workers=workers,
+                           progress=progress, console=console, models_dir=models_dir,
+                           executor=executor, address=address)  # fmt: skip
+
+
+def _run_locked(
+    config: ExperimentConfig,
+    out_dir: Path,
+    *,
+    episode_fn: EpisodeFn | None,
+    workers: int | None,
+    progress: bool,
+    console: Console | None,
+    models_dir: Path | str | None,
+    executor: ExecutorKind | str,
+    address: str | None,
+) -> SweepSummary:
+    from afford.experiments import plots, tables  # pandas/matplotlib only when sweeping
+
+    check_run_dir(config, out_dir)  # again: another run may have written it before we locked
     workers = workers if workers is not None else config.workers
     if workers < 1:
         raise ConfigError(f"workers must be a positive integer, got {workers}")
@@ -256,9 +283,10 @@ def run_sweep(
                                successes=successes)  # fmt: skip
         if todo:
             assert fn is not None
-            with Executor(fn, workers=min(workers, len(todo)), timeout=config.episode_timeout,
-                          log_path=out_dir / WORKER_LOG) as executor:  # fmt: skip
-                for result in executor.run(todo):
+            with make_executor(executor, fn, workers=min(workers, len(todo)),
+                               timeout=config.episode_timeout, log_path=out_dir / WORKER_LOG,
+                               address=address) as pool:  # fmt: skip
+                for result in pool.run(todo):
                     store.append(result)
                     recorded[result.key] = result
                     successes += result.success

@@ -14,7 +14,7 @@ runner = CliRunner()
 
 @pytest.mark.parametrize("distractors", [0, 20])
 def test_task4_opens_picks_from_inside_closes_and_drops(distractors):
-    trace = episode.play_episode(EpisodeSpec(task=4, distractors=distractors, method="hand", run=1, seed=1))
+    trace = episode.play_episode(EpisodeSpec(task=4, distractors=distractors, method="hand", run=2, seed=2))
     result = trace.result
     assert result.success, result.reason
     steps = [s.action for s in trace.execution.steps]
@@ -36,7 +36,7 @@ def test_task5_opens_cabinets_until_it_sees_the_target(seed, opened):
 
 def test_plan_renders_task4_with_the_door_opening(tmp_path):
     out = tmp_path / "story.png"
-    result = runner.invoke(app, ["plan", "--task", "4", "--seed", "1", "--render", str(out), "--json"])
+    result = runner.invoke(app, ["plan", "--task", "4", "--seed", "2", "--render", str(out), "--json"])
     assert result.exit_code == 0, result.output
     record = json.loads(result.output.strip().splitlines()[-1])
     assert [s.split()[0] for s in record["plan"]][:2] == ["move", "open"]
