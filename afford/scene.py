@@ -59,6 +59,12 @@ class ObjectState:
     # the pivot's world position (AI2-Thor metadata's `position`), for movable objects: the point
     # the hand holds; the box's axes are the pivot frame's. None where a producer does not report it.
     pivot: Vec3 | None = None
+    openable: bool = False  # a cabinet with a hinged door (AI2-Thor's `openable`)
+    openness: float = 0.0  # AI2-Thor's `openness`: 0 closed, 1 fully open; `is_open` = openness > 0
+
+    @property
+    def is_open(self) -> bool:
+        return self.openness > 0.0
 
 
 @dataclass(frozen=True)

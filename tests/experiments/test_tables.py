@@ -159,3 +159,10 @@ def test_task_1_tables_report_the_centre_rule_beside_the_footprint_rule(tmp_path
     md = paths["table_md"].read_text()
     assert "| Extra objects | Method | Task 1 | Task 1 (centre rule) |" in md
     assert "| 0 | hand | 50% [9–91] (2) | 100% [34–100] (2) |" in md
+
+
+def test_task_columns_beyond_the_paper_are_marked(tmp_path):
+    rows = _results({(1, 0, "hand"): [True, False], (4, 0, "hand"): [True, True]})
+    paths = tables.write_tables(rows, tmp_path, title="t", tasks=[1, 4])
+    header = next(line for line in paths["table_md"].read_text().splitlines() if line.startswith("| Extra"))
+    assert "| Task 1 |" in header and "| Task 4 (beyond the paper) |" in header

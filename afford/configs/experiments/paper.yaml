@@ -3,8 +3,9 @@
 # 10 runs per cell. Run r of a cell uses the same scene seed and target type for every method
 # (paired); target types are balanced over a cell's runs.
 #   afford evaluate --task all            # -> runs/paper/
+# Tasks 4 (cabinet) and 5 (search closed cabinets) are beyond the paper: extra columns, marked so.
 name: paper
-tasks: [1, 2, 3]
+tasks: [1, 2, 3, 4, 5]
 distractors: [0, 20]
 methods: [hand, careful, learned]
 runs: 10
