@@ -108,7 +108,11 @@ class DropLearning:
         # The object is put aside (it will be held); `pose` is where it should come to rest.
         a = central_half_width(room.world, WALL_MARGIN)
         room.w.set_object_pose(room.name, Pose.from_xyz_yaw(-a, -a, room.half_z))
-        agent, height = next(iter(sampler.drop_positions(obj, pose, obs, rng=rng)))
+        proposal = next(iter(sampler.drop_positions(obj, pose, obs, rng=rng)), None)
+        if proposal is None:  # the sampler cannot drop it there
+            room.w.set_object_pose(room.name, pose)
+            return False
+        agent, height = proposal
         room.w.set_agent(agent)
         room.w.hold(room.name, height)
         if not room.w.drop(height).ok:

@@ -105,7 +105,9 @@ class PickupLearning:
         return (rel.x, rel.y, rel.yaw), ok
 
     def trial(self, room: LearningRoom, sampler, obj, pose, obs, *, rng: np.random.Generator) -> bool:
-        agent = next(iter(sampler.pick_positions(obj, obs, rng=rng)))
+        agent = next(iter(sampler.pick_positions(obj, obs, rng=rng)), None)
+        if agent is None:  # the sampler cannot pick it up
+            return False
         room.w.set_agent(agent)
         ok = room.w.pickup(room.name).ok
         room.w.set_object_pose(room.name, pose)  # let go if it was picked up

@@ -21,6 +21,8 @@ from afford.scene import ObjectState, Observation
 
 log = logging.getLogger(__name__)
 
+MAX_OUT_OF_REACH = 512  # consecutive draws outside the hand's heights before a drop gives up
+
 
 @dataclass(frozen=True)
 class LearnedSampler:
@@ -59,11 +61,23 @@ class LearnedSampler:
     def drop_positions(
         self, obj: ObjectState, target: Pose, obs: Observation, *, rng: np.random.Generator
     ) -> Iterator[tuple[AgentPose, float]]:
+        """Agent poses and hand heights from which the model expects `obj` to come to rest at
+        `target`. Draws whose hand height the body cannot reach are drawn again, at most
+        MAX_OUT_OF_REACH times in a row: then the iterator ends (the sampler cannot drop `obj`
+        there, e.g. a model learned in a world whose hand reached lower)."""
         frame_xy, frame_yaw = target.xy, target.yaw
         lo, hi = self.world.min_hand_height, self.world.max_hand_height
+        misses = 0
         for dx, dy, dyaw, dz in self._draws(obj, "drop", rng):
             hand_height = target.z + float(dz)
             if not lo <= hand_height <= hi:  # the body cannot reach it: draw again
+                misses += 1
+                if misses >= MAX_OUT_OF_REACH:
+                    log.warning("the learned %s drop model draws no hand height in [%.2f, %.2f] m "
+                                "for a target at z = %.2f m: it cannot drop it there",
+                                obj.type, lo, hi, target.z)
+                    return
                 continue
+            misses = 0
             agent = planar_to_world(AgentPose(float(dx), float(dy), float(dyaw)), frame_xy, frame_yaw)
             yield agent, hand_height

@@ -81,3 +81,16 @@ def test_same_rng_gives_the_same_draws(catalogue, world):
         return [next(it) for _ in range(5)]
 
     assert draws(4) == draws(4) and draws(4) != draws(5)
+
+
+def test_drop_draws_end_when_the_hand_cannot_reach_any_height(catalogue):
+    from afford.config import WorldConfig
+
+    # learned where the hand reached down to the floor: dz 0.05-0.1 m above a floor target
+    low = WorldConfig(min_hand_height=0.05, max_hand_height=1.4)
+    model = _drop_model(catalogue, low)
+    sampler = LearnedSampler({("plank", "drop"): model}, WorldConfig())  # hand: 0.75-1.35 m
+    target = Pose.from_xyz_yaw(0, 0, 0.02, 0.0)
+    obs = Observation((), AgentPose(0, 0, 0))
+    draws = list(sampler.drop_positions(_state(target), target, obs, rng=np.random.default_rng(0)))
+    assert draws == []
