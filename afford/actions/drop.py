@@ -9,8 +9,9 @@ Collection: the object is held by an agent at a random pose, with the hand at a 
 uniformly from [min_hand_height, min(max_hand_height, object height + DROP_SPAN)] (a span relative
 to the object's perceivable size, never its grip) and dropped. Success = it rests upright on the
 floor. A drop the world refuses (the held object would hit the floor: hand too low for the grip)
-fails. Held-out trial: a target rest pose on the floor; the sampler proposes one (agent pose,
-hand height); success = it came to rest upright and on target.
+fails. Held-out trial: a target rest pose on the floor; the object is held (at the default hand
+height) and perceived in the hand; the sampler proposes one (agent pose, hand height) from that
+Observation; success = it came to rest upright and on target.
 """
 
 from __future__ import annotations
@@ -106,9 +107,15 @@ class DropLearning:
 
     def trial(self, room: LearningRoom, sampler, obj, pose, obs, *, rng: np.random.Generator) -> bool:
         # The object is put aside (it will be held); `pose` is where it should come to rest.
+        # It is held first and perceived in the hand, as after a pickup in an episode, so a
+        # sampler that reads the held pose (careful) sees it; the others ignore it.
         a = central_half_width(room.world, WALL_MARGIN)
         room.w.set_object_pose(room.name, Pose.from_xyz_yaw(-a, -a, room.half_z))
-        proposal = next(iter(sampler.drop_positions(obj, pose, obs, rng=rng)), None)
+        room.w.set_agent(AgentPose(-a, -a - 1.0, math.pi / 2))
+        room.w.hold(room.name, room.world.default_hand_height)
+        held = room.w.perceive()
+        obj = held.object(room.name)
+        proposal = next(iter(sampler.drop_positions(obj, pose, held, rng=rng)), None)
         if proposal is None:  # the sampler cannot drop it there
             room.w.set_object_pose(room.name, pose)
             return False

@@ -15,6 +15,8 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import numpy as np
+
 from afford.actions import LearningRoom, learning
 from afford.actions.room import OBJECT, WALL_MARGIN, central_half_width, empty_room
 from afford.affordances.base import AffordanceSampler
@@ -31,6 +33,7 @@ class HeldOut:
     action: str
     successes: int
     trials: int
+    simulated: int = 0  # trials that ran physics (a sampler that cannot do the action runs none)
 
     @property
     def rate(self) -> float:
@@ -53,10 +56,12 @@ def held_out_success(
     world: WorldConfig | None = None,
     yaw: float | None = None,
     purpose: str = "evaluate",
+    on_trial: Callable[[bool], None] | None = None,
 ) -> HeldOut:
     """Success rate of `sampler` over `trials` fresh trials (`yaw` fixes the object's or the
     target's yaw; None draws it uniformly). `purpose` names the stream of trials: "evaluate" for
-    reported rates, "select" for choosing a bandwidth, so the two never share a trial."""
+    reported rates, "select" for choosing a bandwidth, so the two never share a trial.
+    `on_trial(success)` is called after each simulated trial."""
     from afford.sim import World  # pybullet only here
 
     world = world or WorldConfig()
@@ -64,7 +69,7 @@ def held_out_success(
     kind = catalogue.objects[object_type]
     world_rng, scene_rng, sampler_rng = generator_for(seed, object_type, action, purpose).spawn(3)
     a = central_half_width(world, WALL_MARGIN)
-    wins = 0
+    wins = simulated = 0
     with World(empty_room(catalogue, object_type, world), catalogue, world, rng=world_rng) as w:
         room = LearningRoom(w, kind, world, OBJECT)
         for _ in range(trials):
@@ -75,8 +80,57 @@ def held_out_success(
             obs = w.perceive()
             obj = obs.object(OBJECT)
             if sampler.can(obj, action):
-                wins += part.trial(room, sampler, obj, pose, obs, rng=sampler_rng)
-    return HeldOut(getattr(sampler, "name", type(sampler).__name__), object_type, action, wins, trials)
+                ok = bool(part.trial(room, sampler, obj, pose, obs, rng=sampler_rng))
+                wins += ok
+                simulated += 1
+                if on_trial is not None:
+                    on_trial(ok)
+    return HeldOut(getattr(sampler, "name", type(sampler).__name__), object_type, action, wins, trials,
+                   simulated)
+
+
+class SuccessScorer:
+    """A candidate model -> the learned sampler's success rate on `trials` validation trials
+    (purpose "select": disjoint from the trials the reported rates use).
+
+    It keeps what every call cost and saw: `simulated` (trials that ran physics, for the
+    interaction budget), and each trial's drawn parameters and outcome (`draws`, `outcomes`),
+    which refinement reuses."""
+
+    def __init__(self, catalogue: Catalogue, object_type: str, action: str, *, trials: int,
+                 seed: int, world: WorldConfig | None = None):
+        self.catalogue, self.object_type, self.action = catalogue, object_type, action
+        self.trials, self.seed, self.world = int(trials), int(seed), world or WorldConfig()
+        self.simulated = 0
+        self.draws: list[np.ndarray] = []
+        self.outcomes: list[bool] = []
+
+    def __call__(self, model: AffordanceModel) -> float:
+        from afford.affordances.learned import LearnedSampler
+
+        last: list[np.ndarray] = []
+
+        def drawn(row: np.ndarray) -> None:
+            last[:] = [np.array(row, dtype=float)]
+
+        def tried(ok: bool) -> None:
+            if last:
+                self.draws.append(last[0])
+                self.outcomes.append(ok)
+
+        sampler = LearnedSampler({(self.object_type, self.action): model}, self.world, on_draw=drawn)
+        result = held_out_success(
+            sampler, self.catalogue, self.object_type, self.action, trials=self.trials,
+            seed=self.seed, world=self.world, purpose="select", on_trial=tried,
+        )
+        self.simulated += result.simulated
+        return result.rate
+
+    def successful_draws(self) -> np.ndarray:
+        """The parameters of every validation trial that succeeded, (n, d)."""
+        ok = [d for d, o in zip(self.draws, self.outcomes, strict=True) if o]
+        d = len(self.draws[0]) if self.draws else 0
+        return np.array(ok, dtype=float).reshape(-1, d)
 
 
 def success_scorer(
@@ -87,18 +141,6 @@ def success_scorer(
     trials: int,
     seed: int,
     world: WorldConfig | None = None,
-) -> Callable[[AffordanceModel], float]:
-    """A candidate model -> the learned sampler's success rate on `trials` validation trials
-    (purpose "select": disjoint from the trials the reported rates use)."""
-    from afford.affordances.learned import LearnedSampler
-
-    world = world or WorldConfig()
-
-    def score(model: AffordanceModel) -> float:
-        sampler = LearnedSampler({(object_type, action): model}, world)
-        return held_out_success(
-            sampler, catalogue, object_type, action, trials=trials, seed=seed, world=world,
-            purpose="select",
-        ).rate
-
-    return score
+) -> SuccessScorer:
+    """See :class:`SuccessScorer`."""
+    return SuccessScorer(catalogue, object_type, action, trials=trials, seed=seed, world=world)

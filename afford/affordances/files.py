@@ -87,6 +87,11 @@ def _metadata(model: AffordanceModel) -> dict:
         "type_hash": model.type_hash,
         "world_hash": model.world_hash,
         "proposal": dict(model.proposal),
+        "budget": {k: int(v) for k, v in sorted(model.budget.items())},
+        "interactions": model.interactions,
+        "refinement": model.refinement,
+        "collection_successes": model.collection_successes,
+        "sharpen": model.sharpen,
         "afford_version": model.version,
         "data_file": model_paths(Path("."), model.object_type, model.action)[0].name,
     }
@@ -133,6 +138,11 @@ def read_model(models_dir: Path, object_type: str, action: str) -> AffordanceMod
             world_hash=str(meta["world_hash"]),
             proposal=dict(meta["proposal"]),
             version=str(meta["afford_version"]),
+            budget={str(k): int(v) for k, v in meta.get("budget", {}).items()},
+            refinement=str(meta.get("refinement", "none")),
+            sharpen=int(meta.get("sharpen", 1)),
+            collection_successes=(None if meta.get("collection_successes") is None
+                                  else int(meta["collection_successes"])),
         )
         n_expected = int(meta["successes"])
     except (KeyError, TypeError, ValueError) as exc:

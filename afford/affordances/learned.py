@@ -9,7 +9,7 @@ is given: never the simulator, never the catalogue's grip.
 from __future__ import annotations
 
 import logging
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -30,6 +30,8 @@ class LearnedSampler:
     world: WorldConfig = WorldConfig()
     batch: int = 16  # KDE draws per resample call (drawn lazily, consumed one at a time)
     name: str = "learned"
+    on_draw: Callable[[np.ndarray], None] | None = field(default=None, compare=False, repr=False)
+    """Called with every parameter vector drawn, before it is used (recording selection trials)."""
     _warned: set = field(default_factory=set, init=False, repr=False, compare=False)
 
     def _model(self, object_type: str, action: str) -> AffordanceModel | None:
@@ -49,7 +51,10 @@ class LearnedSampler:
         if model is None or not model.possible:
             raise ValueError(f"the learned sampler cannot {action} {obj.type!r} (check can() first)")
         while True:
-            yield from model.sample(self.batch, rng=rng)
+            for row in model.sample(self.batch, rng=rng):
+                if self.on_draw is not None:
+                    self.on_draw(row)
+                yield row
 
     def pick_positions(
         self, obj: ObjectState, obs: Observation, *, rng: np.random.Generator

@@ -9,9 +9,13 @@ from __future__ import annotations
 import logging
 import os
 from collections.abc import Callable, Iterable
+from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
+
 from afford.affordances.files import read_model, save_model, stale_reasons
+from afford.affordances.kde import min_points, scott_factor
 from afford.affordances.model import AffordanceModel, ModelError, fit_model
 from afford.affordances.spaces import ACTIONS
 from afford.config import REPO_ROOT, Catalogue, WorldConfig
@@ -24,6 +28,12 @@ CRITERIA = ("success", "loglik")
 DEFAULT_CRITERION = "success"
 DEFAULT_SELECT_TRIALS = 100
 SUCCESS_MULTIPLIERS = (0.1, 0.2, 0.3, 0.5, 0.7, 1.0)  # fewer candidates: each costs simulation
+REFINEMENTS = ("none", "elite", "union")
+"""What the final KDE is fitted on, once the bandwidth is chosen by validation success:
+"none": the collection's successes (the paper's model); "elite": the parameters of the validation
+trials that succeeded (drawn from the candidate models and judged by the held-out rule, so they
+are successes at what the planner asks, not at landing anywhere); "union": both."""
+DEFAULT_REFINEMENT = "elite"
 
 
 def default_models_dir() -> Path:
@@ -115,26 +125,54 @@ def learn_model(
     select_trials: int = DEFAULT_SELECT_TRIALS,
     on_attempt: Callable[[], None] | None = None,
     collection=None,
+    refine: str = DEFAULT_REFINEMENT,
 ) -> AffordanceModel:
-    """Collect (unless `collection` is given) and fit one model, without saving it."""
+    """Collect (unless `collection` is given) and fit one model, without saving it.
+
+    The model's `budget` counts every simulated trial: the collection's attempts and the
+    validation trials of the bandwidth selection (which refinement reuses at no extra cost)."""
     from afford.affordances.collection import collect  # pybullet: only when learning
     from afford.affordances.evaluation import success_scorer
 
     world = world or WorldConfig()
     if criterion not in CRITERIA:
         raise ValueError(f"unknown bandwidth criterion {criterion!r} (choose from: {', '.join(CRITERIA)})")
+    if refine not in REFINEMENTS:
+        raise ValueError(f"unknown refinement {refine!r} (choose from: {', '.join(REFINEMENTS)})")
     data = collection if collection is not None else collect(
         catalogue, object_type, action, attempts, seed=seed, world=world, on_attempt=on_attempt
     )
     scorer = None
     if criterion == "success":
         scorer = success_scorer(catalogue, object_type, action, trials=select_trials, seed=seed, world=world)
-    return fit_model(
+    model = fit_model(
         object_type, action, data.successes(), data.attempts, seed=seed, catalogue=catalogue,
         world=world, proposal=data.proposal, scorer=scorer,
         scorer_name=f"validation success rate ({select_trials} simulated trials per candidate)",
         multipliers=SUCCESS_MULTIPLIERS if scorer is not None else None,
     )
+    if scorer is None:
+        return model
+    model = model.with_budget(selection=scorer.simulated)
+    return refined(model, scorer.successful_draws(), refine)
+
+
+def refined(model: AffordanceModel, elite: np.ndarray, refine: str) -> AffordanceModel:
+    """`model` refitted on its validation trials' successes (`elite`), alone or with its own
+    successes, at its chosen multiplier of Scott's factor for the new number of points. A model
+    that is impossible, or an elite too small to fit, is returned unchanged."""
+    if refine == "none" or not model.possible or model.bandwidth is None:
+        return model
+    points = elite if refine == "elite" else np.concatenate([model.successes, elite])
+    d = model.space.dimension
+    if points.shape[0] < min_points(d):
+        return model
+    bw = model.bandwidth
+    scott = scott_factor(points.shape[0], d)
+    bandwidth = replace(bw, factor=bw.multiplier * scott, scott_factor=scott,
+                        criterion=f"{bw.criterion}; refit on {refine} ({points.shape[0]} points)")
+    return replace(model, successes=np.array(points, dtype=float), bandwidth=bandwidth,
+                   refinement=refine, collection_successes=model.n_successes)
 
 
 def ensure_models(

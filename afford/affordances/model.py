@@ -58,6 +58,21 @@ class AffordanceModel:
     world_hash: str
     proposal: Mapping[str, object] = field(default_factory=dict)
     version: str = __version__
+    budget: Mapping[str, int] = field(default_factory=dict)
+    """Simulated trials spent learning this model, by purpose ("collection", "selection", ...).
+    Every trial that ran physics to fit, choose or refine the model is counted here."""
+    refinement: str = "none"  # how the successes were chosen after selection (see learning.py)
+    collection_successes: int | None = None  # successes among the attempts (None: = the points)
+    sharpen: int = 1
+    """Each sample is the densest of `sharpen` KDE draws (1: plain KDE sampling). The draws of a
+    density of successes scatter as much as the landings did; sharpening moves them toward its
+    modes, where the landings were most consistent."""
+
+    @property
+    def interactions(self) -> int:
+        """The interaction budget: every simulated trial this model cost (at least its
+        collection attempts)."""
+        return int(sum(self.budget.values())) if self.budget else self.attempts
 
     @property
     def space(self) -> ActionSpace:
@@ -69,7 +84,8 @@ class AffordanceModel:
 
     @property
     def success_rate(self) -> float:
-        return self.n_successes / self.attempts if self.attempts else 0.0
+        n = self.n_successes if self.collection_successes is None else self.collection_successes
+        return n / self.attempts if self.attempts else 0.0
 
     @property
     def possible(self) -> bool:
@@ -83,11 +99,20 @@ class AffordanceModel:
         return AffordanceKDE(space.to_features(self.successes), space.angular, self.bandwidth.factor)
 
     def sample(self, n: int, *, rng: np.random.Generator) -> np.ndarray:
-        """n parameter vectors, shape (n, d), in the action's frame."""
-        return self.space.from_features(self.kde.sample(n, rng=rng))
+        """n parameter vectors, shape (n, d), in the action's frame (each the densest of
+        `sharpen` draws)."""
+        k = max(1, int(self.sharpen))
+        draws = self.kde.sample(n * k, rng=rng)
+        if k > 1:
+            dens = self.kde.logpdf(draws).reshape(n, k)
+            draws = draws.reshape(n, k, -1)[np.arange(n), np.argmax(dens, axis=1)]
+        return self.space.from_features(draws)
 
     def with_bandwidth(self, bandwidth: BandwidthSelection) -> AffordanceModel:
         return replace(self, bandwidth=bandwidth)
+
+    def with_budget(self, **trials: int) -> AffordanceModel:
+        return replace(self, budget={**self.budget, **{k: int(v) for k, v in trials.items()}})
 
 
 def fit_model(
@@ -124,6 +149,7 @@ def fit_model(
         type_hash=type_digest(catalogue, object_type),
         world_hash=world_digest(world),
         proposal=dict(proposal or {}),
+        budget={"collection": int(attempts)},
     )
     if not possible:
         return model

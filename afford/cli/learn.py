@@ -24,7 +24,8 @@ from afford.config import ConfigError
 SUMMARY_FIELDS = (
     "object_type", "action", "attempts", "successes", "proposal_success", "status",
     "bandwidth_criterion", "bandwidth_multiplier", "bandwidth_factor", "scott_factor",
-    "criterion_score", "criterion_score_scott", "learned_success", "hand_success", "eval_trials",
+    "criterion_score", "criterion_score_scott", "refinement", "sharpen", "collection_trials",
+    "selection_trials", "interactions", "learned_success", "hand_success", "eval_trials",
 )
 
 
@@ -163,6 +164,11 @@ def _row(model, learned, hand, trials) -> dict:
         "scott_factor": _fmt(bw.scott_factor if bw else None, ".4f"),
         "criterion_score": _fmt(max(bw.scores) if bw and bw.scores else None, ".4f"),
         "criterion_score_scott": _fmt(bw.scott_score if bw else None, ".4f"),
+        "refinement": model.refinement,
+        "sharpen": model.sharpen,
+        "collection_trials": model.budget.get("collection", model.attempts),
+        "selection_trials": model.budget.get("selection", 0),
+        "interactions": model.interactions,
         "learned_success": _fmt(learned.rate if learned else None, ".3f"),
         "hand_success": _fmt(hand.rate if hand else None, ".3f"),
         "eval_trials": trials,

@@ -158,3 +158,38 @@ def test_loading_models_does_not_import_pybullet(tmp_path, catalogue, world):
         "assert 'pybullet' not in sys.modules\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_the_budget_counts_every_simulated_trial_and_survives_the_files(tmp_path, catalogue, world):
+    from afford.affordances.models import SUCCESS_MULTIPLIERS, learn_model
+
+    model = learn_model(catalogue, "cube", "drop", attempts=30, seed=0, world=world, select_trials=7)
+    assert model.possible
+    # 30 collection attempts, then 7 validation trials for each bandwidth candidate
+    assert dict(model.budget) == {"collection": 30, "selection": 7 * len(SUCCESS_MULTIPLIERS)}
+    assert model.interactions == 30 + 7 * len(SUCCESS_MULTIPLIERS)
+    save_model(model, tmp_path)
+    info = json.loads(model_paths(tmp_path, "cube", "drop")[1].read_text())
+    assert info["interactions"] == model.interactions and info["budget"] == dict(model.budget)
+    back = read_model(tmp_path, "cube", "drop")
+    assert back.budget == model.budget and back.sharpen == model.sharpen
+    assert back.refinement == model.refinement
+
+
+def test_a_loglik_bandwidth_costs_only_the_collection(catalogue, world):
+    from afford.affordances.models import learn_model
+
+    model = learn_model(catalogue, "cube", "drop", attempts=30, seed=0, world=world, criterion="loglik")
+    assert dict(model.budget) == {"collection": 30} and model.interactions == 30
+
+
+def test_sharpened_draws_concentrate_on_the_density_mode(catalogue, world):
+    from dataclasses import replace
+
+    model = _synthetic_model(catalogue, world, n=60)
+    plain = model.sample(400, rng=np.random.default_rng(0))
+    sharp = replace(model, sharpen=16).sample(400, rng=np.random.default_rng(0))
+    assert sharp.shape == plain.shape
+    spread = lambda x: float(np.std(x[:, 0]))  # noqa: E731
+    assert spread(sharp) < 0.7 * spread(plain)
+    assert abs(np.median(sharp[:, 0]) - (-0.45)) < 0.02
