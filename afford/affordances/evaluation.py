@@ -98,9 +98,10 @@ class SuccessScorer:
     which refinement reuses."""
 
     def __init__(self, catalogue: Catalogue, object_type: str, action: str, *, trials: int,
-                 seed: int, world: WorldConfig | None = None):
+                 seed: int, world: WorldConfig | None = None, purpose: str = "select"):
         self.catalogue, self.object_type, self.action = catalogue, object_type, action
         self.trials, self.seed, self.world = int(trials), int(seed), world or WorldConfig()
+        self.purpose = purpose
         self.simulated = 0
         self.draws: list[np.ndarray] = []
         self.outcomes: list[bool] = []
@@ -121,7 +122,7 @@ class SuccessScorer:
         sampler = LearnedSampler({(self.object_type, self.action): model}, self.world, on_draw=drawn)
         result = held_out_success(
             sampler, self.catalogue, self.object_type, self.action, trials=self.trials,
-            seed=self.seed, world=self.world, purpose="select", on_trial=tried,
+            seed=self.seed, world=self.world, purpose=self.purpose, on_trial=tried,
         )
         self.simulated += result.simulated
         return result.rate

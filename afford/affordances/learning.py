@@ -33,7 +33,10 @@ REFINEMENTS = ("none", "elite", "union")
 "none": the collection's successes (the paper's model); "elite": the parameters of the validation
 trials that succeeded (drawn from the candidate models and judged by the held-out rule, so they
 are successes at what the planner asks, not at landing anywhere); "union": both."""
-DEFAULT_REFINEMENT = "elite"
+DEFAULT_REFINEMENT = "none"  # "elite" and "union" measured no better held out (docs/learning.md)
+SHARPEN_CANDIDATES = (1, 8)
+"""Sharpening candidates (each sample the densest of k KDE draws), chosen after the bandwidth by
+validation success on fresh selection trials (counted in the budget as "sharpen")."""
 
 
 def default_models_dir() -> Path:
@@ -154,7 +157,25 @@ def learn_model(
     if scorer is None:
         return model
     model = model.with_budget(selection=scorer.simulated)
-    return refined(model, scorer.successful_draws(), refine)
+    model = refined(model, scorer.successful_draws(), refine)
+    return sharpened(model, catalogue, select_trials=select_trials, seed=seed, world=world)
+
+
+def sharpened(model: AffordanceModel, catalogue: Catalogue, *, select_trials: int, seed: int,
+              world: WorldConfig, candidates: Iterable[int] = SHARPEN_CANDIDATES) -> AffordanceModel:
+    """`model` with the sharpening of `candidates` that succeeds most often on `select_trials`
+    validation trials (stream "sharpen", disjoint from selection and evaluation; ties go to the
+    smaller k). Every trial is added to the budget."""
+    from afford.affordances.evaluation import SuccessScorer
+
+    candidates = tuple(candidates)
+    if not model.possible or len(candidates) < 2:
+        return model
+    scorer = SuccessScorer(catalogue, model.object_type, model.action, trials=select_trials,
+                           seed=seed, world=world, purpose="sharpen")
+    rates = [scorer(replace(model, sharpen=k)) for k in candidates]
+    best = candidates[int(np.argmax(rates))]  # argmax: the first of equal rates
+    return replace(model, sharpen=best).with_budget(sharpen=scorer.simulated)
 
 
 def refined(model: AffordanceModel, elite: np.ndarray, refine: str) -> AffordanceModel:

@@ -161,13 +161,15 @@ def test_loading_models_does_not_import_pybullet(tmp_path, catalogue, world):
 
 
 def test_the_budget_counts_every_simulated_trial_and_survives_the_files(tmp_path, catalogue, world):
+    from afford.affordances.learning import SHARPEN_CANDIDATES
     from afford.affordances.models import SUCCESS_MULTIPLIERS, learn_model
 
     model = learn_model(catalogue, "cube", "drop", attempts=30, seed=0, world=world, select_trials=7)
-    assert model.possible
-    # 30 collection attempts, then 7 validation trials for each bandwidth candidate
-    assert dict(model.budget) == {"collection": 30, "selection": 7 * len(SUCCESS_MULTIPLIERS)}
-    assert model.interactions == 30 + 7 * len(SUCCESS_MULTIPLIERS)
+    assert model.possible and model.sharpen in SHARPEN_CANDIDATES
+    # 30 collection attempts, then 7 validation trials per bandwidth and per sharpening candidate
+    selection, sharpen = 7 * len(SUCCESS_MULTIPLIERS), 7 * len(SHARPEN_CANDIDATES)
+    assert dict(model.budget) == {"collection": 30, "selection": selection, "sharpen": sharpen}
+    assert model.interactions == 30 + selection + sharpen
     save_model(model, tmp_path)
     info = json.loads(model_paths(tmp_path, "cube", "drop")[1].read_text())
     assert info["interactions"] == model.interactions and info["budget"] == dict(model.budget)

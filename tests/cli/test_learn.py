@@ -22,8 +22,9 @@ def test_learn_writes_models_and_a_summary_table(tmp_path):
         assert 0 <= float(r["learned_success"]) <= 1 and 0 <= float(r["hand_success"]) <= 1
         assert r["attempts"] == "40" and r["eval_trials"] == "20"
         # the interaction budget: 40 attempts, and 10 validation trials per bandwidth candidate
+        # and per sharpening candidate
         selection = int(r["selection_trials"])
-        assert r["collection_trials"] == "40" and int(r["interactions"]) == 40 + selection
+        assert r["collection_trials"] == "40" and int(r["interactions"]) >= 40 + selection
         assert selection % 10 == 0 and (selection > 0) == (r["status"] == "possible")
 
 
