@@ -86,3 +86,46 @@ class LearnedSampler:
             misses = 0
             agent = planar_to_world(AgentPose(float(dx), float(dy), float(dyaw)), frame_xy, frame_yaw)
             yield agent, hand_height
+
+
+@dataclass(frozen=True)
+class GenericSampler(LearnedSampler):
+    """The learned sampler of the generic models (one per action, over object types): draws for
+    an object depend on its perceived features only (afford.affordances.generic), so it also
+    serves types no model saw."""
+
+    generic: Mapping[str, object] = field(default_factory=dict)  # action -> GenericModel
+    name: str = "learned-generic"
+
+    def can(self, obj: ObjectState, action: str) -> bool:
+        return obj.pickupable and action in self.generic
+
+    def _draws(self, obj: ObjectState, action: str, rng: np.random.Generator) -> Iterator[np.ndarray]:
+        from afford.affordances.generic import perceived_features
+
+        model = self.generic.get(action)
+        if model is None:
+            raise ValueError(f"no generic {action} model (check can() first)")
+        features = perceived_features(obj)
+        while True:
+            for row in model.sample(features, self.batch, rng=rng):
+                if self.on_draw is not None:
+                    self.on_draw(row)
+                yield row
+
+    @staticmethod
+    def _seen(obj: ObjectState, obs: Observation) -> ObjectState:
+        # The streams pass `obj` moved to a target pose; its pivot is perceived where it is now.
+        try:
+            return obs.object(obj.name)
+        except KeyError:
+            return obj
+
+    def pick_positions(self, obj, obs, *, rng):
+        seen = self._seen(obj, obs)
+        frame_xy, frame_yaw = obj.pose.xy, obj.pose.yaw
+        for dx, dy, dyaw in self._draws(seen, "pickup", rng):
+            yield planar_to_world(AgentPose(float(dx), float(dy), float(dyaw)), frame_xy, frame_yaw)
+
+    def drop_positions(self, obj, target, obs, *, rng):
+        return super().drop_positions(self._seen(obj, obs), target, obs, rng=rng)

@@ -85,6 +85,7 @@ def learn_models(
     on_attempt: Callable[[], None] | None = None,
     on_stage: Callable[[str, str, str], None] | None = None,
     on_model: Callable[[AffordanceModel], None] | None = None,
+    collections: dict | None = None,
 ) -> list[AffordanceModel]:
     """Collect, fit and save the models of `types` (default: all) x `actions` into `out`.
 
@@ -94,6 +95,7 @@ def learn_models(
 
     Progress: `on_attempt()` after every collection attempt, `on_stage(type, action, stage)` as
     each model's "collecting" and "fitting" begin, `on_model(model)` once it is saved.
+    `collections`, if given, receives each (type, action)'s Collection (for a generic model).
     """
     from afford.affordances.collection import collect  # pybullet: only when learning
 
@@ -104,6 +106,8 @@ def learn_models(
                 on_stage(object_type, action, "collecting")
             data = collect(catalogue, object_type, action, attempts, seed=seed,
                            world=world or WorldConfig(), on_attempt=on_attempt)
+            if collections is not None:
+                collections[(object_type, action)] = data
             if on_stage is not None:
                 on_stage(object_type, action, "fitting")
             model = learn_model(catalogue, object_type, action, attempts=attempts, seed=seed,
@@ -236,3 +240,52 @@ def ensure_models(
             log.warning(msg)
         learn_models(catalogue, models_dir, types=types, attempts=n, seed=seed, world=world)
     return models_dir
+
+
+def perceived_type(catalogue: Catalogue, object_type: str, world: WorldConfig):
+    """The ObjectState of `object_type` resting alone in the learning room, as perceived."""
+    from afford.actions.room import OBJECT, empty_room
+    from afford.seeding import Stream, rng
+    from afford.sim import World  # pybullet: only when learning
+
+    spec = empty_room(catalogue, object_type, world)
+    with World(spec, catalogue, world, rng=rng(Stream.COLLECTION, 0, object_type, "any", "perceive")) as w:
+        return w.perceive().object(OBJECT)
+
+
+def learn_generic(
+    catalogue: Catalogue,
+    out: Path | None,
+    *,
+    types: Iterable[str] | None = None,
+    actions: Iterable[str] = ACTIONS,
+    attempts: int = DEFAULT_ATTEMPTS,
+    seed: int = 0,
+    world: WorldConfig | None = None,
+    on_attempt: Callable[[], None] | None = None,
+    collections: dict | None = None,
+) -> dict:
+    """Fit one generic model per action over `types` (afford.affordances.generic) and save them
+    in `out`/generic/ (None: do not save). Its budget is every training type's collection
+    attempts. `collections` ((type, action) -> Collection) reuses data already collected."""
+    from afford.affordances.collection import collect
+    from afford.affordances.generic import fit_generic, perceived_features, save_generic
+
+    world = world or WorldConfig()
+    types = list(types if types is not None else catalogue.objects)
+    features = {t: perceived_features(perceived_type(catalogue, t, world)) for t in types}
+    models = {}
+    for action in actions:
+        per_type, spent = {}, 0
+        for t in types:
+            data = (collections or {}).get((t, action))
+            if data is None:
+                data = collect(catalogue, t, action, attempts, seed=seed, world=world,
+                               on_attempt=on_attempt)
+            per_type[t] = (features[t], data.successes())
+            spent += data.attempts
+        model = fit_generic(action, per_type, seed=seed, budget={"collection": spent})
+        if out is not None:
+            save_generic(model, out)
+        models[action] = model
+    return models

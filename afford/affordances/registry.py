@@ -7,7 +7,7 @@ from pathlib import Path
 from afford.affordances.base import AffordanceSampler
 from afford.config import ConfigError, WorldConfig
 
-METHODS = ("hand", "learned")
+METHODS = ("hand", "learned", "learned-generic")
 
 
 def make_sampler(method: str, *, world: WorldConfig, models_dir: Path | str | None = None) -> AffordanceSampler:
@@ -23,4 +23,11 @@ def make_sampler(method: str, *, world: WorldConfig, models_dir: Path | str | No
         if models_dir is None:
             raise ConfigError("the learned method needs a models directory")
         return LearnedSampler(load_models(Path(models_dir), load_catalogue()), world)
+    if method == "learned-generic":
+        from afford.affordances.generic import load_generic
+        from afford.affordances.learned import GenericSampler
+
+        if models_dir is None:
+            raise ConfigError("the learned-generic method needs a models directory")
+        return GenericSampler({}, world, generic=load_generic(Path(models_dir)))
     raise ConfigError(f"unknown method {method!r} (choose from: {', '.join(METHODS)})")

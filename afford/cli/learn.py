@@ -25,7 +25,8 @@ SUMMARY_FIELDS = (
     "object_type", "action", "attempts", "successes", "proposal_success", "status",
     "bandwidth_criterion", "bandwidth_multiplier", "bandwidth_factor", "scott_factor",
     "criterion_score", "criterion_score_scott", "refinement", "sharpen", "collection_trials",
-    "selection_trials", "interactions", "learned_success", "hand_success", "eval_trials",
+    "selection_trials", "interactions", "learned_success", "hand_success", "generic_success",
+    "eval_trials",
 )
 
 
@@ -51,6 +52,7 @@ def learn(
     select_trials: int = typer.Option(DEFAULT_SELECT_TRIALS, "--select-trials", help="Validation trials per bandwidth candidate (--bandwidth success)."),
     curve: bool = typer.Option(False, "--curve", help="Also write OUT/learning_curve.png and .csv: held-out success against training attempts."),
     curve_sizes: str = typer.Option("25,50,100,200,400,800", "--curve-sizes", help="Training attempts of the learning curve's points."),
+    generic: bool = typer.Option(False, "--generic", help="Also fit one generic model per action over all the types (OUT/generic/), conditioned on perceived features; `--method learned-generic` uses it."),
 ) -> None:
     """Learn the affordance models: try each action on each object type alone in an empty room,
     fit one KDE per (type, action) on the successes, save them, and report held-out success of the
@@ -86,16 +88,18 @@ def learn(
     if out.exists() and not out.is_dir():
         raise fail(f"--out {out} exists and is not a directory")
     try:
-        _run(cat, types, attempts, out, seed, eval_trials, bandwidth, select_trials, sizes)
+        _run(cat, types, attempts, out, seed, eval_trials, bandwidth, select_trials, sizes, generic)
     except ConfigError as exc:
         raise fail(str(exc)) from None
 
 
-def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials, sizes) -> None:
-    from afford.affordances.learning import learn_models
+def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials, sizes,
+         generic=False) -> None:
+    from afford.affordances.learning import learn_generic, learn_models
 
     start = time.perf_counter()
     rows = []
+    collections: dict = {}
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
     with Progress(*columns, console=err_console, transient=False) as progress:
         bar = progress.add_task("collecting", total=len(types) * len(ACTIONS) * attempts)
@@ -110,7 +114,13 @@ def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials,
 
         learn_models(cat, out, types=types, attempts=attempts, seed=seed, criterion=criterion,
                      select_trials=select_trials, on_attempt=lambda: progress.advance(bar),
-                     on_stage=on_stage, on_model=on_model)
+                     on_stage=on_stage, on_model=on_model, collections=collections)
+        if generic:
+            progress.update(bar, description="generic models: fitting")
+            fitted = learn_generic(cat, out, types=types, attempts=attempts, seed=seed,
+                                   collections=collections)
+            if eval_trials:
+                _evaluate_generic(cat, fitted, rows, eval_trials, seed)
     elapsed = time.perf_counter() - start
     summary = out / "summary.csv"
     with open(summary, "w", newline="") as fh:
@@ -122,6 +132,21 @@ def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials,
                   f"(seed {seed}, bandwidth by {criterion})", highlight=False)
     if sizes:
         _curve(cat, types, sizes, out, seed, eval_trials or 200, criterion, select_trials)
+
+
+def _evaluate_generic(cat, models, rows, eval_trials: int, seed: int) -> None:
+    """Held-out success of the generic models on each row's type (seen in training)."""
+    from afford.affordances.evaluation import held_out_success
+    from afford.affordances.learned import GenericSampler
+    from afford.config import WorldConfig
+
+    world = WorldConfig()
+    sampler = GenericSampler({}, world, generic=models)
+    for r in rows:
+        if r["action"] in models:
+            rate = held_out_success(sampler, cat, r["object_type"], r["action"], trials=eval_trials,
+                                    seed=seed, world=world).rate
+            r["generic_success"] = f"{rate:.3f}"
 
 
 def _evaluated(cat, model, eval_trials: int, seed: int) -> dict:
@@ -171,6 +196,7 @@ def _row(model, learned, hand, trials) -> dict:
         "interactions": model.interactions,
         "learned_success": _fmt(learned.rate if learned else None, ".3f"),
         "hand_success": _fmt(hand.rate if hand else None, ".3f"),
+        "generic_success": "",
         "eval_trials": trials,
     }
 
@@ -179,9 +205,13 @@ def _table(rows, attempts, trials) -> Table:
     t = Table(
         title=f"Affordance models: {attempts} attempts each, held-out success over {trials} trials",
         caption="random: success rate of the random proposal; bw/Scott: chosen bandwidth over "
-        "Scott's; score: the criterion's score of the chosen bandwidth and of Scott's",
+        "Scott's; score: the criterion's score of the chosen bandwidth and of Scott's; trials: "
+        "the interaction budget (every simulated trial spent learning the model)",
     )
-    for col in ("type", "action", "random", "bw/Scott", "score", "Scott's", "learned", "hand"):
+    cols = ["type", "action", "random", "bw/Scott", "score", "Scott's", "trials", "learned", "hand"]
+    if any(r.get("generic_success") for r in rows):
+        cols.append("generic")
+    for col in cols:
         t.add_column(col, justify="left" if col in ("type", "action") else "right")
     for r in rows:
         impossible = r["status"] == "impossible"
@@ -190,7 +220,8 @@ def _table(rows, attempts, trials) -> Table:
             f"{float(r['proposal_success']):.2f}",
             "impossible" if impossible else r["bandwidth_multiplier"],
             _fmt(_num(r["criterion_score"])), _fmt(_num(r["criterion_score_scott"])),
-            _fmt(_num(r["learned_success"])), _fmt(_num(r["hand_success"])),
+            str(r["interactions"]), _fmt(_num(r["learned_success"])), _fmt(_num(r["hand_success"])),
+            *([_fmt(_num(r["generic_success"]))] if "generic" in cols else []),
         )
     return t
 

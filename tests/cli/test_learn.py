@@ -53,3 +53,19 @@ def test_a_bad_catalogue_is_a_one_line_error(tmp_path):
 
 def test_an_unknown_bandwidth_criterion_is_a_one_line_error(tmp_path):
     _fails_cleanly(["--bandwidth", "silverman", "--out", str(tmp_path)], "--bandwidth must be one of")
+
+
+def test_learn_generic_writes_one_model_per_action_that_the_method_loads(tmp_path):
+    from afford.affordances.registry import make_sampler
+    from afford.config import WorldConfig
+
+    out = tmp_path / "models"
+    result = runner.invoke(app, ["learn", "--objects", "cube,plank", "--attempts", "30", "--out", str(out),
+                                 "--eval-trials", "5", "--select-trials", "5", "--generic"])
+    assert result.exit_code == 0, result.output
+    assert sorted(p.name for p in (out / "generic").iterdir()) == [
+        "drop.json", "drop.npz", "pickup.json", "pickup.npz"]
+    rows = list(csv.DictReader(open(out / "summary.csv")))
+    assert all(0 <= float(r["generic_success"]) <= 1 for r in rows)
+    sampler = make_sampler("learned-generic", world=WorldConfig(), models_dir=out)
+    assert sampler.name == "learned-generic" and set(sampler.generic) == {"pickup", "drop"}

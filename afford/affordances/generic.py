@@ -1,0 +1,197 @@
+"""The generic affordance model: one per action over many object types, conditioned on what
+perception gives.
+
+An object is described by :func:`perceived_features` of its ObjectState only: its box's half
+extents, its shape class and its perceived pivot (AI2-Thor's metadata ``position``, expressed in
+the object's own frame). Never the type's name, the catalogue's grip, mass, centre of mass or
+mesh: a type no model saw gets the same treatment as any other.
+
+The model is a mixture of the training types' KDEs (their successes, each type's kernel a
+multiple of Scott's factor), weighted by how close each type's features are to the queried
+object's: w_t = exp(-|(f_t - f) / s|^2 / (2 h^2)), with s each feature's spread over the
+training types and h = FEATURE_BANDWIDTH. Sampling picks a type by weight, one of its successes
+at random and adds its kernel's noise; angles are wrapped. Files: ``generic/<action>.npz`` (the
+successes, their type index and the types' features) + ``.json``; no pickle.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from afford.affordances.kde import circular_mean, min_points, scott_factor
+from afford.affordances.model import ModelError
+from afford.affordances.spaces import SPACES
+from afford.geometry.poses import wrap_angle
+from afford.scene import ObjectState
+
+FEATURES = ("half_x", "half_y", "half_z", "shape_box", "shape_cylinder", "shape_mesh",
+            "pivot_x", "pivot_y", "pivot_z")
+SHAPES = ("box", "cylinder", "mesh")
+FEATURE_BANDWIDTH = 0.5
+KERNEL_MULTIPLIER = 0.3  # of each type's Scott factor: the per-type models' usual choice
+GENERIC_FORMAT = "afford-generic-affordance-model/1"
+GENERIC_DIR = "generic"
+
+
+def perceived_features(obj: ObjectState) -> np.ndarray:
+    """The features of a perceived object (see FEATURES), from its ObjectState alone."""
+    half = np.asarray(obj.half_extents, dtype=float)
+    shape = np.array([float(obj.shape == s) for s in SHAPES])
+    if obj.pivot is None:
+        pivot = np.zeros(3)
+    else:
+        d = np.asarray(obj.pivot, dtype=float) - np.asarray(obj.pose.position, dtype=float)
+        pivot = obj.pose.rotation().T @ d
+    return np.concatenate([half, shape, pivot])
+
+
+@dataclass(frozen=True, eq=False)
+class GenericModel:
+    action: str
+    types: tuple[str, ...]  # the training types, in order
+    type_features: np.ndarray  # (T, len(FEATURES))
+    params: np.ndarray  # (N, d): every training type's successes
+    type_index: np.ndarray  # (N,) int: which type each row is
+    seed: int = 0
+    budget: Mapping[str, int] = field(default_factory=dict)
+
+    @property
+    def space(self):
+        return SPACES[self.action]
+
+    @property
+    def interactions(self) -> int:
+        return int(sum(self.budget.values()))
+
+    def _scale(self) -> np.ndarray:
+        s = self.type_features.std(axis=0)
+        return np.where(s > 1e-9, s, 1.0)
+
+    def weights(self, features: np.ndarray) -> np.ndarray:
+        """The mixture weight of each training type for an object with `features`."""
+        z = (self.type_features - np.asarray(features, dtype=float)) / self._scale()
+        logw = -0.5 * np.sum(z * z, axis=1) / FEATURE_BANDWIDTH**2
+        w = np.exp(logw - logw.max())
+        return w / w.sum()
+
+    def _kernels(self) -> list[np.ndarray]:
+        """Per type: the Cholesky factor of its kernel covariance (angles about their mean)."""
+        angular = np.array(self.space.angular)
+        out = []
+        for t in range(len(self.types)):
+            x = np.array(self.params[self.type_index == t], dtype=float)
+            n, d = x.shape
+            for i in np.flatnonzero(angular):
+                x[:, i] = wrap_angle(x[:, i] - circular_mean(x[:, i]))
+            cov = np.cov(x.T) + 1e-10 * np.eye(d)
+            cov *= (KERNEL_MULTIPLIER * scott_factor(n, d)) ** 2
+            out.append(np.linalg.cholesky(cov))
+        return out
+
+    def sample(self, features: np.ndarray, n: int, *, rng: np.random.Generator) -> np.ndarray:
+        """n parameter vectors for an object with `features`, shape (n, d)."""
+        chol = self.__dict__.get("_chol")
+        if chol is None:
+            chol = self._kernels()
+            object.__setattr__(self, "_chol", chol)
+        types = rng.choice(len(self.types), size=n, p=self.weights(features))
+        out = np.empty((n, self.params.shape[1]))
+        for k, t in enumerate(types):
+            rows = np.flatnonzero(self.type_index == t)
+            row = self.params[rows[int(rng.integers(rows.size))]]
+            out[k] = row + chol[t] @ rng.standard_normal(row.size)
+        angular = np.array(self.space.angular)
+        out[:, angular] = wrap_angle(out[:, angular])
+        return out
+
+
+def fit_generic(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndarray]], *, seed: int,
+                budget: Mapping[str, int] | None = None) -> GenericModel:
+    """One generic model from `per_type`: type -> (its perceived features, its successes (n, d)).
+    Types with too few successes for a kernel are left out (they teach nothing to draw)."""
+    d = SPACES[action].dimension
+    kept = [(t, np.asarray(f, float), np.asarray(x, float).reshape(-1, d))
+            for t, (f, x) in per_type.items()
+            if np.asarray(x).reshape(-1, d).shape[0] >= min_points(d)]
+    if not kept:
+        raise ModelError(f"generic {action} model: no training type has {min_points(d)} successes")
+    return GenericModel(
+        action=action,
+        types=tuple(t for t, _, _ in kept),
+        type_features=np.stack([f for _, f, _ in kept]),
+        params=np.concatenate([x for _, _, x in kept]),
+        type_index=np.concatenate([np.full(len(x), i, dtype=np.int64) for i, (_, _, x) in enumerate(kept)]),
+        seed=int(seed),
+        budget=dict(budget or {}),
+    )
+
+
+def leave_one_out(types: Sequence[str]) -> list[tuple[str, tuple[str, ...]]]:
+    """(held-out type, the training types without it) for every type, in order."""
+    types = tuple(dict.fromkeys(types))
+    if len(types) < 2:
+        raise ValueError("leave-one-out needs at least two types")
+    return [(t, tuple(u for u in types if u != t)) for t in types]
+
+
+def generic_paths(models_dir: Path, action: str) -> tuple[Path, Path]:
+    base = Path(models_dir) / GENERIC_DIR
+    return base / f"{action}.npz", base / f"{action}.json"
+
+
+def save_generic(model: GenericModel, models_dir: Path) -> tuple[Path, Path]:
+    from afford.affordances.files import _write_npz
+
+    npz, meta = generic_paths(models_dir, model.action)
+    npz.parent.mkdir(parents=True, exist_ok=True)
+    _write_npz(npz, {"params": model.params.astype(np.float64),
+                     "type_index": model.type_index.astype(np.int64),
+                     "type_features": model.type_features.astype(np.float64)})
+    info = {
+        "format": GENERIC_FORMAT, "action": model.action, "types": list(model.types),
+        "features": list(FEATURES), "parameters": list(model.space.params),
+        "feature_bandwidth": FEATURE_BANDWIDTH, "kernel_multiplier": KERNEL_MULTIPLIER,
+        "points": int(model.params.shape[0]), "seed": model.seed,
+        "budget": {k: int(v) for k, v in sorted(model.budget.items())},
+        "interactions": model.interactions,
+    }
+    meta.write_text(json.dumps(info, sort_keys=True, indent=2) + "\n")
+    return npz, meta
+
+
+def read_generic(models_dir: Path, action: str) -> GenericModel:
+    npz, meta_path = generic_paths(models_dir, action)
+    for p in (meta_path, npz):
+        if not p.is_file():
+            raise ModelError(f"{p}: generic model missing; run `afford learn --generic --out {models_dir}`")
+    try:
+        meta = json.loads(meta_path.read_text())
+        if meta.get("format") != GENERIC_FORMAT or meta["features"] != list(FEATURES):
+            raise ModelError(f"{meta_path}: not a generic model of this afford (format, features)")
+        with np.load(npz, allow_pickle=False) as data:
+            params, index, feats = (np.array(data[k]) for k in ("params", "type_index", "type_features"))
+    except (OSError, ValueError, KeyError, json.JSONDecodeError) as exc:
+        raise ModelError(f"{meta_path}: corrupt generic model ({type(exc).__name__}: {exc})") from None
+    if params.shape != (int(meta["points"]), SPACES[action].dimension) or not np.all(np.isfinite(params)):
+        raise ModelError(f"{npz}: unexpected parameter array of shape {params.shape}")
+    return GenericModel(action, tuple(meta["types"]), feats.astype(float), params.astype(float),
+                        index.astype(np.int64), int(meta["seed"]),
+                        {str(k): int(v) for k, v in meta["budget"].items()})
+
+
+def load_generic(models_dir: Path, actions: Sequence[str] | None = None) -> dict[str, GenericModel]:
+    """The generic models in `models_dir` by action (every learned affordance by default)."""
+    return {a: read_generic(models_dir, a) for a in (actions if actions is not None else SPACES)}
+
+
+def weight_entropy(model: GenericModel, features: np.ndarray) -> float:
+    """exp(entropy) of the mixture weights: how many training types an object effectively uses."""
+    w = model.weights(features)
+    w = w[w > 0]
+    return float(math.exp(-np.sum(w * np.log(w))))

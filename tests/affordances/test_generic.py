@@ -1,0 +1,103 @@
+import dataclasses
+import inspect
+import json
+
+import numpy as np
+import pytest
+
+from afford.affordances import generic
+from afford.affordances.generic import (
+    FEATURES,
+    fit_generic,
+    leave_one_out,
+    load_generic,
+    perceived_features,
+    save_generic,
+)
+from afford.affordances.learned import GenericSampler
+from afford.geometry.poses import AgentPose, Pose
+from afford.scene import ObjectState, Observation
+
+
+def _obj(type_="plank", half=(0.2, 0.04, 0.02), pivot=(-0.17, 0.0, 0.0), pose=None, shape="box"):
+    pose = pose or Pose.from_xyz_yaw(0.0, 0.0, half[2])
+    world_pivot = tuple(np.asarray(pose.position) + pose.rotation() @ np.asarray(pivot))
+    return ObjectState("o", type_, pose, half, True, True, shape, world_pivot)
+
+
+def test_features_come_from_perception_only_never_the_type_name():
+    # two objects perceived alike, of different types (one no catalogue has): the same features
+    a, b = _obj("plank"), _obj("never_seen_type")
+    assert np.array_equal(perceived_features(a), perceived_features(b))
+    assert perceived_features(a).shape == (len(FEATURES),)
+    # the function takes an ObjectState and nothing else: no catalogue, no simulator
+    assert list(inspect.signature(perceived_features).parameters) == ["obj"]
+    # and the module reads no catalogue (grip, centre of mass, mass) and no simulator
+    source = inspect.getsource(generic)
+    assert "afford.config" not in source and "afford.sim" not in source and "pybullet" not in source
+
+
+def test_features_are_invariant_to_the_objects_pose_and_see_its_pivot_and_shape():
+    here = _obj(pose=Pose.from_xyz_yaw(1.0, -2.0, 0.02, 1.1))
+    there = _obj(pose=Pose.from_xyz_yaw(-0.5, 0.3, 0.02, -2.0))
+    assert np.allclose(perceived_features(here), perceived_features(there))
+    f = perceived_features(_obj(pivot=(0.05, 0.0, 0.0), shape="cylinder"))
+    named = dict(zip(FEATURES, f, strict=True))
+    assert named["pivot_x"] == pytest.approx(0.05) and named["shape_cylinder"] == 1.0
+    assert named["shape_box"] == 0.0
+
+
+def _model():
+    rng = np.random.default_rng(0)
+    near = perceived_features(_obj(pivot=(-0.17, 0, 0)))
+    far = perceived_features(_obj(half=(0.05, 0.05, 0.05), pivot=(0, 0, 0)))
+    return fit_generic("drop", {
+        "plank": (near, rng.normal(size=(40, 4)) * 0.01 + [-0.4, 0, 0, 0.8]),
+        "cube": (far, rng.normal(size=(40, 4)) * 0.01 + [-0.6, 0, 0, 0.8]),
+        "rare": (far, np.zeros((2, 4))),  # too few successes: left out
+    }, seed=0, budget={"collection": 600})
+
+
+def test_draws_follow_the_nearest_training_types_features():
+    model = _model()
+    assert model.types == ("plank", "cube") and model.interactions == 600
+    rng = np.random.default_rng(1)
+    plank_like = model.sample(perceived_features(_obj(pivot=(-0.16, 0, 0))), 200, rng=rng)
+    cube_like = model.sample(perceived_features(_obj(half=(0.05, 0.05, 0.05), pivot=(0, 0, 0))), 200, rng=rng)
+    assert np.median(plank_like[:, 0]) == pytest.approx(-0.4, abs=0.02)
+    assert np.median(cube_like[:, 0]) == pytest.approx(-0.6, abs=0.02)
+
+
+def test_the_generic_sampler_serves_a_type_no_model_saw():
+    sampler = GenericSampler({}, generic={"drop": _model()})
+    obj = _obj("teapot")
+    target = Pose.from_xyz_yaw(1.0, 1.0, 0.02, 0.0)
+    assert sampler.can(obj, "drop") and not sampler.can(obj, "pickup")
+    agent, height = next(sampler.drop_positions(obj, target, Observation((obj,), AgentPose(0, 0, 0)),
+                                                rng=np.random.default_rng(0)))
+    assert agent.x == pytest.approx(1.0 - 0.4, abs=0.05) and height == pytest.approx(0.82, abs=0.05)
+
+
+def test_generic_models_round_trip_byte_identically(tmp_path):
+    for sub in ("a", "b"):
+        save_generic(_model(), tmp_path / sub)
+    for name in ("drop.npz", "drop.json"):
+        assert (tmp_path / "a/generic" / name).read_bytes() == (tmp_path / "b/generic" / name).read_bytes()
+    back = load_generic(tmp_path / "a", ["drop"])["drop"]
+    m = _model()
+    assert back.types == m.types and np.array_equal(back.params, m.params)
+    assert dataclasses.asdict(back)["budget"] == {"collection": 600}
+    info = json.loads((tmp_path / "a/generic/drop.json").read_text())
+    assert info["features"] == list(FEATURES) and info["interactions"] == 600
+    f = perceived_features(_obj())
+    assert np.array_equal(back.sample(f, 5, rng=np.random.default_rng(2)),
+                          m.sample(f, 5, rng=np.random.default_rng(2)))
+
+
+def test_leave_one_out_trains_on_every_type_but_the_held_out_one():
+    splits = leave_one_out(["cube", "plank", "duck", "cube"])
+    assert splits == [("cube", ("plank", "duck")), ("plank", ("cube", "duck")), ("duck", ("cube", "plank"))]
+    for held, train in splits:
+        assert held not in train
+    with pytest.raises(ValueError):
+        leave_one_out(["cube"])
