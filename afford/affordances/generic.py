@@ -37,6 +37,21 @@ FEATURE_BANDWIDTH = 0.5
 KERNEL_MULTIPLIER = 0.3  # of each type's Scott factor: the per-type models' usual choice
 GENERIC_FORMAT = "afford-generic-affordance-model/1"
 GENERIC_DIR = "generic"
+PIVOT_RELATIVE = frozenset({"drop"})
+"""Actions whose (dx, dy) are learned relative to the perceived pivot: the hand's canonical hold
+puts a dropped object's centre at R(dyaw) @ pivot_xy from where a centre-held one would be, so
+the model keeps only the rest (the landing's dynamics) and adds the queried object's pivot back.
+This is what lets one model serve objects gripped far from their centre."""
+
+
+def pivot_shift(params: np.ndarray, pivot_xy: np.ndarray) -> np.ndarray:
+    """R(dyaw) @ pivot_xy for each row (dx, dy, dyaw, ...): the part of (dx, dy) the pivot makes."""
+    c, s = np.cos(params[:, 2]), np.sin(params[:, 2])
+    px, py = np.broadcast_to(pivot_xy[..., 0], c.shape), np.broadcast_to(pivot_xy[..., 1], c.shape)
+    return np.stack([c * px - s * py, s * px + c * py], axis=1)
+
+
+PIVOT = slice(6, 8)  # pivot_x, pivot_y in FEATURES
 
 
 def perceived_features(obj: ObjectState) -> np.ndarray:
@@ -56,7 +71,7 @@ class GenericModel:
     action: str
     types: tuple[str, ...]  # the training types, in order
     type_features: np.ndarray  # (T, len(FEATURES))
-    params: np.ndarray  # (N, d): every training type's successes
+    params: np.ndarray  # (N, d): every training type's successes (PIVOT_RELATIVE: minus the pivot's part)
     type_index: np.ndarray  # (N,) int: which type each row is
     seed: int = 0
     budget: Mapping[str, int] = field(default_factory=dict)
@@ -108,6 +123,8 @@ class GenericModel:
             out[k] = row + chol[t] @ rng.standard_normal(row.size)
         angular = np.array(self.space.angular)
         out[:, angular] = wrap_angle(out[:, angular])
+        if self.action in PIVOT_RELATIVE:
+            out[:, :2] += pivot_shift(out, np.asarray(features, dtype=float)[PIVOT])
         return out
 
 
@@ -121,6 +138,8 @@ def fit_generic(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndarray
             if np.asarray(x).reshape(-1, d).shape[0] >= min_points(d)]
     if not kept:
         raise ModelError(f"generic {action} model: no training type has {min_points(d)} successes")
+    if action in PIVOT_RELATIVE:
+        kept = [(t, f, np.c_[x[:, :2] - pivot_shift(x, f[PIVOT]), x[:, 2:]]) for t, f, x in kept]
     return GenericModel(
         action=action,
         types=tuple(t for t, _, _ in kept),
@@ -156,7 +175,7 @@ def save_generic(model: GenericModel, models_dir: Path) -> tuple[Path, Path]:
     info = {
         "format": GENERIC_FORMAT, "action": model.action, "types": list(model.types),
         "features": list(FEATURES), "parameters": list(model.space.params),
-        "feature_bandwidth": FEATURE_BANDWIDTH, "kernel_multiplier": KERNEL_MULTIPLIER,
+        "feature_bandwidth": FEATURE_BANDWIDTH, "pivot_relative": model.action in PIVOT_RELATIVE, "kernel_multiplier": KERNEL_MULTIPLIER,
         "points": int(model.params.shape[0]), "seed": model.seed,
         "budget": {k: int(v) for k, v in sorted(model.budget.items())},
         "interactions": model.interactions,

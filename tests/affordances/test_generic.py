@@ -101,3 +101,15 @@ def test_leave_one_out_trains_on_every_type_but_the_held_out_one():
         assert held not in train
     with pytest.raises(ValueError):
         leave_one_out(["cube"])
+
+
+def test_drop_draws_move_with_the_queried_objects_pivot():
+    # trained on a centre-held type only; an unseen type held 0.1 m behind its centre (x) must be
+    # dropped with the agent 0.1 m further back, as the hand's canonical hold implies
+    rng = np.random.default_rng(0)
+    centre = perceived_features(_obj(pivot=(0.0, 0.0, 0.0)))
+    model = fit_generic("drop", {"cube": (centre, rng.normal(size=(40, 4)) * 0.01 + [-0.6, 0, 0, 0.8])},
+                        seed=0)
+    behind = perceived_features(_obj(pivot=(-0.1, 0.0, 0.0)))
+    draws = model.sample(behind, 200, rng=np.random.default_rng(1))
+    assert np.median(draws[:, 0]) == pytest.approx(-0.7, abs=0.02)
