@@ -128,4 +128,13 @@ class GenericSampler(LearnedSampler):
             yield planar_to_world(AgentPose(float(dx), float(dy), float(dyaw)), frame_xy, frame_yaw)
 
     def drop_positions(self, obj, target, obs, *, rng):
-        return super().drop_positions(self._seen(obj, obs), target, obs, rng=rng)
+        # Heights are clamped into the hand's public range, not redrawn: the training types'
+        # dz are those of their own sizes, and a neighbour's lowest release may be just out of
+        # reach for this one.
+        seen = self._seen(obj, obs)
+        frame_xy, frame_yaw = target.xy, target.yaw
+        lo, hi = self.world.min_hand_height, self.world.max_hand_height
+        for dx, dy, dyaw, dz in self._draws(seen, "drop", rng):
+            hand_height = min(max(target.z + float(dz), lo), hi)
+            agent = planar_to_world(AgentPose(float(dx), float(dy), float(dyaw)), frame_xy, frame_yaw)
+            yield agent, hand_height
