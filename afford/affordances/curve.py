@@ -9,6 +9,7 @@ hand-designed sampler's rate on those trials is the horizontal reference line.
 from __future__ import annotations
 
 import csv
+import math
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,6 +32,7 @@ class CurvePoint:
     bandwidth_multiplier: float | None
     learned: HeldOut
     hand: HeldOut
+    interactions: int = 0  # the model's interaction budget (collection + selection trials)
 
 
 def learning_curve(
@@ -69,7 +71,7 @@ def learning_curve(
                 points.append(CurvePoint(
                     object_type, action, n, model.n_successes, model.possible,
                     model.bandwidth.multiplier if model.bandwidth is not None else None,
-                    learned, hand_rate,
+                    learned, hand_rate, model.interactions,
                 ))
                 if on_step is not None:
                     on_step()
@@ -77,7 +79,8 @@ def learning_curve(
 
 
 CSV_FIELDS = ("object_type", "action", "attempts", "train_successes", "possible",
-              "bandwidth_multiplier", "learned_success", "hand_success", "eval_trials")
+              "bandwidth_multiplier", "learned_success", "hand_success", "eval_trials",
+              "interactions")
 
 
 def write_curve_csv(points: Sequence[CurvePoint], path: Path) -> Path:
@@ -87,7 +90,8 @@ def write_curve_csv(points: Sequence[CurvePoint], path: Path) -> Path:
         for pt in points:
             w.writerow([pt.object_type, pt.action, pt.attempts, pt.successes, pt.possible,
                         "" if pt.bandwidth_multiplier is None else pt.bandwidth_multiplier,
-                        f"{pt.learned.rate:.3f}", f"{pt.hand.rate:.3f}", pt.learned.trials])
+                        f"{pt.learned.rate:.3f}", f"{pt.hand.rate:.3f}", pt.learned.trials,
+                        pt.interactions])
     return path
 
 
@@ -104,13 +108,29 @@ def read_curve_csv(path: Path) -> list[CurvePoint]:
 
             points.append(CurvePoint(r["object_type"], r["action"], int(r["attempts"]),
                                      int(r["train_successes"]), r["possible"] == "True", mult,
-                                     held("learned", r["learned_success"]), held("hand", r["hand_success"])))
+                                     held("learned", r["learned_success"]), held("hand", r["hand_success"]),
+                                     int(r.get("interactions") or r["attempts"])))
     return points
 
 
+def _budget(p: CurvePoint) -> int:
+    return p.interactions or p.attempts
+
+
+def _wilson(h: HeldOut) -> tuple[float, float]:
+    """95% Wilson interval of a held-out rate."""
+    n = h.trials
+    if n == 0:
+        return 0.0, 1.0
+    z, r = 1.959963984540054, h.successes / n
+    centre = (r + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(r * (1 - r) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
 def plot_curve(points: Sequence[CurvePoint], path: Path) -> Path:
-    """One panel per object type: learned success vs attempts per action (solid), the hand
-    sampler's rate (dashed, same colour)."""
+    """One panel per object type: learned success vs the interaction budget per action (solid,
+    with its 95% Wilson band), the hand sampler's rate (dashed, same colour, its band dotted)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -130,25 +150,31 @@ def plot_curve(points: Sequence[CurvePoint], path: Path) -> Path:
             if not pts:
                 continue
             c = colours.get(action, "tab:gray")
-            ax.plot([p.attempts for p in pts], [p.learned.rate for p in pts], "-", color=c,
-                    label=f"{action} learned")
+            xs = [_budget(p) for p in pts]
+            ax.plot(xs, [p.learned.rate for p in pts], "-", color=c, label=f"{action} learned")
+            bands = [_wilson(p.learned) for p in pts]
+            ax.fill_between(xs, [b[0] for b in bands], [b[1] for b in bands], color=c, alpha=0.15,
+                            lw=0)
             ok = [p for p in pts if p.possible]
-            ax.plot([p.attempts for p in ok], [p.learned.rate for p in ok], "o", color=c)
+            ax.plot([_budget(p) for p in ok], [p.learned.rate for p in ok], "o", color=c)
             bad = [p for p in pts if not p.possible]
-            ax.plot([p.attempts for p in bad], [p.learned.rate for p in bad], "x", color=c, ms=9,
+            ax.plot([_budget(p) for p in bad], [p.learned.rate for p in bad], "x", color=c, ms=9,
                     mew=2, label=f"{action}: < d+2 successes (impossible)" if bad else None)
             ax.axhline(pts[0].hand.rate, color=c, ls="--", lw=1.2, label=f"{action} hand")
+            lo, hi = _wilson(pts[0].hand)
+            ax.axhline(lo, color=c, ls=":", lw=0.8)
+            ax.axhline(hi, color=c, ls=":", lw=0.8)
         ax.set_title(object_type)
         ax.set_xscale("log")
-        sizes = sorted({p.attempts for p in points})
-        ax.set_xticks(sizes, [str(n) for n in sizes])
+        sizes = sorted({_budget(p) for p in points})
+        ax.set_xticks(sizes, [str(n) for n in sizes], rotation=45)
         ax.xaxis.set_minor_locator(NullLocator())
         ax.set_ylim(-0.03, 1.03)
         ax.grid(alpha=0.3)
     for ax in axes.flat[len(types):]:
         ax.axis("off")
     for ax in axes[-1]:
-        ax.set_xlabel("training attempts")
+        ax.set_xlabel("interaction budget (simulated trials)")
     for ax in axes[:, 0]:
         ax.set_ylabel("held-out success")
     trials = points[0].learned.trials if points else 0

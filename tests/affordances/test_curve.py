@@ -7,8 +7,11 @@ def test_the_learning_curve_is_written_read_back_and_plotted(tmp_path, catalogue
     assert [(p.attempts, p.hand.trials) for p in points] == [(10, 10), (20, 10)]
     csv_path = write_curve_csv(points, tmp_path / "curve.csv")
     back = read_curve_csv(csv_path)
-    assert [(p.attempts, p.learned.rate, p.hand.rate) for p in back] == [
-        (p.attempts, p.learned.rate, p.hand.rate) for p in points
+    assert [(p.attempts, p.learned.rate, p.hand.rate, p.interactions) for p in back] == [
+        (p.attempts, p.learned.rate, p.hand.rate, p.interactions) for p in points
     ]
+    # the budget of a point counts its attempts and, for a possible model, its validation trials
+    for p in points:
+        assert p.interactions >= p.attempts and (p.interactions > p.attempts) == p.possible
     png = plot_curve(back, tmp_path / "learning_curve.png")
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
