@@ -185,7 +185,7 @@ def plot_curve(points: Sequence[CurvePoint], path: Path) -> Path:
     fig.legend(list(legend.values()), list(legend), loc="lower center", ncol=min(3, len(legend)),
                frameon=False)
     fig.suptitle(f"Learned vs hand-designed samplers ({trials} held-out trials per point)")
-    fig.tight_layout(rect=(0, 0.08, 1, 0.97))
+    fig.tight_layout(rect=(0, 0.06 + 0.1 / rows, 1, 0.97))
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
