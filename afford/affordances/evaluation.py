@@ -129,9 +129,10 @@ class SuccessScorer:
 
     def successful_draws(self) -> np.ndarray:
         """The parameters of every validation trial that succeeded, (n, d)."""
+        from afford.affordances.spaces import SPACES
+
         ok = [d for d, o in zip(self.draws, self.outcomes, strict=True) if o]
-        d = len(self.draws[0]) if self.draws else 0
-        return np.array(ok, dtype=float).reshape(-1, d)
+        return np.array(ok, dtype=float).reshape(-1, SPACES[self.action].dimension)
 
 
 def success_scorer(

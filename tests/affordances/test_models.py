@@ -195,3 +195,10 @@ def test_sharpened_draws_concentrate_on_the_density_mode(catalogue, world):
     spread = lambda x: float(np.std(x[:, 0]))  # noqa: E731
     assert spread(sharp) < 0.7 * spread(plain)
     assert abs(np.median(sharp[:, 0]) - (-0.45)) < 0.02
+
+
+def test_a_scorer_that_saw_no_trial_has_no_successful_draws(catalogue, world):
+    from afford.affordances.evaluation import SuccessScorer
+
+    scorer = SuccessScorer(catalogue, "cube", "drop", trials=5, seed=0, world=world)
+    assert scorer.successful_draws().shape == (0, 4)
