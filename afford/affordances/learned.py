@@ -9,7 +9,7 @@ is given: never the simulator, never the catalogue's grip.
 from __future__ import annotations
 
 import logging
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -21,6 +21,8 @@ from afford.scene import ObjectState, Observation
 
 log = logging.getLogger(__name__)
 
+MAX_OUT_OF_REACH = 512  # consecutive draws outside the hand's heights before a drop gives up
+
 
 @dataclass(frozen=True)
 class LearnedSampler:
@@ -28,6 +30,8 @@ class LearnedSampler:
     world: WorldConfig = WorldConfig()
     batch: int = 16  # KDE draws per resample call (drawn lazily, consumed one at a time)
     name: str = "learned"
+    on_draw: Callable[[np.ndarray], None] | None = field(default=None, compare=False, repr=False)
+    """Called with every parameter vector drawn, before it is used (recording selection trials)."""
     _warned: set = field(default_factory=set, init=False, repr=False, compare=False)
 
     def _model(self, object_type: str, action: str) -> AffordanceModel | None:
@@ -47,7 +51,10 @@ class LearnedSampler:
         if model is None or not model.possible:
             raise ValueError(f"the learned sampler cannot {action} {obj.type!r} (check can() first)")
         while True:
-            yield from model.sample(self.batch, rng=rng)
+            for row in model.sample(self.batch, rng=rng):
+                if self.on_draw is not None:
+                    self.on_draw(row)
+                yield row
 
     def pick_positions(
         self, obj: ObjectState, obs: Observation, *, rng: np.random.Generator
@@ -59,11 +66,75 @@ class LearnedSampler:
     def drop_positions(
         self, obj: ObjectState, target: Pose, obs: Observation, *, rng: np.random.Generator
     ) -> Iterator[tuple[AgentPose, float]]:
+        """Agent poses and hand heights from which the model expects `obj` to come to rest at
+        `target`. Draws whose hand height the body cannot reach are drawn again, at most
+        MAX_OUT_OF_REACH times in a row: then the iterator ends (the sampler cannot drop `obj`
+        there, e.g. a model learned in a world whose hand reached lower)."""
         frame_xy, frame_yaw = target.xy, target.yaw
         lo, hi = self.world.min_hand_height, self.world.max_hand_height
+        misses = 0
         for dx, dy, dyaw, dz in self._draws(obj, "drop", rng):
             hand_height = target.z + float(dz)
             if not lo <= hand_height <= hi:  # the body cannot reach it: draw again
+                misses += 1
+                if misses >= MAX_OUT_OF_REACH:
+                    log.warning("the learned %s drop model draws no hand height in [%.2f, %.2f] m "
+                                "for a target at z = %.2f m: it cannot drop it there",
+                                obj.type, lo, hi, target.z)
+                    return
                 continue
+            misses = 0
+            agent = planar_to_world(AgentPose(float(dx), float(dy), float(dyaw)), frame_xy, frame_yaw)
+            yield agent, hand_height
+
+
+@dataclass(frozen=True)
+class GenericSampler(LearnedSampler):
+    """The learned sampler of the generic models (one per action, over object types): draws for
+    an object depend on its perceived features only (afford.affordances.generic), so it also
+    serves types no model saw."""
+
+    generic: Mapping[str, object] = field(default_factory=dict)  # action -> GenericModel
+    name: str = "learned-generic"
+
+    def can(self, obj: ObjectState, action: str) -> bool:
+        return obj.pickupable and action in self.generic
+
+    def _draws(self, obj: ObjectState, action: str, rng: np.random.Generator) -> Iterator[np.ndarray]:
+        from afford.affordances.generic import perceived_features
+
+        model = self.generic.get(action)
+        if model is None:
+            raise ValueError(f"no generic {action} model (check can() first)")
+        features = perceived_features(obj)
+        while True:
+            for row in model.sample(features, self.batch, rng=rng):
+                if self.on_draw is not None:
+                    self.on_draw(row)
+                yield row
+
+    @staticmethod
+    def _seen(obj: ObjectState, obs: Observation) -> ObjectState:
+        # The streams pass `obj` moved to a target pose; its pivot is perceived where it is now.
+        try:
+            return obs.object(obj.name)
+        except KeyError:
+            return obj
+
+    def pick_positions(self, obj, obs, *, rng):
+        seen = self._seen(obj, obs)
+        frame_xy, frame_yaw = obj.pose.xy, obj.pose.yaw
+        for dx, dy, dyaw in self._draws(seen, "pickup", rng):
+            yield planar_to_world(AgentPose(float(dx), float(dy), float(dyaw)), frame_xy, frame_yaw)
+
+    def drop_positions(self, obj, target, obs, *, rng):
+        # Heights are clamped into the hand's public range, not redrawn: the training types'
+        # dz are those of their own sizes, and a neighbour's lowest release may be just out of
+        # reach for this one.
+        seen = self._seen(obj, obs)
+        frame_xy, frame_yaw = target.xy, target.yaw
+        lo, hi = self.world.min_hand_height, self.world.max_hand_height
+        for dx, dy, dyaw, dz in self._draws(seen, "drop", rng):
+            hand_height = min(max(target.z + float(dz), lo), hi)
             agent = planar_to_world(AgentPose(float(dx), float(dy), float(dyaw)), frame_xy, frame_yaw)
             yield agent, hand_height

@@ -9,9 +9,13 @@ from __future__ import annotations
 import logging
 import os
 from collections.abc import Callable, Iterable
+from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
+
 from afford.affordances.files import read_model, save_model, stale_reasons
+from afford.affordances.kde import min_points, scott_factor
 from afford.affordances.model import AffordanceModel, ModelError, fit_model
 from afford.affordances.spaces import ACTIONS
 from afford.config import REPO_ROOT, Catalogue, WorldConfig
@@ -24,6 +28,15 @@ CRITERIA = ("success", "loglik")
 DEFAULT_CRITERION = "success"
 DEFAULT_SELECT_TRIALS = 100
 SUCCESS_MULTIPLIERS = (0.1, 0.2, 0.3, 0.5, 0.7, 1.0)  # fewer candidates: each costs simulation
+REFINEMENTS = ("none", "elite", "union")
+"""What the final KDE is fitted on, once the bandwidth is chosen by validation success:
+"none": the collection's successes (the paper's model); "elite": the parameters of the validation
+trials that succeeded (drawn from the candidate models and judged by the held-out rule, so they
+are successes at what the planner asks, not at landing anywhere); "union": both."""
+DEFAULT_REFINEMENT = "none"  # "elite" and "union" measured no better held out (docs/learning.md)
+SHARPEN_CANDIDATES = (1, 8)
+"""Sharpening candidates (each sample the densest of k KDE draws), chosen after the bandwidth by
+validation success on fresh selection trials (counted in the budget as "sharpen")."""
 
 
 def default_models_dir() -> Path:
@@ -72,6 +85,7 @@ def learn_models(
     on_attempt: Callable[[], None] | None = None,
     on_stage: Callable[[str, str, str], None] | None = None,
     on_model: Callable[[AffordanceModel], None] | None = None,
+    collections: dict | None = None,
 ) -> list[AffordanceModel]:
     """Collect, fit and save the models of `types` (default: all) x `actions` into `out`.
 
@@ -81,6 +95,7 @@ def learn_models(
 
     Progress: `on_attempt()` after every collection attempt, `on_stage(type, action, stage)` as
     each model's "collecting" and "fitting" begin, `on_model(model)` once it is saved.
+    `collections`, if given, receives each (type, action)'s Collection (for a generic model).
     """
     from afford.affordances.collection import collect  # pybullet: only when learning
 
@@ -91,6 +106,8 @@ def learn_models(
                 on_stage(object_type, action, "collecting")
             data = collect(catalogue, object_type, action, attempts, seed=seed,
                            world=world or WorldConfig(), on_attempt=on_attempt)
+            if collections is not None:
+                collections[(object_type, action)] = data
             if on_stage is not None:
                 on_stage(object_type, action, "fitting")
             model = learn_model(catalogue, object_type, action, attempts=attempts, seed=seed,
@@ -115,26 +132,72 @@ def learn_model(
     select_trials: int = DEFAULT_SELECT_TRIALS,
     on_attempt: Callable[[], None] | None = None,
     collection=None,
+    refine: str = DEFAULT_REFINEMENT,
 ) -> AffordanceModel:
-    """Collect (unless `collection` is given) and fit one model, without saving it."""
+    """Collect (unless `collection` is given) and fit one model, without saving it.
+
+    The model's `budget` counts every simulated trial: the collection's attempts and the
+    validation trials of the bandwidth selection (which refinement reuses at no extra cost)."""
     from afford.affordances.collection import collect  # pybullet: only when learning
     from afford.affordances.evaluation import success_scorer
 
     world = world or WorldConfig()
     if criterion not in CRITERIA:
         raise ValueError(f"unknown bandwidth criterion {criterion!r} (choose from: {', '.join(CRITERIA)})")
+    if refine not in REFINEMENTS:
+        raise ValueError(f"unknown refinement {refine!r} (choose from: {', '.join(REFINEMENTS)})")
     data = collection if collection is not None else collect(
         catalogue, object_type, action, attempts, seed=seed, world=world, on_attempt=on_attempt
     )
     scorer = None
     if criterion == "success":
         scorer = success_scorer(catalogue, object_type, action, trials=select_trials, seed=seed, world=world)
-    return fit_model(
+    model = fit_model(
         object_type, action, data.successes(), data.attempts, seed=seed, catalogue=catalogue,
         world=world, proposal=data.proposal, scorer=scorer,
         scorer_name=f"validation success rate ({select_trials} simulated trials per candidate)",
         multipliers=SUCCESS_MULTIPLIERS if scorer is not None else None,
     )
+    if scorer is None:
+        return model
+    model = model.with_budget(selection=scorer.simulated)
+    model = refined(model, scorer.successful_draws(), refine)
+    return sharpened(model, catalogue, select_trials=select_trials, seed=seed, world=world)
+
+
+def sharpened(model: AffordanceModel, catalogue: Catalogue, *, select_trials: int, seed: int,
+              world: WorldConfig, candidates: Iterable[int] = SHARPEN_CANDIDATES) -> AffordanceModel:
+    """`model` with the sharpening of `candidates` that succeeds most often on `select_trials`
+    validation trials (stream "sharpen", disjoint from selection and evaluation; ties go to the
+    smaller k). Every trial is added to the budget."""
+    from afford.affordances.evaluation import SuccessScorer
+
+    candidates = tuple(candidates)
+    if not model.possible or len(candidates) < 2:
+        return model
+    scorer = SuccessScorer(catalogue, model.object_type, model.action, trials=select_trials,
+                           seed=seed, world=world, purpose="sharpen")
+    rates = [scorer(replace(model, sharpen=k)) for k in candidates]
+    best = candidates[int(np.argmax(rates))]  # argmax: the first of equal rates
+    return replace(model, sharpen=best).with_budget(sharpen=scorer.simulated)
+
+
+def refined(model: AffordanceModel, elite: np.ndarray, refine: str) -> AffordanceModel:
+    """`model` refitted on its validation trials' successes (`elite`), alone or with its own
+    successes, at its chosen multiplier of Scott's factor for the new number of points. A model
+    that is impossible, or an elite too small to fit, is returned unchanged."""
+    if refine == "none" or not model.possible or model.bandwidth is None:
+        return model
+    points = elite if refine == "elite" else np.concatenate([model.successes, elite])
+    d = model.space.dimension
+    if points.shape[0] < min_points(d):
+        return model
+    bw = model.bandwidth
+    scott = scott_factor(points.shape[0], d)
+    bandwidth = replace(bw, factor=bw.multiplier * scott, scott_factor=scott,
+                        criterion=f"{bw.criterion}; refit on {refine} ({points.shape[0]} points)")
+    return replace(model, successes=np.array(points, dtype=float), bandwidth=bandwidth,
+                   refinement=refine, collection_successes=model.n_successes)
 
 
 def ensure_models(
@@ -177,3 +240,52 @@ def ensure_models(
             log.warning(msg)
         learn_models(catalogue, models_dir, types=types, attempts=n, seed=seed, world=world)
     return models_dir
+
+
+def perceived_type(catalogue: Catalogue, object_type: str, world: WorldConfig):
+    """The ObjectState of `object_type` resting alone in the learning room, as perceived."""
+    from afford.actions.room import OBJECT, empty_room
+    from afford.seeding import Stream, rng
+    from afford.sim import World  # pybullet: only when learning
+
+    spec = empty_room(catalogue, object_type, world)
+    with World(spec, catalogue, world, rng=rng(Stream.COLLECTION, 0, object_type, "any", "perceive")) as w:
+        return w.perceive().object(OBJECT)
+
+
+def learn_generic(
+    catalogue: Catalogue,
+    out: Path | None,
+    *,
+    types: Iterable[str] | None = None,
+    actions: Iterable[str] = ACTIONS,
+    attempts: int = DEFAULT_ATTEMPTS,
+    seed: int = 0,
+    world: WorldConfig | None = None,
+    on_attempt: Callable[[], None] | None = None,
+    collections: dict | None = None,
+) -> dict:
+    """Fit one generic model per action over `types` (afford.affordances.generic) and save them
+    in `out`/generic/ (None: do not save). Its budget is every training type's collection
+    attempts. `collections` ((type, action) -> Collection) reuses data already collected."""
+    from afford.affordances.collection import collect
+    from afford.affordances.generic import fit_generic, perceived_features, save_generic
+
+    world = world or WorldConfig()
+    types = list(types if types is not None else catalogue.objects)
+    features = {t: perceived_features(perceived_type(catalogue, t, world)) for t in types}
+    models = {}
+    for action in actions:
+        per_type, spent = {}, 0
+        for t in types:
+            data = (collections or {}).get((t, action))
+            if data is None:
+                data = collect(catalogue, t, action, attempts, seed=seed, world=world,
+                               on_attempt=on_attempt)
+            per_type[t] = (features[t], data.successes())
+            spent += data.attempts
+        model = fit_generic(action, per_type, seed=seed, budget={"collection": spent})
+        if out is not None:
+            save_generic(model, out)
+        models[action] = model
+    return models

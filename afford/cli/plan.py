@@ -85,6 +85,10 @@ def _spec(path: Path, seed, distractors, method, models, max_planning_time, repl
         from afford.affordances.models import ensure_models
 
         models_dir = str(ensure_models(models, console=err_console))
+    elif method == "learned-generic":  # made by `afford learn --generic`, never on first use
+        from afford.affordances.models import default_models_dir
+
+        models_dir = str(models or default_models_dir())
     return EpisodeSpec(
         task=task_config.task,
         distractors=task_config.distractors if distractors is None else distractors,

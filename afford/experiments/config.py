@@ -18,7 +18,7 @@ from afford.tasks import TASKS, choices_text, task_ids
 EXPERIMENTS_DIR = CONFIG_DIR / "experiments"
 DEFAULT_CONFIG = EXPERIMENTS_DIR / "paper.yaml"
 
-Method = Literal["hand", "careful", "learned"]
+Method = Literal["hand", "careful", "learned", "learned-generic"]
 
 EPISODE_FIELDS = ("seed", "max_planning_time", "replan", "world", "max_search_calls", "max_stream_calls")
 """Config fields that change what an episode does: a run directory recorded with other values

@@ -15,7 +15,7 @@ import pandas as pd  # noqa: E402
 
 from afford.experiments.store import atomic_write_bytes  # noqa: E402
 
-COLORS = {"hand": "#4C72B0", "careful": "#55A868", "learned": "#DD8452"}
+COLORS = {"hand": "#4C72B0", "careful": "#55A868", "learned": "#DD8452", "learned-generic": "#8172B3"}
 FALLBACK = ["#C44E52", "#8172B3", "#937860", "#64B5CD"]
 
 
