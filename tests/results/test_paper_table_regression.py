@@ -3,8 +3,9 @@
 Three checks, each able to fail:
 
 1. **Replay.** A fixed sample of the committed episodes (one run of every cell and method, chosen
-   by a hash of the cell, so runs and target types vary) is run again from scratch, with models
-   learned afresh by `afford learn`'s defaults. The planning budget is counted in planner work,
+   by a hash of the cell, so runs and target types vary) is run again from scratch, with the
+   reference models shipped in results/paper/models (a test relearns one type and checks that
+   `afford learn`'s defaults give the same bytes). The planning budget is counted in planner work,
    not seconds, and the world, the samplers and the planner are seeded, so each episode must give
    exactly its recorded success, failed step, failed action and plan length. A sampler that
    removes (or invents) an effect changes these and fails here.
@@ -70,13 +71,19 @@ def test_regression_sample_covers_every_cell_and_method():
     assert len({r.run for r in sample}) > 1, "the sample must not be run 0 everywhere"
 
 
-def learn_reference_models(models: Path, methods) -> Path:
-    """What results/README.md's `afford learn` makes: the default models (seed 0)."""
+REFERENCE_MODELS = BASELINE / "models"  # what `afford learn` made for the reference run (shipped)
+
+
+def test_shipped_reference_models_are_what_afford_learn_makes(tmp_path):
+    """The committed models are `afford learn`'s defaults: relearning one type gives the same bytes."""
     from afford.affordances.models import learn_models
     from afford.config import load_catalogue
 
-    learn_models(load_catalogue(), models)
-    return models
+    learn_models(load_catalogue(), tmp_path, types=["cube"])
+    made = sorted(p.name for p in tmp_path.iterdir() if p.name.startswith("cube."))
+    assert made, "learning cube made no model files"
+    for name in made:
+        assert (tmp_path / name).read_bytes() == (REFERENCE_MODELS / name).read_bytes(), name
 
 
 def _plan_length(result: EpisodeResult) -> int:
@@ -90,8 +97,8 @@ def test_sampled_episodes_replay_exactly(tmp_path):
 
     config = committed_config()
     sample = regression_sample(committed_results(), config.runs)
-    models = learn_reference_models(tmp_path / "models", config.methods)
-    specs = [EpisodeSpec.from_dict({**r.spec.to_dict(), "models_dir": str(models)}) for r in sample]
+    specs = [EpisodeSpec.from_dict({**r.spec.to_dict(), "models_dir": str(REFERENCE_MODELS)})
+             for r in sample]  # fmt: skip
     with make_executor("local", default_episode_fn(), workers=2, timeout=config.episode_timeout,
                        log_path=tmp_path / "workers.log") as pool:  # fmt: skip
         replayed = {r.key: r for r in pool.run(specs)}
