@@ -55,7 +55,7 @@ class PlaceInRegion(Task):
             return Verdict(False, "target still held", {"footprint": False, "centre": False})
         rules = {"footprint": footprint_rule(target, region), "centre": centre_rule(target, region)}
         if not rules["footprint"]:
-            return Verdict(False, f"target does not lie in the goal region ({_beyond(target, region)})", rules)
+            return Verdict(False, f"target does not lie in the goal region ({beyond_edge(target, region)})", rules)
         return Verdict(True, "target lies in the goal region", rules)
 
     def markers(self, instance: TaskInstance, obs: Observation) -> list[Marker]:
@@ -73,7 +73,8 @@ def centre_rule(target, region: Region) -> bool:
     return region.contains_point(target.pose.xy)
 
 
-def _beyond(target, region) -> str:
+def beyond_edge(target, region) -> str:
+    """How far the target's footprint reaches past the region's edge, in words."""
     d = np.abs(footprint(target.pose, target.half_extents) - np.asarray(region.center))
     over = np.clip(d - np.asarray(region.half_size), 0.0, None).max()
     return f"it reaches {over * 100:.1f} cm beyond the region's edge"

@@ -12,9 +12,10 @@ from afford.config import Catalogue
 from afford.geometry.boxes import footprint
 from afford.geometry.placement import Region
 from afford.geometry.poses import Pose
-from afford.scene import FurnitureSpec, ObjectSpec, Observation
-from afford.tasks.base import REGION_TOLERANCE, Marker, Task, Verdict
+from afford.scene import FurnitureSpec, ObjectSpec
+from afford.tasks.base import Verdict
 from afford.tasks.config import TaskConfig, TaskInstance
+from afford.tasks.place import PlaceInRegion, beyond_edge, footprint_rule
 from afford.tasks.scenes import SceneBuilder, SceneError, disc_radius, reserve_region
 
 FRONT_CLEAR = 1.0  # m in front of a cabinet kept free at the start: room to open it and reach in
@@ -65,7 +66,9 @@ def put_inside(b: SceneBuilder, cabinet: str, object_type: str, *, prefix: str,
     return name
 
 
-class CabinetTask(Task):
+class CabinetTask(PlaceInRegion):
+    """Task 1's region (facts, markers, footprint rule), with the target in a cabinet to open and close."""
+
     id = 4
     name = "take out of a cabinet"
     steps = 8
@@ -86,13 +89,6 @@ class CabinetTask(Task):
         b.scatter_distractors(forbid=[region])
         return TaskInstance(config, seed, b.scene(agent), target, goal_region=region, cabinets=(cabinet,))
 
-    def regions(self, instance: TaskInstance) -> dict[str, Region]:
-        return {instance.goal_region.name: instance.goal_region}
-
-    def facts(self, instance: TaskInstance) -> list[tuple]:
-        region = instance.goal_region
-        return [("Region", region.name), ("Placeable", instance.target, region.name)]
-
     def goal(self, instance: TaskInstance) -> tuple:
         return ("and", ("In", instance.target, instance.goal_region.name), ("IsClosed", instance.cabinets[0]))
 
@@ -101,16 +97,9 @@ class CabinetTask(Task):
             return Verdict(False, "target still held")
         target = world.perceive().object(instance.target)
         region, cabinet = instance.goal_region, instance.cabinets[0]
-        if not region.contains_footprint(target.pose, target.half_extents, tol=REGION_TOLERANCE):
-            d = np.abs(footprint(target.pose, target.half_extents) - np.asarray(region.center))
-            over = np.clip(d - np.asarray(region.half_size), 0.0, None).max()
-            return Verdict(False, f"target does not lie in the goal region (it reaches {over * 100:.1f} cm "
-                                  "beyond the region's edge)")
+        if not footprint_rule(target, region):
+            return Verdict(False, f"target does not lie in the goal region ({beyond_edge(target, region)})")
         openness = world.openness(cabinet)
         if openness > 0.0:
             return Verdict(False, f"target lies in the goal region, but {cabinet} is left open ({openness:.2f})")
         return Verdict(True, f"target lies in the goal region and {cabinet} is closed")
-
-    def markers(self, instance: TaskInstance, obs: Observation) -> list[Marker]:
-        r = instance.goal_region
-        return [Marker(Pose((r.center[0], r.center[1], r.z + 0.002)), (*r.half_size, 0.002))]
