@@ -529,7 +529,12 @@ def run_algorithm(name: str, engine: Engine, *, max_iterations: int | None) -> O
     try:
         if name == "incremental":
             return shorten(engine, incremental(engine, max_iterations=max_iterations))
-        return shorten(engine, Focused(engine, max_iterations=max_iterations).run())
+        from afford.planner.variants import (
+            FOCUSED_VARIANTS,  # adaptive, binding (they import Focused)
+        )
+
+        focused = FOCUSED_VARIANTS.get(name, Focused)
+        return shorten(engine, focused(engine, max_iterations=max_iterations).run())
     except TimeUp:
         return Outcome(Status.TIMEOUT, message="max_time reached (the wall-clock safety limit)")
     except BudgetSpent as spent:

@@ -45,7 +45,22 @@ SEARCH_CONFIGS: dict[str, str] = {
     "eager-greedy-ff": f"let(hff,{_FF},eager_greedy([hff],preferred=[hff]))",
     "lazy-wastar-ff": f"let(hff,{_FF},lazy_wastar([hff],preferred=[hff],w=3))",
     "astar-blind": "astar(blind())",
+    "astar-lmcut": "astar(lmcut())",
+    "astar-hmax": "astar(hmax(axioms=approximate_negative))",
 }
+# "optimal" is resolved per domain: lmcut (admissible, strong) cannot read axioms (exit 34), so a
+# domain with derived predicates is searched with hmax, whose approximate_negative axioms only
+# ever over-approximate what is reachable (Fast Downward guarantees admissibility only without
+# axioms; every optimal plan these tests replay agrees with blind A*).
+OPTIMAL = "optimal"
+OPTIMAL_CONFIGS = {False: "astar-lmcut", True: "astar-hmax"}
+
+
+def resolve_config(planner: str, domain_pddl: str) -> str:
+    """The search configuration name for ``planner`` on this domain (``optimal`` resolved)."""
+    if planner != OPTIMAL:
+        return planner
+    return OPTIMAL_CONFIGS[":derived" in domain_pddl.lower()]
 
 
 class SearchStatus(Enum):
@@ -102,12 +117,18 @@ class FastDownward:
     planner: str = "lazy-greedy-ff-lm"
     memory_limit: str = "4G"
     in_process: bool = True
+    cost_bound: int | None = None  # A* only: plans must cost less (Fast Downward's bound=)
 
     def __post_init__(self) -> None:
-        if self.planner not in SEARCH_CONFIGS:
+        if self.planner not in SEARCH_CONFIGS and self.planner != OPTIMAL:
             raise BackendError(
-                f"unknown planner {self.planner!r}; choose one of {', '.join(SEARCH_CONFIGS)}"
+                f"unknown planner {self.planner!r}; choose one of {OPTIMAL}, {', '.join(SEARCH_CONFIGS)}"
             )
+
+    @property
+    def optimal(self) -> bool:
+        """Whether plans are optimal (length, or cost where the domain has costs)."""
+        return self.planner in (OPTIMAL, "astar-blind", "astar-lmcut", "astar-hmax")
 
     def search(self, domain_pddl: str, problem_pddl: str, *, time_limit: float) -> SearchResult:
         start = time.monotonic()
@@ -118,6 +139,14 @@ class FastDownward:
             if self.in_process:
                 return self._search_in_process(d, domain_pddl, problem_pddl, time_limit, start)
             return self._search_driver(d, domain_pddl, problem_pddl, time_limit, start)
+
+    def _config(self, domain_pddl: str) -> str:
+        config = SEARCH_CONFIGS[resolve_config(self.planner, domain_pddl)]
+        if self.cost_bound is None:
+            return config
+        if not config.startswith("astar("):
+            raise BackendError(f"a cost bound needs an A* search, not {self.planner!r}")
+        return f"{config[:-1]},bound={self.cost_bound})"
 
     # -- translator in this process, search binary as a subprocess ---------------------------
     def _search_in_process(
@@ -133,7 +162,8 @@ class FastDownward:
         if remaining <= 0:
             return SearchResult(SearchStatus.TIMEOUT, None, time.monotonic() - start)
         (d / "output.sas").write_text(sas)
-        cmd = [str(_search_binary()), "--search", SEARCH_CONFIGS[self.planner],
+        config = self._config(domain_pddl)
+        cmd = [str(_search_binary()), "--search", config,
                "--internal-plan-file", "sas_plan"]  # fmt: skip
         cpu = math.ceil(remaining) if math.isfinite(remaining) else None
         limits = _limits(cpu, _memory_bytes(self.memory_limit))
@@ -155,7 +185,7 @@ class FastDownward:
               if math.isfinite(time_limit) else ()),
             "--overall-memory-limit", self.memory_limit,
             "domain.pddl", "problem.pddl",
-            "--search", SEARCH_CONFIGS[self.planner],
+            "--search", self._config(domain_pddl),
         ]  # fmt: skip
         return self._run(cmd, d, time_limit, start)
 

@@ -4,17 +4,20 @@ Everything here is a thin layer over :func:`afford.planner.solve` and the adapte
 afford does not implement is named, not silently dropped:
 
 - honoured: ``max_time`` (a safety limit; ``math.inf`` allowed), ``max_iterations``,
-  ``verbose``/``debug`` (log level), ``planner`` when it names one of ``SEARCH_CONFIGS`` (a
-  PDDLStream configuration name such as ``ff-astar`` means afford's default),
-  ``constraints=PlanConstraints()`` without skeletons;
+  ``verbose``/``debug`` (log level), ``unit_costs`` (every action costs 1), ``planner`` when
+  it names one of ``SEARCH_CONFIGS`` or ``optimal`` (a PDDLStream configuration name such as
+  ``ff-astar`` means afford's default, the optimal A*), ``constraints=PlanConstraints(...)``
+  with ``skeletons`` (and ``exact``) and ``max_cost``, ``stream_info`` entries that are a
+  ``FunctionInfo(opt_fn=...)`` (the optimistic cost of a function on placeholders); the
+  algorithms ``incremental``, ``focused``, ``adaptive`` and ``binding``;
 - accepted and ignored (they tune PDDLStream's own search, which afford does not copy; afford's
-  search is deterministic and scored by plan length): ``stream_info``, ``replan_actions``,
-  ``unit_costs``, ``success_cost``, ``max_memory``, ``initial_complexity``, ``complexity_step``,
-  ``max_complexity``, ``max_skeletons``, ``search_sample_ratio``, ``max_planner_time``,
-  ``unit_efforts``, ``max_effort``, ``effort_weight``, ``reorder``, ``visualize``,
-  ``bind``, ``use_unique``, ``max_failures``, ``debug``;
-- refused with a :class:`PlannerError`: skeleton constraints, the ``adaptive`` and ``binding``
-  algorithms (not built yet), and any keyword PDDLStream does not have either.
+  search is deterministic and optimal over what it sees): the other ``stream_info`` options,
+  ``replan_actions``, ``success_cost``, ``max_memory``, ``initial_complexity``,
+  ``complexity_step``, ``max_complexity``, ``max_skeletons``, ``search_sample_ratio``,
+  ``max_planner_time``, ``unit_efforts``, ``max_effort``, ``effort_weight``, ``reorder``,
+  ``visualize``, ``bind``, ``use_unique``, ``max_failures``, ``debug``;
+- refused with a :class:`PlannerError`: ``PlanConstraints(groups=...)`` and ``hint=True``, and
+  any keyword PDDLStream does not have either.
 """
 
 from __future__ import annotations
@@ -32,6 +35,7 @@ from afford.planner.backend import SEARCH_CONFIGS
 from afford.planner.errors import PlannerError
 from afford.planner.problem import PDDLProblem
 from afford.planner.sexpr import SList, parse_sexpr
+from afford.planner.skeleton import WILD as WILD  # re-exported: PDDLStream imports it from here
 from afford.planner.solution import Solution
 from afford.planner.streams import StreamFn, from_list_fn, from_test
 
@@ -76,8 +80,10 @@ def Output(*args) -> tuple:  # noqa: N802
 
 
 def get_cost_scale() -> float:
-    """PDDLStream scales costs to integers for Fast Downward; afford scores plans by length."""
-    return 1.0
+    """The factor costs are multiplied by (then rounded) for Fast Downward's integer costs."""
+    from afford.planner.costs import COST_SCALE
+
+    return float(COST_SCALE)
 
 
 # -- stream adapters that PDDLStream has and afford's core does not ---------------------------
@@ -109,7 +115,8 @@ class StreamInfo:
 
 
 class FunctionInfo(StreamInfo):
-    """Accepted for compatibility; afford does not evaluate ``(:function ...)`` streams."""
+    """A ``(:function ...)``'s information; afford reads ``opt_fn`` (its optimistic value on
+    placeholder arguments, which are passed as None; default 0) and ignores the rest."""
 
     __slots__ = ()
 
@@ -135,12 +142,11 @@ def get_defer_any_unbound(inputs: str = "") -> Callable[..., bool]:
 
 
 # -- plan constraints ------------------------------------------------------------------------
-WILD = "*"
-
-
 @dataclass(frozen=True)
 class PlanConstraints:
-    """PDDLStream's constraints. Only the empty ones are supported (no skeletons)."""
+    """PDDLStream's constraints: ``skeletons`` (a list of skeletons, each a list of
+    ``(action, [args])`` with :data:`WILD`, ``?variables`` or values; see
+    :mod:`afford.planner.skeleton`), ``exact`` and ``max_cost`` are honoured."""
 
     skeletons: Any = None
     groups: Any = None
@@ -155,12 +161,12 @@ class PlanConstraints:
 
 # -- solving ---------------------------------------------------------------------------------
 IGNORED_KEYWORDS = frozenset({
-    "stream_info", "replan_actions", "unit_costs", "success_cost", "max_memory",
+    "stream_info", "replan_actions", "success_cost", "max_memory",
     "initial_complexity", "complexity_step", "max_complexity", "max_skeletons",
     "search_sample_ratio", "max_planner_time", "unit_efforts", "max_effort", "effort_weight",
     "reorder", "visualize", "bind", "use_unique", "max_failures", "debug",
 })  # fmt: skip
-UNBUILT_ALGORITHMS = ("adaptive", "binding")
+UNBUILT_ALGORITHMS: tuple[str, ...] = ()
 # PDDLStream's names of Fast Downward configurations; afford uses its own default for them
 PDDLSTREAM_PLANNERS = frozenset({
     "ff-astar", "ff-astar1", "ff-astar2", "ff-wastar1", "ff-wastar2", "ff-wastar3", "ff-wastar4",
@@ -170,9 +176,14 @@ PDDLSTREAM_PLANNERS = frozenset({
 })  # fmt: skip
 
 
+PDDLSTREAM_OPTIMAL = frozenset({"dijkstra", "max-astar", "lmcut-astar"})  # optimal in PDDLStream too
+
+
 def search_planner(name: str, default: str) -> str:
     """afford's search configuration for ``planner``: itself, or the default for a PDDLStream
     configuration name (logged); anything else is left to the backend to reject."""
+    if name in PDDLSTREAM_OPTIMAL:
+        return "optimal"
     if name in PDDLSTREAM_PLANNERS and name not in SEARCH_CONFIGS:
         log.debug("planner=%r is PDDLStream's; afford searches with %r", name, default)
         return default
@@ -183,8 +194,9 @@ def pddlstream_keywords(kwargs: dict[str, Any]) -> None:
     """Check PDDLStream's extra keywords of ``solve``; raise for what cannot be honoured."""
     for key, value in kwargs.items():
         if key == "constraints":
-            if value is not None and not getattr(value, "empty", True):
-                raise PlannerError("PlanConstraints with skeletons or max_cost are not supported by afford.planner")
+            if value is not None and (getattr(value, "groups", None) or getattr(value, "hint", False)):
+                raise PlannerError("PlanConstraints(groups=..., hint=True) are not supported by afford.planner "
+                                   "(skeletons, exact and max_cost are)")  # fmt: skip
         elif key in IGNORED_KEYWORDS:
             log.debug("solve(%s=...): accepted for PDDLStream compatibility and ignored", key)
         else:
@@ -212,8 +224,15 @@ def solve_focused(problem: PDDLProblem, **kwargs) -> Solution:
 
 
 def solve_adaptive(problem: PDDLProblem, **kwargs) -> Solution:
-    check_algorithm("adaptive")
-    raise AssertionError("unreachable")  # pragma: no cover
+    from afford.planner.solve import solve
+
+    return solve(problem, "adaptive", **kwargs)
+
+
+def solve_binding(problem: PDDLProblem, **kwargs) -> Solution:
+    from afford.planner.solve import solve
+
+    return solve(problem, "binding", **kwargs)
 
 
 def solve_from_pddl(domain_pddl: str, problem_pddl: str, **kwargs) -> tuple[list | None, float]:
@@ -235,12 +254,20 @@ def _read_problem(text: str) -> tuple[list[tuple], tuple]:
         if isinstance(section, SList) and section and section[0] == ":init":
             for fact in section[1:]:
                 if isinstance(fact, SList) and fact and fact[0] == "=":
-                    raise PlannerError("problem.pddl: numeric (= ...) facts (action costs) are not supported")
+                    if len(fact) != 3 or not isinstance(fact[1], SList):
+                        raise PlannerError(f"problem.pddl: expected (= (function args...) number), got {fact!r}")
+                    try:
+                        value = float(fact[2])
+                    except ValueError:
+                        raise PlannerError(f"problem.pddl: {fact!r} does not give a number") from None
+                    init.append(("=", _tuple(fact[1]), value))
+                    continue
                 init.append(_tuple(fact))
         elif isinstance(section, SList) and section and section[0] == ":goal":
             goal = _tuple(section[1])
         elif isinstance(section, SList) and section and section[0] == ":metric":
-            log.debug("problem.pddl: :metric ignored (plans are scored by length)")
+            if [str(x) for x in section[1:2]] != ["minimize"]:
+                raise PlannerError("problem.pddl: only (:metric minimize (total-cost)) is supported")
     return init, goal
 
 

@@ -23,6 +23,18 @@ class Predicate:
         return len(self.params)
 
 
+TOTAL_COST = "total-cost"
+
+
+@dataclass(frozen=True)
+class Cost:
+    """An action's ``(increase (total-cost) X)``: a constant, or a function term such as
+    ``(Distance ?q1 ?q2)`` whose value comes from ``=`` facts or a ``(:function ...)`` stream."""
+
+    constant: float | None = None
+    function: Atom | None = None
+
+
 @dataclass(frozen=True)
 class ActionSchema:
     name: str
@@ -31,6 +43,7 @@ class ActionSchema:
     precondition: Formula
     add: tuple[Atom, ...]
     delete: tuple[Atom, ...]
+    cost: Cost | None = None  # None: no cost effect (cost 0 where the domain has costs)
 
 
 @dataclass(frozen=True)
@@ -52,6 +65,11 @@ class Domain:
     predicates: dict[str, Predicate] = field(default_factory=dict)
     actions: dict[str, ActionSchema] = field(default_factory=dict)
     axioms: dict[str, list[Axiom]] = field(default_factory=dict)
+    functions: dict[str, Predicate] = field(default_factory=dict)  # (:functions ...) but total-cost
+
+    @property
+    def has_costs(self) -> bool:
+        return any(a.cost is not None for a in self.actions.values())
 
     @property
     def typed(self) -> bool:
@@ -206,7 +224,29 @@ def parse_formula(node, scope: dict[str, str], ctx: _Ctx) -> Formula:
     return parse_atom(node, scope, ctx)
 
 
-def _parse_effect(node, scope, ctx, add: list, delete: list) -> None:
+def _parse_cost(node, scope, ctx) -> Cost:
+    """``(increase (total-cost) N)`` or ``(increase (total-cost) (Fn ?x ...))``."""
+    if node[0] != "increase":
+        raise ctx.error(f"({node[0]} ...) effects are not supported (only (increase (total-cost) ...))", node)
+    if len(node) != 3 or not isinstance(node[1], SList) or list(node[1]) != [TOTAL_COST]:
+        raise ctx.error("only (increase (total-cost) X) numeric effects are supported", node)
+    amount = node[2]
+    if isinstance(amount, Sym):
+        try:
+            value = float(amount)
+        except ValueError:
+            raise ctx.error(f"cost {amount!r} is not a number or a function term", amount) from None
+        if value < 0:
+            raise ctx.error(f"negative action cost {amount} (Fast Downward needs costs >= 0)", amount)
+        return Cost(constant=value)
+    if not amount or not isinstance(amount[0], Sym) or amount[0] in ("+", "-", "*", "/"):
+        raise ctx.error("a cost must be a number or one function term (Fn ?x ...); arithmetic is not supported",
+                        amount)  # fmt: skip
+    args = tuple(parse_term(t, scope, ctx) for t in amount[1:])
+    return Cost(function=Atom(str(amount[0]), args))
+
+
+def _parse_effect(node, scope, ctx, add: list, delete: list, costs: list | None = None) -> None:
     if not isinstance(node, SList):
         raise ctx.error("expected an effect in parentheses", node)
     if not node:
@@ -214,11 +254,13 @@ def _parse_effect(node, scope, ctx, add: list, delete: list) -> None:
     head = node[0]
     if head == "and":
         for part in node[1:]:
-            _parse_effect(part, scope, ctx, add, delete)
+            _parse_effect(part, scope, ctx, add, delete, costs)
     elif head == "not":
         delete.append(parse_atom(node[1], scope, ctx))
-    elif head in ("increase", "decrease"):
-        return  # action costs: plans are scored by length (unit costs)
+    elif head in ("increase", "decrease", "assign", "scale-up", "scale-down"):
+        if costs is None:
+            raise ctx.error(f"({head} ...) is only allowed in an action's effect", node)
+        costs.append(_parse_cost(node, scope, ctx))
     elif head in ("forall", "when"):
         raise ctx.error(f"{head!r} effects are not supported", node)
     else:
@@ -286,6 +328,22 @@ def parse_domain(text: str, source: str = "<domain>") -> Domain:
             original[str(decl[0])] = display
             domain.predicates[str(decl[0])] = Predicate(str(decl[0]), params, display)
     ctx.predicates = domain.predicates
+    for sec in by_key.get(":functions", []):
+        items = list(sec[1:])
+        i = 0
+        while i < len(items):
+            decl = items[i]
+            if isinstance(decl, Sym) and decl == "-":  # "- number" after a declaration
+                if i + 1 >= len(items) or items[i + 1] != "number":
+                    raise ctx.error("only numeric functions (- number) are supported", sec)
+                i += 2
+                continue
+            if not isinstance(decl, SList) or not decl or not isinstance(decl[0], Sym):
+                raise ctx.error("expected (Function ?x ...) in :functions", decl)
+            if str(decl[0]) != TOTAL_COST:
+                params = tuple(parse_typed_list(decl[1:], ctx, variables=True))
+                domain.functions[str(decl[0])] = Predicate(str(decl[0]), params, _display(text, decl[0]))
+            i += 1
     for sec in by_key.get(":derived", []):
         if len(sec) != 3 or not isinstance(sec[1], SList) or not sec[1]:
             raise ctx.error("expected (:derived (Predicate ?x ...) formula)", sec)
@@ -309,15 +367,19 @@ def parse_domain(text: str, source: str = "<domain>") -> Domain:
         pre = parse_formula(fields[":precondition"], scope, ctx) if ":precondition" in fields else TRUE
         add: list[Atom] = []
         delete: list[Atom] = []
+        costs: list[Cost] = []
         if ":effect" in fields:
-            _parse_effect(fields[":effect"], scope, ctx, add, delete)
+            _parse_effect(fields[":effect"], scope, ctx, add, delete, costs)
+        if len(costs) > 1:
+            raise ctx.error(f"action {sec[1]} increases total-cost more than once (not supported)", sec)
         for atom in (*add, *delete):
             if atom.predicate in domain.axioms:
                 raise ctx.error(f"action {sec[1]} changes derived predicate {atom.predicate}", sec)
         name = str(sec[1])
         if name in domain.actions:
             raise ctx.error(f"action {name} is defined twice", sec)
-        domain.actions[name] = ActionSchema(name, _display(text, sec[1]), params, pre, tuple(add), tuple(delete))
+        domain.actions[name] = ActionSchema(name, _display(text, sec[1]), params, pre, tuple(add), tuple(delete),
+                                            costs[0] if costs else None)  # fmt: skip
     domain.check_recursion()
     return domain
 

@@ -59,6 +59,9 @@ class Budget:
 
 
 class Engine:
+    # set by solve(): action costs and skeleton constraints (compilation.SearchCompiler)
+    compiler = None
+
     def __init__(
         self, task: Task, backend: SearchBackend, deadline: float, stats: Stats, budget: Budget = Budget()
     ):
@@ -284,8 +287,11 @@ class Engine:
         text = self.problem_text(facts)
         self.stats.search_calls += 1
         if self._domain_text is None:
-            self._domain_text = domain_text(self.task.domain, self.test_predicates)
+            self._domain_text = (self.compiler.domain_text(self.task.domain, self.test_predicates) if self.compiler
+                                 else domain_text(self.task.domain, self.test_predicates))  # fmt: skip
         result = self.backend.search(self._domain_text, text, time_limit=self.remaining())
+        if self.compiler is not None:
+            result = self.compiler.map_result(result)
         self.stats.search_time += result.time
         log.debug("search %d: %s (%.2f s)", self.stats.search_calls, result.status.value, result.time)
         if result.status is SearchStatus.TIMEOUT:
@@ -309,14 +315,20 @@ class Engine:
             typ = self.task.object_types.get(o, "object")
             decls.append(o if not domain.typed else f"{o} - {typ}")
         init += [Fact(PLACEHOLDER, (o,)) for o in objects if table.is_placeholder(o)]
+        goal = to_pddl(self.task.goal) if not _empty(self.task.goal) else "(and)"
+        extra = self.compiler.init_lines(init, set(objects)) if self.compiler else []
+        goal = self.compiler.goal(goal) if self.compiler else goal
+        metric = self.compiler.metric() if self.compiler else None
         lines = [
             "(define (problem afford-problem)",
             f"  (:domain {domain.name})",
             "  (:objects " + " ".join(decls) + ")",
             "  (:init",
             *(f"    {f.pddl()}" for f in init),
+            *(f"    {line}" for line in extra),
             "  )",
-            f"  (:goal {to_pddl(self.task.goal) if not _empty(self.task.goal) else '(and)'})",
+            f"  (:goal {goal})",
+            *((f"  {metric}",) if metric else ()),
             ")",
         ]
         return "\n".join(lines) + "\n"

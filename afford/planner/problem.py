@@ -10,7 +10,14 @@ from typing import Any
 from afford.planner.domain import Domain, Predicate, parse_domain
 from afford.planner.errors import PlannerError, ProblemError, StreamBindingError
 from afford.planner.logic import TRUE, And, Atom, Equals, Exists, Fact, Forall, Formula, Not, Or
-from afford.planner.streams import StreamFn, StreamSpec, parse_streams
+from afford.planner.streams import (
+    FunctionSpec,
+    StreamFn,
+    StreamKind,
+    StreamSpec,
+    parse_functions,
+    parse_streams,
+)
 from afford.planner.values import ValueTable
 
 
@@ -55,6 +62,9 @@ class Task:
     goal: Formula
     goal_names: set[str]
     object_types: dict[str, str] = field(default_factory=dict)
+    functions: dict[str, FunctionSpec] = field(default_factory=dict)  # (:function ...) in stream.pddl
+    function_fns: dict[str, Any] = field(default_factory=dict)  # name -> Python callable
+    function_values: dict[tuple[str, tuple[str, ...]], float] = field(default_factory=dict)  # (= (Fn a) v)
 
     @property
     def test_predicates(self) -> frozenset[str]:
@@ -90,16 +100,19 @@ def compile_problem(problem: PDDLProblem) -> Task:
     text, source = _read(problem.domain_pddl, "domain.pddl")
     domain = parse_domain(text, source)
     streams: dict[str, StreamSpec] = {}
+    functions: dict[str, FunctionSpec] = {}
     predicates = dict(domain.predicates)
     if problem.stream_pddl is not None:
         stext, ssource = _read(problem.stream_pddl, "stream.pddl")
         streams = parse_streams(stext, ssource, domain)
+        functions = parse_functions(stext, ssource, domain)
         for spec in streams.values():
             for atom in (*spec.domain, *spec.certified):
                 if atom.predicate not in predicates:
                     params = tuple((f"?x{i}", "object") for i in range(len(atom.args)))
                     predicates[atom.predicate] = Predicate(atom.predicate, params, atom.predicate)
     stream_map = {str(k).lower(): v for k, v in dict(problem.stream_map or {}).items()}
+    function_fns = _function_fns(domain, functions, stream_map)
     unbound = [n for n in streams if n not in stream_map]
     if unbound:
         raise StreamBindingError(
@@ -120,16 +133,71 @@ def compile_problem(problem: PDDLProblem) -> Task:
             )
     table = ValueTable(domain.constants, dict(problem.constant_map or {}))
     task = Task(domain, streams, stream_map, predicates, table, [], TRUE, set())
+    task.functions = functions
+    task.function_fns = function_fns
     for name, typ in domain.constants.items():
         task.object_types[name] = typ if domain.typed else "object"
     seen: set[Fact] = set()
     for item in problem.init:
+        if isinstance(item, tuple | list) and item and item[0] == "=":
+            _function_value(task, item)
+            continue
         fact = _fact(task, item, "init")
         if fact not in seen:
             seen.add(fact)
             task.init.append(fact)
     task.goal = _goal(task, problem.goal, {})
     return task
+
+
+def _function_fns(domain: Domain, functions: dict[str, FunctionSpec], stream_map: dict[str, Any]) -> dict:
+    """Take the cost functions' entries out of ``stream_map`` (a bare callable or ``from_fn``),
+    and check that every function an action's cost uses is declared somewhere."""
+    out: dict[str, Any] = {}
+    for name in functions:
+        entry = stream_map.pop(name, None)
+        if entry is None:
+            raise StreamBindingError(f"function {name!r} in stream.pddl has no entry in stream_map "
+                                     "(bind it to a Python function returning a number)")  # fmt: skip
+        if isinstance(entry, StreamFn):
+            if entry.kind is not StreamKind.FUNCTION:
+                raise StreamBindingError(f"stream_map[{name!r}] is a (:function ...): bind it with from_fn "
+                                         f"or a plain callable, not {entry.kind.value}")  # fmt: skip
+            entry = entry.fn
+        if not callable(entry):
+            raise StreamBindingError(f"stream_map[{name!r}] must be callable, not {type(entry).__name__}")
+        out[name] = entry
+    for action in domain.actions.values():
+        fn = action.cost.function if action.cost is not None else None
+        if fn is not None and fn.predicate not in functions and fn.predicate not in domain.functions:
+            raise ProblemError(f"action {action.display}: cost function {fn.predicate!r} is declared neither "
+                               "in the domain's :functions nor as a (:function ...) in stream.pddl")  # fmt: skip
+    return out
+
+
+def _function_value(task: Task, item: Any) -> None:
+    """An init fact ``('=', ('Fn', a, b), value)`` (PDDLStream's ``Equal``)."""
+    if len(item) != 3 or not isinstance(item[1], tuple | list) or not item[1] or not isinstance(item[1][0], str):
+        raise ProblemError(f"init: expected ('=', ('Function', args...), number), got {item!r:.80}")
+    name = item[1][0].lower()
+    value = item[2]
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ProblemError(f"init: {_show(item[1])} = {value!r:.40} is not a number")
+    if name == "total-cost":
+        if value != 0:
+            raise ProblemError(f"init: total-cost must start at 0, not {value}")
+        return
+    declared = task.domain.functions.get(name)
+    spec = task.functions.get(name)
+    arity = len(declared.params) if declared is not None else len(spec.params) if spec is not None else None
+    if arity is None:
+        raise ProblemError(f"init: {_show(item[1])} uses undeclared function {item[1][0]!r}")
+    if len(item[1]) - 1 != arity:
+        raise ProblemError(f"init: {_show(item[1])} has {len(item[1]) - 1} argument(s); {name} takes {arity}")
+    if value < 0:
+        raise ProblemError(f"init: {_show(item[1])} = {value} is negative (costs must be >= 0)")
+    args = tuple(task.table.name_of(v) for v in item[1][1:])
+    task.function_values[(name, args)] = float(value)
 
 
 def _predicate(task: Task, item: Any, where: str) -> Predicate:

@@ -11,16 +11,32 @@ import numpy as np
 
 from afford.planner.algorithms import run_algorithm
 from afford.planner.analysis import unreachable_goal_facts
-from afford.planner.backend import FastDownward, SearchBackend
+from afford.planner.backend import OPTIMAL, SEARCH_CONFIGS, FastDownward, SearchBackend
 from afford.planner.compat import check_algorithm, pddlstream_keywords, search_planner
+from afford.planner.compilation import SearchCompiler
+from afford.planner.costs import COST_SCALE, CostModel
 from afford.planner.engine import Budget, Engine
 from afford.planner.errors import PlannerError
+from afford.planner.optimize import optimize
 from afford.planner.problem import PDDLProblem, compile_problem
+from afford.planner.skeleton import Skeletons
 from afford.planner.solution import Action, Solution, Stats, Status
 
 log = logging.getLogger("afford.planner")
 
-ALGORITHMS = ("incremental", "focused")
+ALGORITHMS = ("incremental", "focused", "adaptive", "binding")
+AUTO = "auto"
+GREEDY = "lazy-greedy-ff-lm"
+OPTIMAL_NAMES = (OPTIMAL, "astar-blind", "astar-lmcut", "astar-hmax")
+
+
+def default_planner(algorithm: str, costs: bool) -> str:
+    """``planner="auto"``: optimal A* where costs reach the search or the plan is searched over
+    real values only (incremental); else the greedy search, whose plan is then made optimal
+    over the sampled values by one bounded A* search (:mod:`afford.planner.optimize`). Optimal
+    optimistic plans were measured to need more iterations (the afford-toy mid-air problem:
+    8 searches instead of 3)."""
+    return OPTIMAL if costs or algorithm == "incremental" else GREEDY
 
 
 def solve(
@@ -29,8 +45,8 @@ def solve(
     *,
     max_time: float = 60.0,
     success_cost: float = math.inf,
-    unit_costs: bool = True,
-    planner: str = "lazy-greedy-ff-lm",
+    unit_costs: bool = False,
+    planner: str = AUTO,
     max_iterations: int | None = None,
     max_search_calls: int | None = None,
     max_stream_calls: int | None = None,
@@ -59,14 +75,22 @@ def solve(
     TIMEOUT, never as "no plan", so whatever finishes inside ``max_time`` is independent of it.
 
     The search is deterministic; ``rng`` is accepted for API symmetry and is not drawn from
-    (streams own their randomness). Plans are scored by length (``unit_costs``); the first
-    verified plan is returned, so ``success_cost`` only documents intent.
+    (streams own their randomness). ``planner="optimal"`` is A* (lmcut, or hmax on domains
+    with derived predicates): plans optimal over the values the search sees, by length, or by
+    cost where the domain has ``(increase (total-cost) ...)`` effects and ``unit_costs`` is
+    False (``Solution.cost`` is the plan's cost, else its length). ``planner="auto"`` (the
+    default, and what PDDLStream's configuration names mean) is ``optimal`` when costs reach
+    the search and for ``incremental``; else the greedy ``lazy-greedy-ff-lm``, whose verified
+    plan one more A* search over the real facts makes optimal over the sampled values. An
+    explicit afford configuration name is used as it is. ``success_cost`` only documents intent.
 
     PDDLStream's other keywords (``stream_info``, ``constraints``, ``max_planner_time``, ...)
     are accepted: see :mod:`afford.planner.compat` for which are honoured and which ignored;
-    an unknown keyword, or one afford cannot honour (skeleton constraints), raises.
+    an unknown keyword raises.
     """
     del rng, success_cost
+    constraints = pddlstream_options.get("constraints")
+    stream_info = pddlstream_options.get("stream_info") or {}
     pddlstream_keywords(pddlstream_options)
     if pddlstream_options.get("debug"):
         verbose = True
@@ -75,12 +99,24 @@ def solve(
     check_algorithm(algorithm)
     if algorithm not in ALGORITHMS:
         raise PlannerError(f"unknown algorithm {algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
-    if not unit_costs:
-        log.debug("unit_costs=False: action costs are not supported; plans are scored by length")
     start = time.monotonic()
-    backend = backend or FastDownward(planner=search_planner(planner, "lazy-greedy-ff-lm"))
     task = compile_problem(problem)
     stats = Stats(algorithm=algorithm)
+    opt_fns = {str(k).lower(): info.options["opt_fn"] for k, info in dict(stream_info).items()
+               if getattr(info, "options", {}).get("opt_fn") is not None}  # fmt: skip
+    costs = CostModel(task, unit_costs=unit_costs, opt_fns=opt_fns, stats=stats)
+    compiler = SearchCompiler(costs, skeletons_of(constraints, task), task.table)
+    max_cost = getattr(constraints, "max_cost", math.inf) if constraints is not None else math.inf
+    polish = False
+    if backend is None:
+        auto = default_planner(algorithm, costs.active)
+        name = auto if planner == AUTO else search_planner(planner, auto)
+        bound = None
+        if math.isfinite(max_cost):
+            name = name if name in OPTIMAL_NAMES else OPTIMAL
+            bound = math.floor(max_cost * COST_SCALE if costs.active else max_cost) + 1
+        backend = FastDownward(planner=name, cost_bound=bound)
+        polish = name not in OPTIMAL_NAMES and planner not in SEARCH_CONFIGS
     missing = unreachable_goal_facts(task)
     if missing:
         stats.status = Status.UNREACHABLE
@@ -90,7 +126,10 @@ def solve(
         return Solution(None, math.inf, (), stats)
     budget = Budget(max_search_calls=max_search_calls, max_stream_calls=max_stream_calls)
     engine = Engine(task, backend, start + max_time, stats, budget)
+    engine.compiler = compiler
     outcome = run_algorithm(algorithm, engine, max_iterations=max_iterations)
+    if polish:
+        outcome = optimize(engine, outcome, costs)
     stats.status = outcome.status
     stats.message = outcome.message
     stats.total_time = time.monotonic() - start
@@ -105,4 +144,18 @@ def solve(
         schema = task.domain.actions[name]
         actions.append(Action(schema.display, tuple(task.table.value_of(a) for a in args)))
     certificate = tuple(task.display(f) for f in (outcome.check.support if outcome.check else ()))
-    return Solution(actions, float(len(actions)), certificate, stats)
+    cost = costs.plan_cost(outcome.plan)
+    if cost > max_cost:
+        stats.status = Status.UNSOLVABLE
+        stats.message = f"the plan found costs {cost:g}, over max_cost={max_cost:g}"
+        log.warning("%s", stats.message)
+        return Solution(None, math.inf, (), stats)
+    return Solution(actions, cost, certificate, stats)
+
+
+def skeletons_of(constraints: Any, task) -> Skeletons | None:
+    """PDDLStream's ``PlanConstraints(skeletons=...)`` checked against the domain."""
+    if constraints is None or not getattr(constraints, "skeletons", None):
+        return None
+    return Skeletons.from_constraints(constraints.skeletons, bool(getattr(constraints, "exact", True)),
+                                      task.domain)  # fmt: skip

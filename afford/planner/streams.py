@@ -155,8 +155,58 @@ class StreamInstance:
         return outputs
 
 
+@dataclass(frozen=True)
+class FunctionSpec:
+    """One ``(:function (Fn ?x ...) domain)`` declaration: a cost function evaluated in Python
+    (bound in ``stream_map`` under ``Fn``) on the values that satisfy ``domain``."""
+
+    name: str
+    params: tuple[str, ...]
+    domain: tuple[Atom, ...]
+
+
+def parse_functions(text: str, source: str, domain: Domain) -> dict[str, FunctionSpec]:
+    """The ``(:function ...)`` declarations of stream.pddl (the streams are :func:`parse_streams`)."""
+    tree = parse_sexpr(text, source)
+    predicates = dict(domain.predicates)
+    ctx = _Ctx(source, predicates, domain.constants)
+    out: dict[str, FunctionSpec] = {}
+    for decl in tree[2:]:
+        if not isinstance(decl, SList) or not decl or decl[0] != ":function":
+            continue
+        line = getattr(decl, "line", None)
+        if len(decl) != 3 or not isinstance(decl[1], SList) or not decl[1] or not isinstance(decl[1][0], Sym):
+            raise StreamDefinitionError("expected (:function (Fn ?x ...) domain)", source=source, line=line)
+        name = str(decl[1][0])
+        params = parse_typed_list(decl[1][1:], ctx, variables=True)
+        scope = dict(params)
+
+        def err(msg: str, node, line=line) -> StreamDefinitionError:
+            return StreamDefinitionError(msg, source=source, line=line)
+
+        conjuncts = _conjuncts(decl[2], err)
+        for atom in conjuncts:
+            if isinstance(atom, SList) and atom and str(atom[0]) not in predicates:
+                arity = len(atom) - 1
+                params_of = tuple((f"?x{i}", "object") for i in range(arity))
+                predicates[str(atom[0])] = Predicate(str(atom[0]), params_of, str(atom[0]))
+        dom = tuple(parse_atom(a, scope, ctx) for a in conjuncts)
+        names = tuple(n for n, _ in params)
+        uncovered = [v for v in names if v not in {a for atom in dom for a in atom.args}]
+        if uncovered:
+            raise StreamDefinitionError(
+                f"function {name!r}: parameter(s) {' '.join(uncovered)} do not appear in its domain",
+                source=source, line=line,
+            )  # fmt: skip
+        if name in out:
+            raise StreamDefinitionError(f"function {name!r} is defined twice", source=source, line=line)
+        out[name] = FunctionSpec(name, names, dom)
+    return out
+
+
 def parse_streams(text: str, source: str, domain: Domain) -> dict[str, StreamSpec]:
-    """Parse stream.pddl in PDDLStream syntax, checking it against the domain."""
+    """Parse stream.pddl in PDDLStream syntax, checking it against the domain (its
+    ``(:function ...)`` declarations are read by :func:`parse_functions`)."""
     tree = parse_sexpr(text, source)
     ctx = _Ctx(source, dict(domain.predicates), domain.constants)
 
@@ -165,12 +215,12 @@ def parse_streams(text: str, source: str, domain: Domain) -> dict[str, StreamSpe
 
     if len(tree) < 2 or tree[0] != "define" or not isinstance(tree[1], SList) or tree[1][:1] != ["stream"]:
         raise err("expected (define (stream NAME) (:stream ...) ...)", tree)
-    decls = tree[2:]
+    decls = [d for d in tree[2:] if not (isinstance(d, SList) and d and d[0] == ":function")]
     # First pass: predicates certified by streams but not in the domain are declared implicitly.
     for decl in decls:
         if not isinstance(decl, SList) or not decl or decl[0] != ":stream":
             head = decl[0] if isinstance(decl, SList) and decl else decl
-            raise err(f"expected (:stream ...), found {head!r} (only :stream is supported)", decl)
+            raise err(f"expected (:stream ...) or (:function ...), found {head!r} (only those are supported)", decl)
         fields = _fields(decl, err)
         cert = fields.get(":certified")
         for atom in _conjuncts(cert, err) if cert is not None else []:
@@ -283,6 +333,7 @@ def _conjuncts(node, err) -> list:
 
 
 __all__ = [
+    "FunctionSpec",
     "StreamFn",
     "StreamInstance",
     "StreamKind",
@@ -292,5 +343,6 @@ __all__ = [
     "from_list_fn",
     "from_sampler",
     "from_test",
+    "parse_functions",
     "parse_streams",
 ]

@@ -32,9 +32,36 @@ def _params(params: tuple[Param, ...], typed: bool) -> str:
     return " ".join(n if not typed or t == "object" else f"{n} - {t}" for n, t in params)
 
 
-def domain_text(domain: Domain, tests: frozenset[str]) -> str:
+def _cost_effect(act, costs: bool) -> list[str]:
+    """``(increase (total-cost) ...)`` for the search (scaled to integers), or nothing."""
+    from afford.planner.costs import COST_SCALE
+
+    if not costs or act.cost is None:
+        return []
+    if act.cost.constant is not None:
+        return [f"(increase (total-cost) {round(act.cost.constant * COST_SCALE)})"]
+    fn = act.cost.function
+    return [f"(increase (total-cost) {to_pddl(fn)})"]
+
+
+def _cost_precondition(act, costs: bool) -> Formula | None:
+    from afford.planner.costs import defined_predicate
+
+    if not costs or act.cost is None or act.cost.function is None:
+        return None
+    return Atom(defined_predicate(act.cost.function.predicate), act.cost.function.args)
+
+
+def domain_text(domain: Domain, tests: frozenset[str], *, costs: bool = False) -> str:
+    """The domain for the search; with ``costs``, its action costs (``:action-costs``), each
+    function-valued cost guarded by a static ``cost-defined-Fn`` precondition."""
+    from afford.planner.costs import defined_predicate
+
     typed = domain.typed
     reqs = set(domain.requirements) | {":strips", ":negative-preconditions", ":disjunctive-preconditions"}
+    reqs.discard(":action-costs")
+    if costs:
+        reqs.add(":action-costs")
     if domain.axioms:
         reqs.add(":derived-predicates")
     if typed:
@@ -48,16 +75,34 @@ def domain_text(domain: Domain, tests: frozenset[str]) -> str:
         out.append(f"  (:constants {consts})")
     preds = [f"({p.name} {_params(p.params, typed)})".replace(" )", ")") for p in domain.predicates.values()]
     preds.append(f"({PLACEHOLDER} ?x)")
+    functions: dict[str, int] = {}
+    if costs:
+        for act in domain.actions.values():
+            if act.cost is not None and act.cost.function is not None:
+                functions[act.cost.function.predicate] = len(act.cost.function.args)
+        for name, arity in functions.items():
+            preds.append(f"({defined_predicate(name)} {' '.join(f'?x{i}' for i in range(arity))})".replace(" )", ")"))
     out.append(f"  (:predicates {' '.join(preds)})")
+    if costs:
+        decls = ["(total-cost) - number"] + [
+            f"({name} {' '.join(f'?x{i}' for i in range(arity))})".replace(" )", ")") + " - number"
+            for name, arity in functions.items()
+        ]
+        out.append(f"  (:functions {' '.join(decls)})")
     for name, axioms in domain.axioms.items():
         for ax in axioms:
             head = f"({name} {_params(ax.parameters, typed)})".replace(" )", ")")
             out.append(f"  (:derived {head} {to_pddl(optimistic_tests(ax.body, tests))})")
     for act in domain.actions.values():
         effects = [to_pddl(a) for a in act.add] + [f"(not {to_pddl(a)})" for a in act.delete]
+        effects += _cost_effect(act, costs)
+        pre = optimistic_tests(act.precondition, tests)
+        guard = _cost_precondition(act, costs)
+        if guard is not None:
+            pre = And((guard, pre))
         out.append(
             f"  (:action {act.name} :parameters ({_params(act.parameters, typed)})\n"
-            f"    :precondition {to_pddl(optimistic_tests(act.precondition, tests))}\n"
+            f"    :precondition {to_pddl(pre)}\n"
             f"    :effect (and {' '.join(effects)}))"
         )
     out.append(")")

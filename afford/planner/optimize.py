@@ -1,0 +1,51 @@
+"""Length- or cost-optimal plans over the sampled values, after a greedy search found one.
+
+The optimistic algorithms search greedily (their optimistic plans are many and are thrown
+away); once one of them is verified on real values, one optimal A* search over the real facts
+alone, bounded by the plan's cost, either proves it optimal over the values sampled so far or
+returns a cheaper plan (checked on the real facts like every plan). So a plan never holds two
+moves back to back when one would do, at the price of one more search per solve.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+from afford.planner.algorithms import Outcome
+from afford.planner.backend import OPTIMAL, FastDownward, SearchStatus
+from afford.planner.costs import COST_SCALE, CostModel
+from afford.planner.engine import BudgetSpent, Engine, TimeUp
+
+log = logging.getLogger("afford.planner")
+
+
+def optimize(engine: Engine, outcome: Outcome, costs: CostModel, *, memory_limit: str = "4G") -> Outcome:
+    """A cheaper plan over the real facts than ``outcome``'s, if one exists (else ``outcome``)."""
+    if outcome.plan is None or not outcome.plan:
+        return outcome
+    cost = costs.plan_cost(outcome.plan)
+    if not math.isfinite(cost):
+        return outcome
+    bound = round(cost * COST_SCALE) if costs.active else len(outcome.plan)
+    saved = engine.backend
+    engine.backend = FastDownward(planner=OPTIMAL, memory_limit=memory_limit, cost_bound=bound)
+    try:
+        result = engine.search(engine.real)
+    except (TimeUp, BudgetSpent) as stop:
+        log.debug("no optimal search after the plan was found (%s)", type(stop).__name__)
+        return outcome
+    finally:
+        engine.backend = saved
+    if result.status is not SearchStatus.SOLVED or result.plan is None:
+        log.debug("the plan (cost %g) is optimal over the sampled values", cost)
+        return outcome
+    plan = list(result.plan)
+    try:
+        check = engine.check_plan(plan, engine.real, lazy_tests=True)
+    except (TimeUp, BudgetSpent):
+        return outcome
+    if not check.ok or costs.plan_cost(plan) >= cost:
+        return outcome
+    log.debug("optimal search over the sampled values: cost %g instead of %g", costs.plan_cost(plan), cost)
+    return Outcome(outcome.status, plan, check, outcome.message)
