@@ -1,9 +1,10 @@
 """Length- or cost-optimal plans over the sampled values, after a greedy search found one.
 
 The optimistic algorithms search greedily (their optimistic plans are many and are thrown
-away); once one of them is verified on real values, one optimal A* search over the real facts
-alone, bounded by the plan's cost, either proves it optimal over the values sampled so far or
-returns a cheaper plan (checked on the real facts like every plan). So a plan never holds two
+away); once one of them is verified on real values, the test streams are called on the
+sampled values not tested yet, and one optimal A* search over the real facts alone, bounded
+by the plan's cost, either proves it optimal over the values sampled so far or returns a
+cheaper plan (checked on the real facts like every plan). So a plan never holds two
 moves back to back when one would do, at the price of one more search per solve.
 """
 
@@ -20,6 +21,26 @@ from afford.planner.engine import BudgetSpent, Engine, TimeUp
 log = logging.getLogger("afford.planner")
 
 
+MAX_TEST_CALLS = 5000  # tests called on the sampled values before the optimal search, at most
+
+
+def evaluate_tests(engine: Engine) -> int:
+    """Call the test streams on the real facts that no algorithm step has tested yet (the
+    optimistic algorithms test only what their plans needed), so that the optimal search sees
+    every pair of sampled values that passes; return how many were called."""
+    called = 0
+    for fact in list(engine.real):
+        for spec, inputs in engine.triggered(engine.real, fact, tests=True):
+            inst = engine.instance(spec, inputs)
+            if inst.calls == 0:
+                if called >= MAX_TEST_CALLS:
+                    log.debug("optimal search: %d tests called, the rest left untested", called)
+                    return called
+                engine.call(inst)
+                called += 1
+    return called
+
+
 def optimize(engine: Engine, outcome: Outcome, costs: CostModel, *, memory_limit: str = "4G") -> Outcome:
     """A cheaper plan over the real facts than ``outcome``'s, if one exists (else ``outcome``)."""
     if outcome.plan is None or not outcome.plan:
@@ -28,6 +49,10 @@ def optimize(engine: Engine, outcome: Outcome, costs: CostModel, *, memory_limit
     if not math.isfinite(cost):
         return outcome
     bound = round(cost * COST_SCALE) if costs.active else len(outcome.plan)
+    try:
+        evaluate_tests(engine)
+    except (TimeUp, BudgetSpent):
+        return outcome
     saved = engine.backend
     engine.backend = FastDownward(planner=OPTIMAL, memory_limit=memory_limit, cost_bound=bound)
     try:

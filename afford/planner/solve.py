@@ -116,7 +116,9 @@ def solve(
             name = name if name in OPTIMAL_NAMES else OPTIMAL
             bound = math.floor(max_cost * COST_SCALE if costs.active else max_cost) + 1
         backend = FastDownward(planner=name, cost_bound=bound)
-        polish = name not in OPTIMAL_NAMES and planner not in SEARCH_CONFIGS
+        # the optimistic algorithms search what is in focus: one optimal search over every real
+        # fact follows (incremental's optimal search already saw them all)
+        polish = planner not in SEARCH_CONFIGS and not (algorithm == "incremental" and name in OPTIMAL_NAMES)
     missing = unreachable_goal_facts(task)
     if missing:
         stats.status = Status.UNREACHABLE
