@@ -56,11 +56,18 @@ OPTIMAL = "optimal"
 OPTIMAL_CONFIGS = {False: "astar-lmcut", True: "astar-hmax"}
 
 
-def resolve_config(planner: str, domain_pddl: str) -> str:
-    """The search configuration name for ``planner`` on this domain (``optimal`` resolved)."""
+def resolve_config(planner: str, domain_pddl: str, problem_pddl: str = "", sas: str | None = None) -> str:
+    """The search configuration name for ``planner`` on this task (``optimal`` resolved: the
+    translated task has axioms if its SAS text has rules; without it, if the domain has derived
+    predicates or a quantifier or disjunction appears, which the translator turns into axioms)."""
     if planner != OPTIMAL:
         return planner
-    return OPTIMAL_CONFIGS[":derived" in domain_pddl.lower()]
+    if sas is not None:
+        axioms = "\nbegin_rule\n" in sas
+    else:
+        text = (domain_pddl + problem_pddl).lower()
+        axioms = any(word in text for word in (":derived", "(exists", "(forall", "(imply", "(or"))
+    return OPTIMAL_CONFIGS[axioms]
 
 
 class SearchStatus(Enum):
@@ -140,8 +147,8 @@ class FastDownward:
                 return self._search_in_process(d, domain_pddl, problem_pddl, time_limit, start)
             return self._search_driver(d, domain_pddl, problem_pddl, time_limit, start)
 
-    def _config(self, domain_pddl: str) -> str:
-        config = SEARCH_CONFIGS[resolve_config(self.planner, domain_pddl)]
+    def _config(self, domain_pddl: str, problem_pddl: str = "", sas: str | None = None) -> str:
+        config = SEARCH_CONFIGS[resolve_config(self.planner, domain_pddl, problem_pddl, sas)]
         if self.cost_bound is None:
             return config
         if not config.startswith("astar("):
@@ -162,7 +169,7 @@ class FastDownward:
         if remaining <= 0:
             return SearchResult(SearchStatus.TIMEOUT, None, time.monotonic() - start)
         (d / "output.sas").write_text(sas)
-        config = self._config(domain_pddl)
+        config = self._config(domain_pddl, problem_pddl, sas)
         cmd = [str(_search_binary()), "--search", config,
                "--internal-plan-file", "sas_plan"]  # fmt: skip
         cpu = math.ceil(remaining) if math.isfinite(remaining) else None
@@ -185,7 +192,7 @@ class FastDownward:
               if math.isfinite(time_limit) else ()),
             "--overall-memory-limit", self.memory_limit,
             "domain.pddl", "problem.pddl",
-            "--search", self._config(domain_pddl),
+            "--search", self._config(domain_pddl, problem_pddl),
         ]  # fmt: skip
         return self._run(cmd, d, time_limit, start)
 

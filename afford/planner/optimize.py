@@ -13,10 +13,11 @@ from __future__ import annotations
 import logging
 import math
 
-from afford.planner.algorithms import Outcome
+from afford.planner.algorithms import Outcome, seed_focus
 from afford.planner.backend import OPTIMAL, FastDownward, SearchStatus
 from afford.planner.costs import COST_SCALE, CostModel
 from afford.planner.engine import BudgetSpent, Engine, TimeUp
+from afford.planner.evaluate import FactIndex
 
 log = logging.getLogger("afford.planner")
 
@@ -24,13 +25,25 @@ log = logging.getLogger("afford.planner")
 MAX_TEST_CALLS = 5000  # tests called on the sampled values before the optimal search, at most
 
 
-def evaluate_tests(engine: Engine) -> int:
+def plan_view(engine: Engine, plan) -> FactIndex:
+    """The real facts over the values an optimistic algorithm starts from (the goal's, their
+    neighbours', the lone ones: :func:`seed_focus`) and those the plan uses, with what they
+    were made from: the distractors a plan never touched are left out, as in its searches."""
+    focus = set(seed_focus(engine))
+    for _, args in plan:
+        for a in args:
+            focus |= engine.roots.get(a, frozenset((a,)))
+    return FactIndex(f for f in engine.real if all(engine.roots.get(a, frozenset()) <= focus for a in f.args))
+
+
+def evaluate_tests(engine: Engine, view: FactIndex | None = None) -> int:
     """Call the test streams on the real facts that no algorithm step has tested yet (the
     optimistic algorithms test only what their plans needed), so that the optimal search sees
     every pair of sampled values that passes; return how many were called."""
     called = 0
-    for fact in list(engine.real):
-        for spec, inputs in engine.triggered(engine.real, fact, tests=True):
+    view = engine.real if view is None else view
+    for fact in list(view):
+        for spec, inputs in engine.triggered(view, fact, tests=True):
             inst = engine.instance(spec, inputs)
             if inst.calls == 0:
                 if called >= MAX_TEST_CALLS:
@@ -49,14 +62,20 @@ def optimize(engine: Engine, outcome: Outcome, costs: CostModel, *, memory_limit
     if not math.isfinite(cost):
         return outcome
     bound = round(cost * COST_SCALE) if costs.active else len(outcome.plan)
+    # with costs, every real fact (a cheaper plan may use values no plan needed so far); by
+    # length, the values in view (a shorter plan rarely needs a distractor, and the search over
+    # every real fact costs more than the whole solve on the project's tasks: see the report)
     try:
-        evaluate_tests(engine)
+        view = None if costs.active else plan_view(engine, outcome.plan)
+        evaluate_tests(engine, view)
+        if view is not None:
+            view = plan_view(engine, outcome.plan)
     except (TimeUp, BudgetSpent):
         return outcome
     saved = engine.backend
     engine.backend = FastDownward(planner=OPTIMAL, memory_limit=memory_limit, cost_bound=bound)
     try:
-        result = engine.search(engine.real)
+        result = engine.search(engine.real if view is None else view)
     except (TimeUp, BudgetSpent) as stop:
         log.debug("no optimal search after the plan was found (%s)", type(stop).__name__)
         return outcome

@@ -44,7 +44,7 @@ def _run(algorithm, **kw):
 
 @pytest.mark.parametrize("algorithm", ["incremental", "focused"])
 def test_counters_and_plan_do_not_depend_on_the_clock(algorithm, monkeypatch):
-    world, solution, quiet = _run(algorithm)
+    world, solution, quiet = _run(algorithm, backend=FastDownward())  # the search SlowBackend wraps
     assert solution.stats.status is Status.SOLVED
     check_plan(world, solution.plan)
     monkeypatch.setattr(engine_module, "time", SlowClock())

@@ -63,7 +63,7 @@ def test_every_pddlstream_name_is_importable_and_builds_what_pddlstream_builds()
     assert Exists(["?x"], ("P", "?x")) == ("exists", ("?x",), ("P", "?x"))
     assert Equal(("Cost",), 3) == ("=", ("Cost",), 3)
     assert Output(1, 2) == (1, 2) and TOTAL_COST == "total-cost" and WILD == "*"
-    assert get_cost_scale() == 1.0
+    assert get_cost_scale() == 1000.0
     assert StreamInfo(p_success=0.5, eager=True).options["p_success"] == 0.5
     assert isinstance(FunctionInfo(opt_fn=None), StreamInfo)
     assert never_defer() is False and defer_unique(None) and defer_shared(None)
@@ -101,12 +101,14 @@ def test_pddlstream_keywords_are_accepted_and_unknown_ones_named():
     assert solution.stats.status is Status.SOLVED
     with pytest.raises(PlannerError, match="max_wibble"):
         solve(problem, max_wibble=3)
-    with pytest.raises(PlannerError, match="PlanConstraints"):
-        solve(problem, constraints=PlanConstraints(skeletons=[[("pick-up", WILD)]]))
-    with pytest.raises(PlannerError, match="adaptive"):
-        solve(problem, "adaptive")
-    with pytest.raises(PlannerError, match="adaptive"):
-        solve_adaptive(problem)
+    with pytest.raises(PlannerError, match="groups"):
+        solve(problem, constraints=PlanConstraints(groups={"?b": ["a", "b"]}))
+    with pytest.raises(PlannerError, match="takes 1 argument"):
+        solve(problem, constraints=PlanConstraints(skeletons=[[("pick-up", [WILD, WILD])]]))
+    with pytest.raises(PlannerError, match="wibble"):
+        solve(problem, "wibble")
+    plan, cost, _ = solve_adaptive(problem, max_time=60)
+    replay(plan, INIT, {("on", "a", "b")})
 
 
 # -- a stream with no inputs (PDDLStream: a sampler of goal configurations) -------------------
