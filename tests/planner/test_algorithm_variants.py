@@ -2,8 +2,7 @@
 
 import pytest
 
-from afford.planner import Status, solve, solve_adaptive
-from afford.planner.compat import solve_binding
+from afford.planner import Status, solve, solve_adaptive, solve_binding
 from tests.planner.afford_toy import check_plan as check_toy
 from tests.planner.afford_toy import make_problem as make_toy
 from tests.planner.afford_toy import make_scene
