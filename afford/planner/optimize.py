@@ -63,8 +63,8 @@ def optimize(engine: Engine, outcome: Outcome, costs: CostModel, *, memory_limit
         return outcome
     bound = round(cost * COST_SCALE) if costs.active else len(outcome.plan)
     # with costs, every real fact (a cheaper plan may use values no plan needed so far); by
-    # length, the values in view (a shorter plan rarely needs a distractor, and the search over
-    # every real fact costs more than the whole solve on the project's tasks: see the report)
+    # length, the values in view (a shorter plan rarely needs a distractor, and searching every
+    # real fact tripled Task 1's median with 20 extra objects: 0.23 s -> 0.71 s over 10 seeds)
     try:
         view = None if costs.active else plan_view(engine, outcome.plan)
         evaluate_tests(engine, view)
