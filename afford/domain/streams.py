@@ -82,6 +82,11 @@ class StreamContext:
         return (math.hypot(dx, dy) <= self.world.visibility_range - margin
                 and bearing <= math.radians(self.world.field_of_view_deg) / 2 - margin)
 
+    def as_perceived(self, state: tuple[ObjectState, ...]) -> bool:
+        """True if every movable of `state` is where it was perceived, and none is held."""
+        where = {o.name: o.pose for o in state}
+        return all(where.get(o.name) == o.pose for o in self.obs.movable)
+
     def conf_free(self, q: AgentPose, obstacles: list[ObjectState]) -> bool:
         return not agent_collides(q, obstacles, radius=self.world.agent_radius, room_size=self.obs.room_size)
 
@@ -126,12 +131,24 @@ class StreamContext:
             yield self._first_free(candidates, obstacles, lambda v: lo <= v[1] <= hi)
 
     def _first_free(self, candidates, obstacles, accept=None):
-        """The first of at most `max_draws` candidates whose configuration passes the shared
-        geometric tests, or None."""
+        """Of at most `max_draws` candidates whose configuration passes the shared geometric
+        tests, the first the agent can walk to from where it stands in the perceived room (a
+        reachability test: nothing has to move first), else the first; or None."""
+        first = None
         for _, value in zip(range(self.max_draws), candidates, strict=False):
             if (accept is None or accept(value)) and self.conf_free(value[0], obstacles):
-                return value
-        return None
+                if self.reachable(value[0]):
+                    return value
+                first = value if first is None else first
+        return first
+
+    def reachable(self, q: AgentPose) -> bool:
+        """Whether q is in a free-space component of the agent's start, in the perceived room."""
+        grid = self.grid(frozenset())
+        start = self.obs.agent
+        here = {int(grid.labels[c]) for c in grid._connections(np.array([start.x, start.y]), grid.radius)}
+        there = {int(grid.labels[c]) for c in grid._connections(np.array([q.x, q.y]), grid.radius)}
+        return bool(here & there)
 
     def plan_motion(self, q1: AgentPose, q2: AgentPose, fluents=()):
         # Paths in order of preference, each avoiding the furniture:
@@ -152,10 +169,15 @@ class StreamContext:
         at = [fact for fact in fluents if str(fact[0]).lower() == "atpose"]
         if at:
             state = tuple(self.state(o, p) for _, o, p in at)
-            path = self.grid(all_movables, state).plan(q1, q2)
+            path = self._clear_path(q1, q2, all_movables, state)
             if path is not None:
                 seen.add(tuple(path))
-            yield None if path is None else (Trajectory(tuple(path)),)
+                yield (Trajectory(tuple(path)),)
+            elif not self.as_perceived(state) or self._faces_blocker(q1, q2):
+                yield None
+            # blocked where everything was perceived, on the way to a place that does not look
+            # at the blocker (so not a place to handle the blocker itself): go on at once with
+            # a path through the blockers, so the planner sees which movable must go first
 
         def attempts():
             yield frozenset(), placed
@@ -171,15 +193,57 @@ class StreamContext:
             yield all_movables, ()
 
         for excluded, around in attempts():
-            path = self.grid(excluded, around).plan(q1, q2)
+            path = self._clear_path(q1, q2, excluded, around)
             if path is not None and tuple(path) not in seen:
                 seen.add(tuple(path))
                 yield (Trajectory(tuple(path)),)
 
+    def _faces_blocker(self, q1: AgentPose, q2: AgentPose) -> bool:
+        """Whether a movable on the furniture-only path from q1 to q2 is in view from q2."""
+        base = self.grid(frozenset(o.name for o in self.obs.movable)).plan(q1, q2)
+        return base is None or any(
+            path_collides(base, o, radius=self.world.agent_radius) and self.in_view(q2, o)
+            for o in self.obs.movable)  # fmt: skip
+
+    def _clear_path(self, q1: AgentPose, q2: AgentPose, excluded: frozenset[str],
+                    around: tuple[ObjectState, ...]) -> list[AgentPose] | None:
+        """The grid's path around everything perceived but `excluded`, plus `around`; if it
+        passes a movable closer than the clearance test_cfree_traj_pose asks for, planned again
+        with those movables grown by the clearance."""
+        path = self.grid(excluded, around).plan(q1, q2)
+        if path is None:
+            return None
+        movables = [o for o in self.obs.movable if o.name not in excluded] + list(around)
+        traj = Trajectory(tuple(path))
+        close = {o.name for o in movables if not self._cfree(traj, o)}
+        if not close:
+            return path
+        grown = tuple(_grown(o, PATH_CLEARANCE) if o.name in close else o for o in movables)
+        return self.grid(frozenset(o.name for o in self.obs.movable), grown).plan(q1, q2) or path
+
     def test_cfree_traj_pose(self, t: Trajectory, o: str, p: Pose) -> bool:
-        return not path_collides(t.waypoints, self.state(o, p),
-                                 radius=self.world.agent_radius + PATH_CLEARANCE)
+        return self._cfree(t, self.state(o, p))
+
+    def _cfree(self, t: Trajectory, obj: ObjectState) -> bool:
+        # the clearance keeps the way free of drops that land a little off: an object where it
+        # was perceived has not been dropped and needs only the agent's radius (the world's own
+        # test), and so does an object beside an end (a configuration the agent stands at,
+        # checked with its radius when it was sampled, such as a pick conf beside its object)
+        radius = self.world.agent_radius
+        if obj.pose != self.obs.object(obj.name).pose and not self._near_ends(t.waypoints, obj):
+            radius += PATH_CLEARANCE
+        return not path_collides(t.waypoints, obj, radius=radius)
+
+    def _near_ends(self, path, obj: ObjectState) -> bool:
+        reach = self.world.agent_radius + 2 * PATH_CLEARANCE
+        return bool(path) and any(agent_collides(q, (obj,), radius=reach) for q in (path[0], path[-1]))
 
     def test_cfree_pose_pose(self, o: str, p: Pose, o2: str, p2: Pose) -> bool:
         return not boxes_overlap(p, self.state(o).half_extents, p2, self.state(o2).half_extents,
                                  margin=POSE_MARGIN)
+
+
+def _grown(obj: ObjectState, by: float) -> ObjectState:
+    """The object with its box grown by `by` sideways (the motion grid then keeps that clearance)."""
+    hx, hy, hz = obj.half_extents
+    return dataclasses.replace(obj, half_extents=(hx + by, hy + by, hz))

@@ -217,7 +217,9 @@ class Focused:
             log.debug("focused: plan blocked by values outside the focus; adding %d", len(added))
             self.focus |= added
         if check.failed_step is not None and check.failed_step < len(bound):
-            self.disable_makers(bound[check.failed_step][1])
+            args = bound[check.failed_step][1]
+            blamed = {a for f in check.culprits for a in f.args}
+            self.disable_makers(tuple(a for a in args if a in blamed) or args)
         return None
 
     def disable_makers(self, args: tuple[str, ...]) -> None:
