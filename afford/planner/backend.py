@@ -136,9 +136,9 @@ class FastDownward:
         cmd = [str(_search_binary()), "--search", SEARCH_CONFIGS[self.planner],
                "--internal-plan-file", "sas_plan"]  # fmt: skip
         cpu = math.ceil(remaining) if math.isfinite(remaining) else None
-        limits = _limits(cpu, _memory_bytes(self.memory_limit))
         with open(d / "output.sas") as stdin:
-            return self._run(cmd, d, remaining, start, stdin=stdin, preexec_fn=limits)
+            return self._run(cmd, d, remaining, start, stdin=stdin,
+                             limits=(cpu, _memory_bytes(self.memory_limit)))  # fmt: skip
 
     # -- the whole driver as a subprocess ----------------------------------------------------
     def _search_driver(
@@ -159,11 +159,16 @@ class FastDownward:
         ]  # fmt: skip
         return self._run(cmd, d, time_limit, start)
 
-    def _run(self, cmd: list[str], d: Path, time_limit: float, start: float, **popen) -> SearchResult:
+    def _run(
+        self, cmd: list[str], d: Path, time_limit: float, start: float,
+        limits: tuple[int | None, int] | None = None, **popen,
+    ) -> SearchResult:  # fmt: skip
         proc = subprocess.Popen(
             cmd, cwd=d, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
             start_new_session=True, **popen,
         )  # fmt: skip
+        if limits is not None:
+            _limit(proc.pid, *limits)
         try:
             out, _ = proc.communicate(timeout=time_limit + 0.5 if math.isfinite(time_limit) else None)
         except subprocess.TimeoutExpired:
@@ -198,15 +203,22 @@ def _memory_bytes(limit: str) -> int:
     return int(text)
 
 
-def _limits(cpu_seconds: int | None, memory: int):
-    def apply() -> None:  # runs in the child between fork and exec
-        import resource
+def _limit(pid: int, cpu_seconds: int | None, memory: int) -> None:
+    """CPU-time and memory limits on a started child, set from the parent with prlimit.
 
+    Not set with ``preexec_fn``: that forces subprocess to fork the whole Python process (with
+    pybullet and numpy loaded, 5-10 ms more per call, measured) instead of its vfork fast path.
+    The child has then run for microseconds, reading its input; the wall-clock timeout of
+    ``_run`` stays the outer guard. A child that has already exited needs no limits.
+    """
+    import resource
+
+    try:
         if cpu_seconds is not None:
-            resource.setrlimit(resource.RLIMIT_CPU, (max(1, cpu_seconds), max(1, cpu_seconds) + 1))
-        resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
-
-    return apply
+            resource.prlimit(pid, resource.RLIMIT_CPU, (max(1, cpu_seconds), max(1, cpu_seconds) + 1))
+        resource.prlimit(pid, resource.RLIMIT_AS, (memory, memory))
+    except (ProcessLookupError, PermissionError, OSError) as exc:
+        log.debug("could not limit Fast Downward's search (pid %d): %s", pid, exc)
 
 
 class TranslateTimeout(Exception):
