@@ -8,6 +8,7 @@ import time
 from collections.abc import Iterable
 from dataclasses import dataclass
 
+from afford.planner.analysis import relevant_domain
 from afford.planner.backend import SearchBackend, SearchResult, SearchStatus
 from afford.planner.evaluate import Evaluator, FactIndex, _typed, _unify
 from afford.planner.logic import And, Atom, Fact, Formula, to_pddl
@@ -84,7 +85,7 @@ class Engine:
             if spec.is_test:
                 for atom in spec.certified:
                     self._tests_by_predicate.setdefault(atom.predicate, []).append((spec, atom))
-        self._domain_text: str | None = None
+        self._domain_texts: dict[frozenset[str], str] = {}
         self._triggers: dict[str, list[tuple[StreamSpec, int]]] = {}
         for spec in task.streams.values():
             for i, atom in enumerate(spec.domain):
@@ -281,16 +282,26 @@ class Engine:
         limit = self.budget.max_search_calls
         if limit is not None and self.stats.search_calls >= limit:
             raise BudgetSpent(f"max_search_calls={limit} searches made")
+        facts = list(facts)
         text = self.problem_text(facts)
         self.stats.search_calls += 1
-        if self._domain_text is None:
-            self._domain_text = domain_text(self.task.domain, self.test_predicates)
-        result = self.backend.search(self._domain_text, text, time_limit=self.remaining())
+        result = self.backend.search(self.domain_text(facts), text, time_limit=self.remaining())
         self.stats.search_time += result.time
         log.debug("search %d: %s (%.2f s)", self.stats.search_calls, result.status.value, result.time)
         if result.status is SearchStatus.TIMEOUT:
             raise TimeUp
         return result
+
+    def domain_text(self, facts: list[Fact]) -> str:
+        """The search domain for a problem over ``facts``: only the actions and axioms that can
+        apply to them (``analysis.relevant_domain``), printed once per set of predicates."""
+        present = frozenset(f.predicate for f in facts)
+        text = self._domain_texts.get(present)
+        if text is None:
+            domain = relevant_domain(self.task.domain, present, self.test_predicates)
+            text = domain_text(domain, self.test_predicates)
+            self._domain_texts[present] = text
+        return text
 
     def problem_text(self, facts: Iterable[Fact]) -> str:
         domain = self.task.domain
