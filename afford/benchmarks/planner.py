@@ -6,11 +6,12 @@ Part 1, the project's tasks (the issue's targets): Tasks 1-3 built exactly as an
 builds them (scene, perception, samplers, streams), with ``--distractors`` extra objects
 (default 20), planned with the focused algorithm; per task and method the median and the
 maximum planning time over ``--seeds`` seeds, how many solved, and how many took over 5 s.
-Targets: Tasks 1 and 3 median <= 0.1 s, Task 2 median <= 0.3 s and none over 5 s.
+Targets (issue 10), each printed with "met" or "NOT met" under its row: Tasks 1 and 3 median
+<= 0.1 s, Task 2 median <= 0.3 s and none over 5 s (measure it with ``--seeds 100``).
 
 Part 2, toys (the scaling target): the 1-D blocker problem and the afford-shaped toys, with
 0 .. 100 irrelevant objects; median time over ``--reps`` seeds, and the ratio
-focused(100) / focused(0) (target <= 1.5). Incremental is only run up to
+focused(100) / focused(0) (target <= 1.5, printed with its verdict). Incremental is only run up to
 ``--incremental-max`` extra objects, since its grounding grows quadratically.
 
 Unsolved runs count as their full time. The machine's load shows in every number: run it on a
@@ -50,6 +51,16 @@ def task_problem(task: int, distractors: int, seed: int, method: str, models_dir
     return build_problem(instance, obs, sampler, config.world, rng=sampler_rng)
 
 
+# issue 10's targets: (median seconds, at most this many episodes over 5 s) per task
+TASK_TARGETS = {1: (0.1, None), 3: (0.1, None), 2: (0.3, 0)}
+RATIO_TARGET = 1.5  # focused(100 extra) / focused(0 extra) on the toys
+
+
+def target_line(what: str, value: float, limit: float, unit: str = "s") -> str:
+    verdict = "met" if value <= limit else "NOT met"
+    return f"  target {what} <= {limit:g}{unit}: {value:.3g}{unit} -> {verdict}"
+
+
 def bench_tasks(tasks, methods, distractors: int, seeds: int, max_time: float) -> None:
     models_dir = None
     if "learned" in methods:
@@ -71,8 +82,14 @@ def bench_tasks(tasks, methods, distractors: int, seeds: int, max_time: float) -
                 searches.append(solution.stats.search_calls)
                 solved += solution.stats.status is Status.SOLVED
             over = sum(t > 5.0 for t in times)
-            print(f"{task:>4} {method:<8} {statistics.median(times):7.3f}s {max(times):7.2f}s "
+            median = statistics.median(times)
+            print(f"{task:>4} {method:<8} {median:7.3f}s {max(times):7.2f}s "
                   f"{solved:>4}/{seeds:<3} {over:>5} {statistics.median(searches):>18g}", flush=True)  # fmt: skip
+            if task in TASK_TARGETS:
+                limit, max_over = TASK_TARGETS[task]
+                print(target_line(f"Task {task} {method} median", median, limit))
+                if max_over is not None:
+                    print(target_line(f"Task {task} {method} episodes over 5 s", over, max_over, unit=""))
 
 
 # -- part 2: toys ----------------------------------------------------------------------------
@@ -123,6 +140,7 @@ def bench_toys(problems, sizes, reps: int, max_time: float, incremental_max: int
         if sizes[0] in focused_at and sizes[-1] in focused_at and focused_at[sizes[0]] > 0:
             ratio = focused_at[sizes[-1]] / focused_at[sizes[0]]
             print(f"{name:<16} focused({sizes[-1]}) / focused({sizes[0]}) = {ratio:.2f}")
+            print(target_line(f"{name} focused({sizes[-1]}) / focused({sizes[0]})", ratio, RATIO_TARGET, unit="x"))
     print(f"incremental is not run above {incremental_max} extra objects: its stream instances "
           "and the facts it hands Fast Downward grow quadratically with them.")
 
