@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 from afford.planner.analysis import relevant_domain
 from afford.planner.backend import SearchBackend, SearchResult, SearchStatus
-from afford.planner.evaluate import Evaluator, FactIndex, _typed, _unify
+from afford.planner.evaluate import Evaluator, FactIndex, FactView, _typed, _unify
 from afford.planner.logic import And, Atom, Fact, Formula, to_pddl
 from afford.planner.problem import Task
 from afford.planner.solution import Stats, StreamStats
@@ -217,17 +217,22 @@ class Engine:
         """Replay ``plan`` from the fluent facts in ``facts``; derived predicates evaluated on
         ``facts`` only (with test streams called on demand when ``lazy_tests``)."""
         domain = self.task.domain
-        static = FactIndex(f for f in facts if f.predicate not in self.fluents)
-        state: dict[Fact, None] = {f: None for f in facts if f.predicate in self.fluents}
+        if not isinstance(facts, FactIndex):
+            facts = FactIndex(facts)
+        static = FactView(facts, self.fluents)  # the facts as they are, without the fluents
+        tested = FactIndex()  # test results the oracle found that ``facts`` lacks
+        state: dict[Fact, None] = {
+            Fact(p, args): None for p in facts.predicates() if p in self.fluents for args in facts.rows(p)
+        }
         support: dict[Fact, None] = {}
 
         def oracle(fact: Fact) -> None:
             self.test_oracle(fact)
-            if fact in self.real:
-                static.add(fact)
+            if fact in self.real and fact not in static:
+                tested.add(fact)
 
         def evaluator() -> Evaluator:
-            return Evaluator(domain, [static, FactIndex(state)], self.task.object_types,
+            return Evaluator(domain, [static, tested, FactIndex(state)], self.task.object_types,
                              oracle=oracle if lazy_tests else None,
                              oracle_predicates=self.test_predicates,
                              optimistic=self.test_predicates if optimistic else frozenset(),

@@ -46,6 +46,10 @@ class FactIndex:
     def __len__(self) -> int:
         return sum(len(r) for r in self._by_pred.values())
 
+    def predicates(self) -> list[str]:
+        """The predicates with facts, in the order they first appeared."""
+        return list(self._by_pred)
+
     def rows(self, predicate: str) -> Iterable[tuple[str, ...]]:
         return self._by_pred.get(predicate, {}).keys()
 
@@ -59,6 +63,27 @@ class FactIndex:
         if best is None:
             return list(self._by_pred.get(predicate, {}))
         return [r for r in best if all(p is None or p == v for p, v in zip(pattern, r, strict=True))]
+
+
+class FactView:
+    """A read-only view of a FactIndex without the facts of some predicates (no copy): what the
+    plan checks read as the static facts, since copying every real fact into a new index for
+    each check grew with the number of irrelevant objects."""
+
+    __slots__ = ("_index", "_hidden")
+
+    def __init__(self, index: FactIndex, hidden: frozenset[str]):
+        self._index = index
+        self._hidden = hidden
+
+    def __contains__(self, fact: Fact) -> bool:
+        return fact.predicate not in self._hidden and fact in self._index
+
+    def __iter__(self) -> Iterator[Fact]:
+        return (f for f in self._index if f.predicate not in self._hidden)
+
+    def match(self, predicate: str, pattern: tuple[str | None, ...]) -> Iterable[tuple[str, ...]]:
+        return [] if predicate in self._hidden else self._index.match(predicate, pattern)
 
 
 def type_atom(var: str, typ: str) -> Atom:

@@ -70,3 +70,16 @@ def test_a_jammed_room_still_blocks_the_way_after_pruning():
     problem = PDDLProblem(DOMAIN, {}, None, {}, sorted(init), ("visited", "b"))
     solution = solve(problem, "incremental", max_time=60)
     assert solution.stats.status is not Status.SOLVED
+
+
+def test_a_fact_view_hides_the_fluents_without_copying_and_sees_later_facts():
+    from afford.planner.evaluate import FactIndex, FactView
+    from afford.planner.logic import Fact
+
+    index = FactIndex([Fact("link", ("a", "b")), Fact("at", ("a",))])
+    view = FactView(index, frozenset({"at"}))
+    assert Fact("link", ("a", "b")) in view and Fact("at", ("a",)) not in view
+    assert list(view.match("at", (None,))) == []
+    index.add(Fact("link", ("b", "c")))  # a fact added later (a test result) is seen at once
+    assert list(view.match("link", ("b", None))) == [("b", "c")]
+    assert set(view) == {Fact("link", ("a", "b")), Fact("link", ("b", "c"))}
