@@ -37,6 +37,8 @@ log = logging.getLogger(__name__)
 _TREE_CACHE = 16  # shortest-path trees kept per grid
 _CONNECT_CELLS = 8  # at most this many nearby free cells are tried to connect start or goal
 _CONNECT_WINDOW = 0.6  # metres searched around start or goal for a free cell
+_DISTANCES: OrderedDict = OrderedDict()  # footprint distance blocks shared by grids (see below)
+_DISTANCE_CACHE = 1024
 
 
 @dataclass(frozen=True, eq=False)
@@ -108,18 +110,42 @@ class OccupancyGrid:
         clearance = np.minimum(wall_x[:, None], wall_x[None, :])
         np.minimum(clearance, cap, out=clearance)
         for poly in self._polys:
-            lo = np.floor((poly.min(axis=0) - cap - self.origin) / res).astype(int)
-            hi = np.ceil((poly.max(axis=0) + cap - self.origin) / res).astype(int)
-            lo, hi = np.clip(lo, 0, n), np.clip(hi, 0, n)
-            if np.any(hi <= lo):
+            found = self._footprint_distances(poly, n, cap)
+            if found is None:
                 continue
+            lo, hi, dist = found
+            block = clearance[lo[0] : hi[0], lo[1] : hi[1]]
+            np.minimum(block, dist, out=block)
+        return clearance
+
+    def _footprint_distances(self, poly: np.ndarray, n: int, cap: float):
+        """(lo, hi, distances): the exact distance from each cell centre in the window [lo, hi)
+        around a footprint to it (0 inside). Grids of one room share most obstacles (the streams
+        build one per set of moved objects), so these blocks are kept in a small LRU cache keyed
+        by the footprint and the grid's geometry; the cached block is the one computed here."""
+        res = self.resolution
+        key = (poly.tobytes(), n, res, self.origin, cap)
+        hit = _DISTANCES.get(key)
+        if hit is not None:
+            _DISTANCES.move_to_end(key)
+            return hit
+        lo = np.floor((poly.min(axis=0) - cap - self.origin) / res).astype(int)
+        hi = np.ceil((poly.max(axis=0) + cap - self.origin) / res).astype(int)
+        lo, hi = np.clip(lo, 0, n), np.clip(hi, 0, n)
+        if np.any(hi <= lo):
+            found = None
+        else:
             ix, iy = np.meshgrid(np.arange(lo[0], hi[0]), np.arange(lo[1], hi[1]), indexing="ij")
             pts = self.cell_centers(ix.ravel(), iy.ravel())
             dist = np.sqrt(_segment_distances_sq(pts, poly).min(axis=1))
             dist[_points_in_polygon(pts, poly)] = 0.0
-            block = clearance[lo[0] : hi[0], lo[1] : hi[1]]
-            np.minimum(block, dist.reshape(block.shape), out=block)
-        return clearance
+            dist = dist.reshape(hi[0] - lo[0], hi[1] - lo[1])
+            dist.flags.writeable = False
+            found = (lo, hi, dist)
+        _DISTANCES[key] = found
+        if len(_DISTANCES) > _DISTANCE_CACHE:
+            _DISTANCES.popitem(last=False)
+        return found
 
     def _graph(self, free: np.ndarray) -> csr_matrix:
         n, res = self.n, self.resolution
