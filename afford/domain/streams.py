@@ -17,7 +17,7 @@ from afford.affordances.base import AffordanceSampler
 from afford.config import WorldConfig
 from afford.geometry.boxes import boxes_overlap
 from afford.geometry.collision import agent_collides, object_collides, path_collides
-from afford.geometry.motion import OccupancyGrid
+from afford.geometry.motion import OccupancyGrid, free_components
 from afford.geometry.placement import Region, sample_placement, support_bottom_gap, support_pose
 from afford.geometry.poses import AgentPose, Pose
 from afford.scene import ObjectState, Observation
@@ -96,10 +96,42 @@ class StreamContext:
         obj, region = self.state(o), self.regions[r]
         obstacles = self.others(o)
         while True:
-            pose = sample_placement(region, obj.half_extents, obstacles, rng=self.rng)
+            pose = self._placement_keeping_the_way(obj, region, obstacles)
             if pose is not None:
                 self._placed.append(dataclasses.replace(obj, pose=pose))
             yield None if pose is None else (pose,)
+
+    def _placement_keeping_the_way(self, obj: ObjectState, region: Region, obstacles) -> Pose | None:
+        """Of at most `max_draws` placements, the first that cuts no floor off from where the agent
+        stands (in the perceived room with `obj` moved there, the agent's free space loses
+        little but what the object covers: not a blocker put back across the way out); else
+        the first placement, or None. A placement in a region near the agent (Task 2's interior)
+        otherwise often boxes the agent in again, and each such plan costs the planner a search."""
+        first = None
+        for _ in range(self.max_draws):
+            pose = sample_placement(region, obj.half_extents, obstacles, rng=self.rng)
+            if pose is None:
+                continue
+            if self._keeps_the_way(obj, pose):
+                return pose
+            first = pose if first is None else first
+        return first
+
+    def _keeps_the_way(self, obj: ObjectState, pose: Pose, slack: float = 0.05) -> bool:
+        """Whether, with `obj` moved to `pose`, the agent where it stands still reaches all but
+        `slack` of the floor it reaches now (in the perceived room, `obj` taken away): small
+        pockets behind the object may be lost, not the room beyond a blocker put back across the
+        way out, nor the room around an agent walled into a corner."""
+        without = self.grid(frozenset((obj.name,)))
+        start = without.cells_near((self.obs.agent.x, self.obs.agent.y))
+        if not start:
+            return True  # the agent stands nowhere free in the grid: nothing to keep
+        free = without.free_with(dataclasses.replace(obj, pose=pose))
+        labels = free_components(free)
+        before = np.isin(without.labels, [without.labels[c] for c in start]) & free.ravel()
+        after = [labels[c] for c in start if labels[c] >= 0]
+        lost = before & ~np.isin(labels, after) if after else before
+        return int(lost.sum()) <= slack * int(before.sum())
 
     def sample_support_pose(self, s: str, o: str, p: Pose):
         support, target = self.state(s), self.state(o)

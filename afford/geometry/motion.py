@@ -18,6 +18,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy import ndimage
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components, dijkstra
 
@@ -276,6 +277,26 @@ class OccupancyGrid:
                     break
         return found
 
+    def components_near(self, xy) -> set[int]:
+        """The free-space components (labels) the disc at xy reaches in a straight line."""
+        return {int(self.labels[c]) for c in self.cells_near(xy)}
+
+    def cells_near(self, xy) -> list[int]:
+        """Free cells (flat ids) the disc at xy reaches in a straight line, one per component."""
+        return self._connections(np.asarray(xy, dtype=float), self.radius)
+
+    def free_with(self, obstacle: ObjectState) -> np.ndarray:
+        """The free cells (n, n) once `obstacle` is added too, without building a new grid."""
+        free = self.free.copy()
+        poly = footprint(obstacle.pose, obstacle.half_extents)
+        found = self._footprint_distances(
+            poly, self.n, self.radius + self.margin + 2.0 * self.resolution
+        )
+        if found is not None:
+            lo, hi, dist = found
+            free[lo[0] : hi[0], lo[1] : hi[1]] &= dist >= self.radius + self.margin
+        return free
+
     def plan(self, start: AgentPose, goal: AgentPose) -> list[AgentPose] | None:
         """A collision-free path from start to goal, or None when start or goal is in collision or
         no path exists. The first waypoint is `start`, the last is at the goal with `goal.yaw`,
@@ -450,3 +471,11 @@ def plan_path(
         obstacles, room_size=room_size, radius=radius, resolution=resolution, margin=margin
     )
     return grid.plan(start, goal)
+
+
+def free_components(free: np.ndarray) -> np.ndarray:
+    """Component labels (flattened; -1 where not free) of a free mask, as the grid's graph joins
+    cells: 8-connected without corner cutting, which joins exactly what 4-connectivity joins (a
+    diagonal step needs both side cells free)."""
+    labels, _ = ndimage.label(free)
+    return np.where(free, labels, -1).ravel()

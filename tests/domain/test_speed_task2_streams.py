@@ -105,3 +105,44 @@ def test_clearance_is_asked_only_around_objects_away_from_where_they_were_percei
     assert not ctx.test_cfree_traj_pose(near, inst.blocker, moved)  # dropped there: keep clearance
     far = _passing(blocker, 2 * PATH_CLEARANCE)
     assert ctx.test_cfree_traj_pose(far, inst.blocker, moved)
+
+
+@pytest.mark.parametrize("seed", [0, 3])
+def test_blocker_placements_in_the_interior_mostly_leave_the_agent_its_floor(seed):
+    from afford.geometry.motion import OccupancyGrid
+
+    config = load_task(task_config_path(2), CATALOGUE)
+    inst = generate(config, CATALOGUE, seed=seed)
+    with World(inst.scene, CATALOGUE, config.world, rng=np.random.default_rng(0)) as world:
+        obs = world.perceive()
+    ctx = _ctx(obs, inst)
+    rest = [o for o in obs.objects if o.name != inst.blocker]
+    without = OccupancyGrid(rest, obs.room_size, WORLD.agent_radius, margin=0.08)
+    reach = np.isin(without.labels, list(without.components_near((obs.agent.x, obs.agent.y))))
+    gen = ctx.sample_pose_in_region(inst.blocker, "interior")
+    poses = [out[0] for out in (next(gen) for _ in range(10)) if out is not None]
+    assert len(poses) >= 8
+    kept = 0
+    for pose in poses:  # checked independently: a fresh grid with the blocker put there
+        grid = OccupancyGrid([*rest, dataclasses.replace(obs.object(inst.blocker), pose=pose)],
+                             obs.room_size, WORLD.agent_radius, margin=0.08)  # fmt: skip
+        here = np.isin(grid.labels, list(grid.components_near((obs.agent.x, obs.agent.y))))
+        floor = reach & grid.free.ravel()
+        kept += (floor & ~here).sum() <= 0.05 * floor.sum()
+    assert kept >= len(poses) - 1  # only when no draw of a call keeps it is one offered anyway
+
+
+def test_a_grid_with_one_obstacle_added_in_place_matches_a_grid_built_with_it():
+    from afford.geometry.motion import OccupancyGrid, free_components
+    from tests.geometry.helpers import box
+
+    room = [box("sofa", 0.0, 0.0, 0.9, 0.4), box("wall", 0.0, 1.2, 2.5, 0.1)]
+    extra = box("crate", 1.6, 0.6, 0.3, 0.3, yaw=0.3)
+    base = OccupancyGrid(room, 6.0, 0.2, margin=0.08)
+    full = OccupancyGrid([*room, extra], 6.0, 0.2, margin=0.08)
+    free = base.free_with(extra)
+    assert np.array_equal(free, full.free)
+    labels = free_components(free)
+    # the same partition of the free cells into components as the grid's own graph
+    pairs = {(int(a), int(b)) for a, b in zip(labels[free.ravel()], full.labels[free.ravel()], strict=True)}
+    assert len({a for a, _ in pairs}) == len(pairs) == len({b for _, b in pairs})
