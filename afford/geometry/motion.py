@@ -18,6 +18,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy import ndimage
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components, dijkstra
 
@@ -37,6 +38,8 @@ log = logging.getLogger(__name__)
 _TREE_CACHE = 16  # shortest-path trees kept per grid
 _CONNECT_CELLS = 8  # at most this many nearby free cells are tried to connect start or goal
 _CONNECT_WINDOW = 0.6  # metres searched around start or goal for a free cell
+_DISTANCES: OrderedDict = OrderedDict()  # footprint distance blocks shared by grids (see below)
+_DISTANCE_CACHE = 1024
 
 
 @dataclass(frozen=True, eq=False)
@@ -108,18 +111,42 @@ class OccupancyGrid:
         clearance = np.minimum(wall_x[:, None], wall_x[None, :])
         np.minimum(clearance, cap, out=clearance)
         for poly in self._polys:
-            lo = np.floor((poly.min(axis=0) - cap - self.origin) / res).astype(int)
-            hi = np.ceil((poly.max(axis=0) + cap - self.origin) / res).astype(int)
-            lo, hi = np.clip(lo, 0, n), np.clip(hi, 0, n)
-            if np.any(hi <= lo):
+            found = self._footprint_distances(poly, n, cap)
+            if found is None:
                 continue
+            lo, hi, dist = found
+            block = clearance[lo[0] : hi[0], lo[1] : hi[1]]
+            np.minimum(block, dist, out=block)
+        return clearance
+
+    def _footprint_distances(self, poly: np.ndarray, n: int, cap: float):
+        """(lo, hi, distances): the exact distance from each cell centre in the window [lo, hi)
+        around a footprint to it (0 inside). Grids of one room share most obstacles (the streams
+        build one per set of moved objects), so these blocks are kept in a small LRU cache keyed
+        by the footprint and the grid's geometry; the cached block is the one computed here."""
+        res = self.resolution
+        key = (poly.tobytes(), n, res, self.origin, cap)
+        hit = _DISTANCES.get(key)
+        if hit is not None:
+            _DISTANCES.move_to_end(key)
+            return hit
+        lo = np.floor((poly.min(axis=0) - cap - self.origin) / res).astype(int)
+        hi = np.ceil((poly.max(axis=0) + cap - self.origin) / res).astype(int)
+        lo, hi = np.clip(lo, 0, n), np.clip(hi, 0, n)
+        if np.any(hi <= lo):
+            found = None
+        else:
             ix, iy = np.meshgrid(np.arange(lo[0], hi[0]), np.arange(lo[1], hi[1]), indexing="ij")
             pts = self.cell_centers(ix.ravel(), iy.ravel())
             dist = np.sqrt(_segment_distances_sq(pts, poly).min(axis=1))
             dist[_points_in_polygon(pts, poly)] = 0.0
-            block = clearance[lo[0] : hi[0], lo[1] : hi[1]]
-            np.minimum(block, dist.reshape(block.shape), out=block)
-        return clearance
+            dist = dist.reshape(hi[0] - lo[0], hi[1] - lo[1])
+            dist.flags.writeable = False
+            found = (lo, hi, dist)
+        _DISTANCES[key] = found
+        if len(_DISTANCES) > _DISTANCE_CACHE:
+            _DISTANCES.popitem(last=False)
+        return found
 
     def _graph(self, free: np.ndarray) -> csr_matrix:
         n, res = self.n, self.resolution
@@ -249,6 +276,26 @@ class OccupancyGrid:
                 if len(found) >= _CONNECT_CELLS:
                     break
         return found
+
+    def components_near(self, xy) -> set[int]:
+        """The free-space components (labels) the disc at xy reaches in a straight line."""
+        return {int(self.labels[c]) for c in self.cells_near(xy)}
+
+    def cells_near(self, xy) -> list[int]:
+        """Free cells (flat ids) the disc at xy reaches in a straight line, one per component."""
+        return self._connections(np.asarray(xy, dtype=float), self.radius)
+
+    def free_with(self, obstacle: ObjectState) -> np.ndarray:
+        """The free cells (n, n) once `obstacle` is added too, without building a new grid."""
+        free = self.free.copy()
+        poly = footprint(obstacle.pose, obstacle.half_extents)
+        found = self._footprint_distances(
+            poly, self.n, self.radius + self.margin + 2.0 * self.resolution
+        )
+        if found is not None:
+            lo, hi, dist = found
+            free[lo[0] : hi[0], lo[1] : hi[1]] &= dist >= self.radius + self.margin
+        return free
 
     def plan(self, start: AgentPose, goal: AgentPose) -> list[AgentPose] | None:
         """A collision-free path from start to goal, or None when start or goal is in collision or
@@ -424,3 +471,11 @@ def plan_path(
         obstacles, room_size=room_size, radius=radius, resolution=resolution, margin=margin
     )
     return grid.plan(start, goal)
+
+
+def free_components(free: np.ndarray) -> np.ndarray:
+    """Component labels (flattened; -1 where not free) of a free mask, as the grid's graph joins
+    cells: 8-connected without corner cutting, which joins exactly what 4-connectivity joins (a
+    diagonal step needs both side cells free)."""
+    labels, _ = ndimage.label(free)
+    return np.where(free, labels, -1).ravel()

@@ -8,8 +8,9 @@ import time
 from collections.abc import Iterable
 from dataclasses import dataclass
 
+from afford.planner.analysis import relevant_domain
 from afford.planner.backend import SearchBackend, SearchResult, SearchStatus
-from afford.planner.evaluate import Evaluator, FactIndex, _typed, _unify
+from afford.planner.evaluate import Evaluator, FactIndex, FactView, _typed, _unify
 from afford.planner.logic import And, Atom, Fact, Formula, to_pddl
 from afford.planner.problem import Task
 from afford.planner.solution import Stats, StreamStats
@@ -87,7 +88,8 @@ class Engine:
             if spec.is_test:
                 for atom in spec.certified:
                     self._tests_by_predicate.setdefault(atom.predicate, []).append((spec, atom))
-        self._domain_text: str | None = None
+        self._domain_texts: dict[frozenset[str], str] = {}
+        self._domain_text: str | None = None  # with a compiler (skeletons)
         self._triggers: dict[str, list[tuple[StreamSpec, int]]] = {}
         for spec in task.streams.values():
             for i, atom in enumerate(spec.domain):
@@ -219,17 +221,22 @@ class Engine:
         """Replay ``plan`` from the fluent facts in ``facts``; derived predicates evaluated on
         ``facts`` only (with test streams called on demand when ``lazy_tests``)."""
         domain = self.task.domain
-        static = FactIndex(f for f in facts if f.predicate not in self.fluents)
-        state: dict[Fact, None] = {f: None for f in facts if f.predicate in self.fluents}
+        if not isinstance(facts, FactIndex):
+            facts = FactIndex(facts)
+        static = FactView(facts, self.fluents)  # the facts as they are, without the fluents
+        tested = FactIndex()  # test results the oracle found that ``facts`` lacks
+        state: dict[Fact, None] = {
+            Fact(p, args): None for p in facts.predicates() if p in self.fluents for args in facts.rows(p)
+        }
         support: dict[Fact, None] = {}
 
         def oracle(fact: Fact) -> None:
             self.test_oracle(fact)
-            if fact in self.real:
-                static.add(fact)
+            if fact in self.real and fact not in static:
+                tested.add(fact)
 
         def evaluator() -> Evaluator:
-            return Evaluator(domain, [static, FactIndex(state)], self.task.object_types,
+            return Evaluator(domain, [static, tested, FactIndex(state)], self.task.object_types,
                              oracle=oracle if lazy_tests else None,
                              oracle_predicates=self.test_predicates,
                              optimistic=self.test_predicates if optimistic else frozenset(),
@@ -284,12 +291,10 @@ class Engine:
         limit = self.budget.max_search_calls
         if limit is not None and self.stats.search_calls >= limit:
             raise BudgetSpent(f"max_search_calls={limit} searches made")
+        facts = list(facts)
         text = self.problem_text(facts)
         self.stats.search_calls += 1
-        if self._domain_text is None:
-            self._domain_text = (self.compiler.domain_text(self.task.domain, self.test_predicates) if self.compiler
-                                 else domain_text(self.task.domain, self.test_predicates))  # fmt: skip
-        result = self.backend.search(self._domain_text, text, time_limit=self.remaining())
+        result = self.backend.search(self.domain_text(facts), text, time_limit=self.remaining())
         if self.compiler is not None:
             result = self.compiler.map_result(result)
         self.stats.search_time += result.time
@@ -297,6 +302,21 @@ class Engine:
         if result.status is SearchStatus.TIMEOUT:
             raise TimeUp
         return result
+
+    def domain_text(self, facts: list[Fact]) -> str:
+        """The search domain for a problem over ``facts``: only the actions and axioms that can
+        apply to them (``analysis.relevant_domain``), printed once per set of predicates."""
+        if self.compiler is not None:  # a compiled skeleton: its whole domain, printed once
+            if self._domain_text is None:
+                self._domain_text = self.compiler.domain_text(self.task.domain, self.test_predicates)
+            return self._domain_text
+        present = frozenset(f.predicate for f in facts)
+        text = self._domain_texts.get(present)
+        if text is None:
+            domain = relevant_domain(self.task.domain, present, self.test_predicates)
+            text = domain_text(domain, self.test_predicates)
+            self._domain_texts[present] = text
+        return text
 
     def problem_text(self, facts: Iterable[Fact]) -> str:
         domain = self.task.domain
