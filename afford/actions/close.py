@@ -2,7 +2,10 @@
 
 PDDL: ``(close ?c ?q)``. The world refuses it unless the handle of the open door is visible and
 the closing door hits neither the agent nor a movable object (afford.sim.articulated). Judged by
-the openness left. Agent positions come from ``sample-closable-position`` (afford/domain/cabinets.py).
+the openness left. Agent positions come from ``sample-closable-position`` (afford/domain/cabinets.py),
+which asks the method's sampler (``close_positions``). Learned affordance "close": as "open"
+(afford/actions/open.py), with the door open before each attempt and the handle frame taken at
+openness 1.
 """
 
 from __future__ import annotations
@@ -10,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from afford.actions.base import ActionType, Judgement
+from afford.actions.open import DoorLearning
 from afford.geometry.poses import AgentPose
 from afford.scene import Outcome
 
@@ -39,4 +43,4 @@ class Close:
         return f"close {self.cabinet}"
 
 
-ACTION = ActionType("close", Close.bind)
+ACTION = ActionType("close", Close.bind, DoorLearning("close", 1.0))

@@ -14,7 +14,24 @@ ACTIONS: dict[str, ActionType] = {
 AFFORDANCES: dict[str, Learning] = {
     a.learning.affordance: a.learning for a in ACTIONS.values() if a.learning is not None
 }
-"""Affordance name ("pickup", "drop") -> the learning part of its action, in learning order."""
+"""Affordance name ("pickup", "drop", "open", "close") -> the learning part of its action, in
+learning order."""
+
+
+def subjects(catalogue, affordance: str) -> tuple[str, ...]:
+    """The catalogue types `affordance` is learned for: the cabinet types for a part whose
+    `subject` is "cabinet" (open, close), else the object types (pickup, drop)."""
+    part = learning(affordance)
+    kinds = catalogue.cabinets if getattr(part, "subject", "object") == "cabinet" else catalogue.objects
+    return tuple(kinds)
+
+
+def learned_pairs(catalogue, types=None, affordances=None) -> list[tuple[str, str]]:
+    """The (type, affordance) pairs to learn, type-major: object types first, then cabinet types,
+    each with the affordances it has (`types` / `affordances` narrow them; default: all)."""
+    names = tuple(affordances) if affordances is not None else tuple(AFFORDANCES)
+    order = list(types) if types is not None else [*catalogue.objects, *catalogue.cabinets]
+    return [(t, a) for t in order for a in names if t in subjects(catalogue, a)]
 
 
 def bind(action) -> Step:

@@ -19,6 +19,12 @@ with no trials.
     of the two headings half a turn apart), and the hand releases as low as it can go: the lowest
     height at which the object's bottom clears the target's, and never below the hand's limit.
 
+- Open / close (cabinets; afford.affordances.careful_door): positions around the handle that the
+  careful engineer checks against what the door will do, from the perceived carcass and door boxes:
+  out of the door's swept disc (with whatever the hand may hold), the handle within the visibility
+  range and the field of view, and a clear ray from the eye to the handle past everything perceived
+  and past the hand.
+
 It never reads simulator state: no grip, centre of mass, mass or mesh; only the Observation.
 """
 
@@ -30,7 +36,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from afford.affordances.hand import HandSampler
+from afford.affordances.careful_door import door_positions
+from afford.affordances.hand import DOOR_ACTIONS, HandSampler
 from afford.config import WorldConfig
 from afford.geometry.agent import agent_for_hand, hand_point
 from afford.geometry.poses import AgentPose, Pose, wrap_angle
@@ -75,6 +82,8 @@ class CarefulSampler:
     replan_after: frozenset[str] = frozenset()  # see the module's docstring
 
     def can(self, obj: ObjectState, action: str) -> bool:
+        if action in DOOR_ACTIONS:
+            return obj.openable
         return obj.pickupable
 
     def pick_positions(
@@ -102,3 +111,9 @@ class CarefulSampler:
             c, s = math.cos(yaw), math.sin(yaw)
             hand_xy = np.array((target.x - (c * dx - s * dy), target.y - (s * dx + c * dy)))
             yield agent_for_hand(hand_xy, yaw, self.world.hand_reach), float(hand_height)
+
+    def open_positions(self, cab: ObjectState, obs: Observation, *, rng: np.random.Generator) -> Iterator[AgentPose]:
+        return door_positions(cab, obs, 0.0, self.world, rng=rng)
+
+    def close_positions(self, cab: ObjectState, obs: Observation, *, rng: np.random.Generator) -> Iterator[AgentPose]:
+        return door_positions(cab, obs, 1.0, self.world, rng=rng)

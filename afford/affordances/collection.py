@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from afford.actions import LearningRoom, learning
-from afford.actions.room import OBJECT, empty_room
+from afford.actions.room import OBJECT, empty_room, subject_kind
 from afford.config import Catalogue, WorldConfig
 from afford.seeding import Stream, rng
 
@@ -72,7 +72,7 @@ def collect(
     part = learning(action)
     if attempts <= 0:
         raise ValueError(f"attempts must be positive, got {attempts}")
-    kind = catalogue.objects[object_type]
+    kind = subject_kind(catalogue, object_type)
     world_rng, proposal_rng = generator_for(seed, object_type, action, "collect").spawn(2)
     params = np.full((attempts, part.space.dimension), np.nan)
     success = np.zeros(attempts, dtype=bool)

@@ -14,6 +14,7 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from afford.actions import subjects
 from afford.affordances.evaluation import HeldOut, held_out_success
 from afford.affordances.learning import DEFAULT_CRITERION, DEFAULT_SELECT_TRIALS, learn_model
 from afford.affordances.spaces import ACTIONS
@@ -58,6 +59,8 @@ def learning_curve(
     points = []
     for object_type in types:
         for action in actions:
+            if object_type not in subjects(catalogue, action):  # open/close: cabinet types only
+                continue
             full = collect(catalogue, object_type, action, max(sizes), seed=seed, world=world)
             hand_rate = held_out_success(hand, catalogue, object_type, action, trials=eval_trials,
                                          seed=seed, world=world)

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from afford.actions import LearningRoom, learning
-from afford.actions.room import OBJECT, WALL_MARGIN, central_half_width, empty_room
+from afford.actions.room import OBJECT, WALL_MARGIN, central_half_width, empty_room, subject_kind
 from afford.affordances.base import AffordanceSampler
 from afford.affordances.collection import generator_for
 from afford.affordances.model import AffordanceModel
@@ -66,7 +66,7 @@ def held_out_success(
 
     world = world or WorldConfig()
     part = learning(action)
-    kind = catalogue.objects[object_type]
+    kind = subject_kind(catalogue, object_type)
     world_rng, scene_rng, sampler_rng = generator_for(seed, object_type, action, purpose).spawn(3)
     a = central_half_width(world, WALL_MARGIN)
     wins = simulated = 0
@@ -75,10 +75,14 @@ def held_out_success(
         for _ in range(trials):
             x, y = scene_rng.uniform(-a, a, size=2)
             theta = scene_rng.uniform(-math.pi, math.pi) if yaw is None else float(yaw)
-            pose = Pose.from_xyz_yaw(x, y, room.half_z, theta)
-            w.set_object_pose(OBJECT, pose)
-            obs = w.perceive()
-            obj = obs.object(OBJECT)
+            if hasattr(part, "place"):  # a part whose subject stays put (a cabinet) readies the room
+                pose = None
+                obs, obj = part.place(room)
+            else:
+                pose = Pose.from_xyz_yaw(x, y, room.half_z, theta)
+                w.set_object_pose(OBJECT, pose)
+                obs = w.perceive()
+                obj = obs.object(OBJECT)
             if sampler.can(obj, action):
                 ok = bool(part.trial(room, sampler, obj, pose, obs, rng=sampler_rng))
                 wins += ok

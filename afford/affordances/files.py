@@ -207,7 +207,7 @@ def load_models(
     models: dict[tuple[str, str], AffordanceModel] = {}
     stale: dict[str, list[str]] = {}
     for object_type, action in keys:
-        if object_type not in catalogue.objects:
+        if object_type not in catalogue.objects and object_type not in catalogue.cabinets:
             log.warning("%s: model for %r, which the catalogue does not have; ignored", models_dir, object_type)
             continue
         model = read_model(models_dir, object_type, action)

@@ -2,8 +2,15 @@
 
 Each draw is a parameter vector in the object's own planar frame (see ``models.SPACES``). It is
 mapped to the world through the object's pose as perceived now (pickup) or through the target
-pose (drop; hand height = target z + dz). The sampler sees only the Observation and ObjectState it
-is given: never the simulator, never the catalogue's grip.
+pose (drop; hand height = target z + dz). Open / close draws are agent poses in the planar frame of
+the cabinet's handle (afford.geometry.door.handle_frame, at openness 0 for open and 1 for close),
+mapped to the world through the cabinet and door as perceived now; the models are per cabinet type.
+The sampler sees only the Observation and ObjectState it is given: never the simulator, never the
+catalogue's grip.
+
+A type with no model for an action (e.g. a cabinet type `afford learn` never saw) is treated as
+unable to do it, with one warning, for pickup, drop, open and close alike: the stream then proposes
+nothing and the planner looks for another way, or fails.
 """
 
 from __future__ import annotations
@@ -14,8 +21,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from afford.affordances.hand import DOOR_ACTIONS
 from afford.affordances.model import AffordanceModel
 from afford.config import WorldConfig
+from afford.geometry.door import cabinet_parts, from_handle_frame
 from afford.geometry.poses import AgentPose, Pose, planar_to_world
 from afford.scene import ObjectState, Observation
 
@@ -44,7 +53,8 @@ class LearnedSampler:
 
     def can(self, obj: ObjectState, action: str) -> bool:
         model = self._model(obj.type, action)
-        return obj.pickupable and model is not None and model.possible
+        able = obj.openable if action in DOOR_ACTIONS else obj.pickupable
+        return able and model is not None and model.possible
 
     def _draws(self, obj: ObjectState, action: str, rng: np.random.Generator) -> Iterator[np.ndarray]:
         model = self._model(obj.type, action)
@@ -88,6 +98,19 @@ class LearnedSampler:
             yield agent, hand_height
 
 
+    def _door_positions(self, cab: ObjectState, obs: Observation, action: str, openness: float,
+                        rng: np.random.Generator) -> Iterator[AgentPose]:
+        _, door = cabinet_parts(obs, cab.name)
+        for dx, dy, dyaw in self._draws(cab, action, rng):
+            yield from_handle_frame(AgentPose(float(dx), float(dy), float(dyaw)), cab, door, openness)
+
+    def open_positions(self, cab: ObjectState, obs: Observation, *, rng: np.random.Generator) -> Iterator[AgentPose]:
+        return self._door_positions(cab, obs, "open", 0.0, rng)
+
+    def close_positions(self, cab: ObjectState, obs: Observation, *, rng: np.random.Generator) -> Iterator[AgentPose]:
+        return self._door_positions(cab, obs, "close", 1.0, rng)
+
+
 @dataclass(frozen=True)
 class GenericSampler(LearnedSampler):
     """The learned sampler of the generic models (one per action, over object types): draws for
@@ -98,9 +121,14 @@ class GenericSampler(LearnedSampler):
     name: str = "learned-generic"
 
     def can(self, obj: ObjectState, action: str) -> bool:
+        if action in DOOR_ACTIONS:  # no generic door model: the per-type cabinet models, if given
+            return LearnedSampler.can(self, obj, action)
         return obj.pickupable and action in self.generic
 
     def _draws(self, obj: ObjectState, action: str, rng: np.random.Generator) -> Iterator[np.ndarray]:
+        if action in DOOR_ACTIONS:
+            yield from LearnedSampler._draws(self, obj, action, rng)
+            return
         from afford.affordances.generic import perceived_features
 
         model = self.generic.get(action)

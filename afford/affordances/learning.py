@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from afford.actions import subjects
 from afford.affordances.files import read_model, save_model, stale_reasons
 from afford.affordances.kde import min_points, scott_factor
 from afford.affordances.model import AffordanceModel, ModelError, fit_model
@@ -59,8 +60,10 @@ def missing_models(
     """The (type, action) pairs of the catalogue whose model in `models_dir` is absent, unreadable
     or stale."""
     out = []
-    for object_type in catalogue.objects:
+    for object_type in [*catalogue.objects, *catalogue.cabinets]:
         for action in ACTIONS:
+            if object_type not in subjects(catalogue, action):  # open/close: cabinet types only
+                continue
             try:
                 model = read_model(models_dir, object_type, action)
             except ModelError:
@@ -100,8 +103,10 @@ def learn_models(
     from afford.affordances.collection import collect  # pybullet: only when learning
 
     models = []
-    for object_type in types if types is not None else catalogue.objects:
+    for object_type in types if types is not None else [*catalogue.objects, *catalogue.cabinets]:
         for action in actions:
+            if object_type not in subjects(catalogue, action):  # open/close: cabinet types only
+                continue
             if on_stage is not None:
                 on_stage(object_type, action, "collecting")
             data = collect(catalogue, object_type, action, attempts, seed=seed,
@@ -272,7 +277,8 @@ def learn_generic(
     from afford.affordances.generic import fit_generic, perceived_features, save_generic
 
     world = world or WorldConfig()
-    types = list(types if types is not None else catalogue.objects)
+    types = [t for t in (types if types is not None else catalogue.objects) if t in catalogue.objects]
+    actions = [a for a in actions if subjects(catalogue, a) == tuple(catalogue.objects)]  # not open/close
     features = {t: perceived_features(perceived_type(catalogue, t, world)) for t in types}
     models = {}
     for action in actions:

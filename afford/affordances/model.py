@@ -37,7 +37,8 @@ def _digest(obj) -> str:
 
 
 def type_digest(catalogue: Catalogue, object_type: str) -> str:
-    return _digest(catalogue.objects[object_type].model_dump(mode="json"))
+    kind = catalogue.objects.get(object_type) or catalogue.cabinets[object_type]  # open/close: cabinets
+    return _digest(kind.model_dump(mode="json"))
 
 
 def world_digest(world: WorldConfig) -> str:

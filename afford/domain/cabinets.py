@@ -5,40 +5,33 @@ sample-closable-position), agent positions for reaching into an open cabinet
 
 Everything here reads the Observation only: a cabinet is perceived as its carcass box
 (`openable`, `openness`, its yaw = the way its front faces) and its door as a box named
-``<cabinet>_door``. The door's geometry follows from these two boxes: it hangs on a vertical hinge
-at the front's -y edge and turns outwards by up to DOOR_TURN (AI2-Thor's openness 1 = a right angle).
+``<cabinet>_door``; the door's geometry follows from these two boxes (afford.geometry.door).
 
-The open/close/reach-in proposals are the hand-designed ones, shared by every method (learned
-open/close models are not implemented): a ring around the handle, facing it, on the outer side of
-the door, and clear of the door's whole swing.
+The open and close positions are the method's (``sampler.open_positions`` / ``close_positions``:
+hand, careful or learned, afford/affordances/), filtered by the test every method shares: the
+agent's disc is clear of everything perceived, the door where it will be when the action starts
+included. A sampler that cannot operate a cabinet (``sampler.can(cabinet, "open")`` false, e.g. the
+learned sampler with no model for its type) makes the stream propose nothing. The reach-in
+proposals are hand-designed and shared by every method: in front of the opening, with a line of
+sight through it.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
 
-from afford.geometry.collision import agent_collides, path_collides
-from afford.geometry.poses import AgentPose, Pose, quaternion_from_yaw
+from afford.geometry.collision import path_collides
+from afford.geometry.door import DOOR_TURN, HANDLE_INSET, door_at, door_name, frame, handle_at
+from afford.geometry.poses import AgentPose, Pose
 from afford.scene import ObjectState, Observation
 
-DOOR_TURN = math.pi / 2  # rad the door turns between openness 0 and 1
-HANDLE_INSET = 0.05  # m from the door's free edge to its handle (the handle is on the outer face)
-SWING_SAMPLES = 7  # door poses checked along a swing
-RING = (0.5, 1.3)  # m from the handle: where the hand design stands to open or close
+__all__ = ["DOOR_TURN", "HANDLE_INSET", "CabinetStreams", "cabinets", "contains", "door_at", "door_name",
+           "facts", "handle_at", "stream_map"]
+
 REACH_IN = (0.35, 0.9)  # m in front of the opening: where it stands to pick from inside
 VIEW_MARGIN = 0.05  # m kept inside the visibility range
-SWING_CLEARANCE = 0.05  # m between the agent's disc and the swinging door
-# Held objects hide what lies behind them (AI2-Thor: the hand is always in the camera's view), and
-# the eye looks down on a handle over the hand. So the agent faces the handle turned by this much
-# to one side, and the ray to the handle passes beside whatever it holds (within a 90 deg view).
-ASIDE = (math.radians(30), math.radians(40))
-
-
-def door_name(cabinet: str) -> str:
-    return f"{cabinet}_door"
 
 
 def cabinets(obs: Observation) -> list[ObjectState]:
@@ -46,34 +39,7 @@ def cabinets(obs: Observation) -> list[ObjectState]:
 
 
 def _frame(cab: ObjectState):
-    c, s = math.cos(cab.pose.yaw), math.sin(cab.pose.yaw)
-    return np.array(cab.pose.xy), np.array(((c, -s), (s, c)))
-
-
-def door_at(cab: ObjectState, door: ObjectState, openness: float) -> ObjectState:
-    """The door's box at `openness`, from the perceived cabinet and door boxes."""
-    hx, hy, _ = cab.half_extents
-    t = door.half_extents[0]
-    origin, rot = _frame(cab)
-    a = -openness * DOOR_TURN
-    hinge = np.array((hx + t, -hy))
-    centre = hinge + np.array((-math.sin(a) * hy, math.cos(a) * hy))
-    xy = origin + rot @ centre
-    pose = Pose((float(xy[0]), float(xy[1]), door.pose.z), quaternion_from_yaw(cab.pose.yaw + a))
-    return dataclasses.replace(door, pose=pose)
-
-
-def handle_at(cab: ObjectState, door: ObjectState, openness: float) -> tuple[np.ndarray, np.ndarray]:
-    """(handle point in x-y, the door's outward normal) at `openness`."""
-    hx, hy, _ = cab.half_extents
-    t = door.half_extents[0]
-    origin, rot = _frame(cab)
-    a = -openness * DOOR_TURN
-    along = 2 * hy - HANDLE_INSET
-    hinge = np.array((hx + t, -hy))
-    point = hinge + np.array((-math.sin(a) * along + math.cos(a) * t, math.cos(a) * along + math.sin(a) * t))
-    normal = rot @ np.array((math.cos(a), math.sin(a)))
-    return origin + rot @ point, normal
+    return frame(cab)
 
 
 def contains(cab: ObjectState, obj: ObjectState) -> bool:
@@ -105,43 +71,31 @@ class CabinetStreams:
         obs = self.ctx.obs
         return obs.object(c), obs.object(door_name(c))
 
-    def _clear_of_swing(self, q: AgentPose, cab: ObjectState, door: ObjectState) -> bool:
-        r = self.ctx.world.agent_radius + SWING_CLEARANCE
-        swing = [door_at(cab, door, s) for s in np.linspace(0.0, 1.0, SWING_SAMPLES)]
-        return not agent_collides(q, swing, radius=r)
-
     def _others(self, c: str) -> list[ObjectState]:
         return [o for o in self.ctx.obs.objects if o.name != door_name(c)]
 
-    def _at_handle(self, c: str, openness: float):
-        """Endless agent poses facing the handle (door at `openness`, turned ASIDE) from its outer
-        side, within the visibility range, clear of the door's swing and of everything perceived."""
+    def _operable(self, c: str, action: str, openness: float, positions):
+        """The method's positions for `action` on `c`, each clear of everything perceived and of
+        the door at `openness` (where it is when the action starts): at most `max_draws` candidates
+        per call, then None for this call."""
         cab, door = self._parts(c)
-        handle, normal = handle_at(cab, door, openness)
-        reach = min(RING[1], self.ctx.world.visibility_range - VIEW_MARGIN)
-        obstacles = self._others(c)
-        rng = self.ctx.rng
+        if not self.ctx.sampler.can(cab, action):
+            return
+        obstacles = self._others(c) + [door_at(cab, door, openness)]
+        candidates = positions(cab, self.ctx.obs, rng=self.ctx.rng)
         while True:
             found = None
-            for _ in range(self.ctx.max_draws):
-                radius = rng.uniform(RING[0], reach)
-                angle = rng.uniform(-math.pi, math.pi)
-                offset = np.array((math.cos(angle), math.sin(angle)))
-                if offset @ normal < 0.2:  # behind the door, or edge-on: the door hides its handle
-                    continue
-                x, y = handle + radius * offset
-                aside = rng.choice((-1.0, 1.0)) * rng.uniform(*ASIDE)
-                q = AgentPose(float(x), float(y), float(math.atan2(-offset[1], -offset[0]) + aside))
-                if self._clear_of_swing(q, cab, door) and self.ctx.conf_free(q, obstacles):
+            for _, q in zip(range(self.ctx.max_draws), candidates, strict=False):
+                if self.ctx.conf_free(q, obstacles):
                     found = (q,)
                     break
             yield found
 
     def sample_openable_position(self, c: str):
-        yield from self._at_handle(c, 0.0)
+        yield from self._operable(c, "open", 0.0, self.ctx.sampler.open_positions)
 
     def sample_closable_position(self, c: str):
-        yield from self._at_handle(c, 1.0)
+        yield from self._operable(c, "close", 1.0, self.ctx.sampler.close_positions)
 
     def sample_reach_in_position(self, o: str, p: Pose, c: str):
         """Endless agent poses in front of the opening, facing the object, within range, with a
