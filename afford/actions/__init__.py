@@ -6,7 +6,7 @@ names ("pickup", "drop", "open", "close") to the learning parts. The PDDL schema
 """
 
 from afford.actions.base import ActionType, Judgement, Learning, LearningRoom, Step
-from afford.actions.registry import ACTIONS, AFFORDANCES, bind, learned_pairs, learning, subjects
+from afford.actions.registry import ACTIONS, AFFORDANCES, bind, learning, subjects
 from afford.actions.space import ActionSpace
 
 __all__ = [
@@ -19,7 +19,6 @@ __all__ = [
     "LearningRoom",
     "Step",
     "bind",
-    "learned_pairs",
     "learning",
     "subjects",
 ]

@@ -26,14 +26,6 @@ def subjects(catalogue, affordance: str) -> tuple[str, ...]:
     return tuple(kinds)
 
 
-def learned_pairs(catalogue, types=None, affordances=None) -> list[tuple[str, str]]:
-    """The (type, affordance) pairs to learn, type-major: object types first, then cabinet types,
-    each with the affordances it has (`types` / `affordances` narrow them; default: all)."""
-    names = tuple(affordances) if affordances is not None else tuple(AFFORDANCES)
-    order = list(types) if types is not None else [*catalogue.objects, *catalogue.cabinets]
-    return [(t, a) for t in order for a in names if t in subjects(catalogue, a)]
-
-
 def bind(action) -> Step:
     """The typed step of a plan's Action (a step the world refuses if no module knows it)."""
     kind = ACTIONS.get(action.name)

@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from afford.actions import AFFORDANCES
 from afford.affordances.kde import circular_mean, min_points, scott_factor
 from afford.affordances.model import ModelError
 from afford.affordances.spaces import SPACES
@@ -205,8 +206,10 @@ def read_generic(models_dir: Path, action: str) -> GenericModel:
 
 
 def load_generic(models_dir: Path, actions: Sequence[str] | None = None) -> dict[str, GenericModel]:
-    """The generic models in `models_dir` by action (every learned affordance by default)."""
-    return {a: read_generic(models_dir, a) for a in (actions if actions is not None else SPACES)}
+    """The generic models in `models_dir` by action (every learned affordance of objects by default:
+    open/close are learned per cabinet type only)."""
+    objects = [a for a in SPACES if getattr(AFFORDANCES[a], "subject", "object") == "object"]
+    return {a: read_generic(models_dir, a) for a in (actions if actions is not None else objects)}
 
 
 def weight_entropy(model: GenericModel, features: np.ndarray) -> float:

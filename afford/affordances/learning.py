@@ -233,7 +233,7 @@ def ensure_models(
     models_dir = default_models_dir()
     todo = missing_models(models_dir, catalogue, world)
     if todo:
-        types = sorted({t for t, _ in todo}, key=list(catalogue.objects).index)
+        types = sorted({t for t, _ in todo}, key=[*catalogue.objects, *catalogue.cabinets].index)
         n = attempts or DEFAULT_ATTEMPTS
         msg = (
             f"learning affordance models for {', '.join(types)} into {models_dir} "

@@ -33,5 +33,19 @@ def make_sampler(method: str, *, world: WorldConfig, models_dir: Path | str | No
 
         if models_dir is None:
             raise ConfigError("the learned-generic method needs a models directory")
-        return GenericSampler({}, world, generic=load_generic(Path(models_dir)))
+        return GenericSampler(_door_models(Path(models_dir)), world, generic=load_generic(Path(models_dir)))
     raise ConfigError(f"unknown method {method!r} (choose from: {', '.join(METHODS)})")
+
+
+def _door_models(models_dir: Path) -> dict:
+    """The per-cabinet-type open/close models in `models_dir` (none: the generic sampler cannot
+    open a cabinet, as the learned one without them)."""
+    from afford.affordances.files import load_models
+    from afford.affordances.model import ModelError
+    from afford.config import load_catalogue
+
+    try:
+        models = load_models(models_dir, load_catalogue())
+    except ModelError:
+        return {}
+    return {k: m for k, m in models.items() if k[1] in ("open", "close")}

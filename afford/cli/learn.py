@@ -10,6 +10,7 @@ import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
+from afford.actions import subjects
 from afford.affordances.models import (
     ACTIONS,
     CRITERIA,
@@ -43,7 +44,7 @@ def _sizes(text: str) -> tuple[int, ...]:
 @app.command()
 def learn(
     catalogue: Path | None = typer.Option(None, "--catalogue", help="Object catalogue YAML (default: afford/configs/objects.yaml)."),
-    objects: str | None = typer.Option(None, "--objects", help="Comma-separated object types (default: all in the catalogue)."),
+    objects: str | None = typer.Option(None, "--objects", help="Comma-separated object or cabinet types (default: all in the catalogue; cabinets learn open/close)."),
     attempts: int = typer.Option(DEFAULT_ATTEMPTS, "--attempts", "-n", help="Random attempts per (type, action)."),
     out: Path | None = typer.Option(None, "--out", "-o", help="Models directory (default: $AFFORD_MODELS or models/)."),
     seed: int = typer.Option(0, "--seed", "-s", help="Seed of the collection, the selection and the evaluation."),
@@ -74,14 +75,14 @@ def learn(
         cat = load_catalogue(catalogue)
     except ConfigError as exc:
         raise fail(str(exc)) from None
-    types = list(cat.objects)
+    types = [*cat.objects, *cat.cabinets]
     if objects is not None:
         types = [t.strip() for t in objects.split(",") if t.strip()]
-        unknown = [t for t in types if t not in cat.objects]
+        unknown = [t for t in types if t not in cat.objects and t not in cat.cabinets]
         if unknown or not types:
             raise fail(
                 f"unknown object type(s) {', '.join(unknown) or '(none given)'} "
-                f"(catalogue has: {', '.join(cat.objects)})"
+                f"(catalogue has: {', '.join([*cat.objects, *cat.cabinets])})"
             )
         types = list(dict.fromkeys(types))
     out = out or default_models_dir()
@@ -102,7 +103,8 @@ def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials,
     collections: dict = {}
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
     with Progress(*columns, console=err_console, transient=False) as progress:
-        bar = progress.add_task("collecting", total=len(types) * len(ACTIONS) * attempts)
+        pairs = sum(t in subjects(cat, a) for t in types for a in ACTIONS)  # open/close: cabinets only
+        bar = progress.add_task("collecting", total=pairs * attempts)
 
         def on_stage(object_type: str, action: str, stage: str) -> None:
             progress.update(bar, description=f"{object_type} {action}: {stage}")
@@ -232,7 +234,8 @@ def _curve(cat, types, sizes, out, seed, trials, criterion, select_trials) -> No
     start = time.perf_counter()
     columns = (TextColumn("learning curve"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
     with Progress(*columns, console=err_console) as progress:
-        task = progress.add_task("curve", total=len(types) * len(ACTIONS) * len(sizes))
+        pairs = sum(t in subjects(cat, a) for t in types for a in ACTIONS)
+        task = progress.add_task("curve", total=pairs * len(sizes))
         points = learning_curve(cat, types, sizes=sizes, seed=seed, eval_trials=trials,
                                 criterion=criterion, select_trials=select_trials,
                                 on_step=lambda: progress.advance(task))

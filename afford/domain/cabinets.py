@@ -9,8 +9,8 @@ Everything here reads the Observation only: a cabinet is perceived as its carcas
 
 The open and close positions are the method's (``sampler.open_positions`` / ``close_positions``:
 hand, careful or learned, afford/affordances/), filtered by the test every method shares: the
-agent's disc is clear of everything perceived, the door where it will be when the action starts
-included. A sampler that cannot operate a cabinet (``sampler.can(cabinet, "open")`` false, e.g. the
+agent's disc is clear of everything perceived and of the door where the action starts and ends it
+(the swing in between is the method's to judge: the hand design ignores it, careful checks it). A sampler that cannot operate a cabinet (``sampler.can(cabinet, "open")`` false, e.g. the
 learned sampler with no model for its type) makes the stream propose nothing. The reach-in
 proposals are hand-designed and shared by every method: in front of the opening, with a line of
 sight through it.
@@ -76,12 +76,13 @@ class CabinetStreams:
 
     def _operable(self, c: str, action: str, openness: float, positions):
         """The method's positions for `action` on `c`, each clear of everything perceived and of
-        the door at `openness` (where it is when the action starts): at most `max_draws` candidates
-        per call, then None for this call."""
+        the door where it is when the action starts (`openness`) and where it ends (1 - openness;
+        the swing in between is the method's to judge): at most `max_draws` candidates per call,
+        then None for this call."""
         cab, door = self._parts(c)
         if not self.ctx.sampler.can(cab, action):
             return
-        obstacles = self._others(c) + [door_at(cab, door, openness)]
+        obstacles = self._others(c) + [door_at(cab, door, openness), door_at(cab, door, 1.0 - openness)]
         candidates = positions(cab, self.ctx.obs, rng=self.ctx.rng)
         while True:
             found = None

@@ -3,7 +3,7 @@ import re
 import numpy as np
 import pytest
 
-from afford.actions import ACTIONS, AFFORDANCES, bind
+from afford.actions import ACTIONS, AFFORDANCES, bind, subjects
 from afford.actions.drop import Drop
 from afford.config import load_catalogue
 from afford.domain.problem import DOMAIN_PDDL
@@ -18,9 +18,15 @@ def test_every_action_of_the_domain_has_a_module_and_no_other():
     assert sorted(names) == sorted(ACTIONS)
 
 
-def test_learned_affordances_are_pickup_then_drop():
-    assert list(AFFORDANCES) == ["pickup", "drop"]
-    assert [AFFORDANCES[a].space.dimension for a in AFFORDANCES] == [3, 4]
+def test_learned_affordances_are_pickup_drop_open_close():
+    assert list(AFFORDANCES) == ["pickup", "drop", "open", "close"]
+    assert [AFFORDANCES[a].space.dimension for a in AFFORDANCES] == [3, 4, 3, 3]
+
+
+def test_open_and_close_are_learned_for_cabinet_types_and_pickup_drop_for_objects():
+    cat = load_catalogue()
+    assert subjects(cat, "open") == subjects(cat, "close") == tuple(cat.cabinets) == ("cabinet", "glasscabinet")
+    assert subjects(cat, "pickup") == subjects(cat, "drop") == tuple(cat.objects)
 
 
 def test_a_drop_binds_its_arguments_by_name():

@@ -4,6 +4,7 @@ certifies when executed (the streams read only the Observation)."""
 import numpy as np
 import pytest
 
+from afford.affordances.careful import CarefulSampler
 from afford.affordances.hand import HandSampler
 from afford.config import WorldConfig, load_catalogue
 from afford.domain import cabinets
@@ -21,8 +22,8 @@ def _task4(seed, distractors=20):
     return generate(config, CATALOGUE, seed=seed)
 
 
-def _streams(obs, seed=1):
-    ctx = StreamContext(obs=obs, sampler=HandSampler(WORLD), world=WORLD, regions={},
+def _streams(obs, seed=1, sampler=None):
+    ctx = StreamContext(obs=obs, sampler=sampler or CarefulSampler(WORLD), world=WORLD, regions={},
                         rng=np.random.default_rng(seed))
     return cabinets.CabinetStreams(ctx)
 
@@ -32,7 +33,7 @@ def _draws(gen, n):
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
-def test_open_reach_in_and_close_positions_work_when_executed(seed):
+def test_careful_open_reach_in_and_close_positions_work_when_executed(seed):
     # Bodies are put back by teleporting (World.restore after a pickup leaves the broadphase stale).
     inst = _task4(seed)
     cab = inst.cabinets[0]
@@ -68,7 +69,7 @@ def test_open_reach_in_and_close_positions_work_when_executed(seed):
                 continue
             w.set_agent(opens[0])
             assert w.open_object(cab).ok
-        assert len(failures) <= 1, failures
+        assert failures == []
 
 
 def _closer(w, s, cab):
@@ -104,3 +105,42 @@ def test_a_path_through_the_open_door_fails_the_door_test():
     away = Trajectory((AgentPose(door.pose.x - 0.5, door.pose.y + 2.0, 0.0),
                        AgentPose(door.pose.x + 0.5, door.pose.y + 2.0, 0.0)))
     assert s.test_cfree_traj_door(away, cab)
+
+
+class _Recording:
+    """A sampler that proposes the poses it is given and records what the streams asked."""
+
+    name = "recording"
+
+    def __init__(self, poses, able=True):
+        self.poses, self.able, self.asked = list(poses), able, []
+
+    def can(self, obj, action):
+        self.asked.append(("can", obj.name, action))
+        return self.able
+
+    def open_positions(self, cab, obs, *, rng):
+        self.asked.append(("open", cab.name))
+        return iter(self.poses)
+
+    def close_positions(self, cab, obs, *, rng):
+        self.asked.append(("close", cab.name))
+        return iter(self.poses)
+
+
+def test_the_open_and_close_streams_propose_the_methods_positions_that_pass_the_shared_test():
+    from afford.geometry.poses import AgentPose
+
+    inst = _task4(0, distractors=0)
+    cab = inst.cabinets[0]
+    with World(inst.scene, CATALOGUE, WORLD, rng=np.random.default_rng(0)) as w:
+        obs = w.perceive()
+    good = _draws(_streams(obs, sampler=HandSampler(WORLD)).sample_openable_position(cab), 3)
+    inside = AgentPose(obs.object(cab).pose.x, obs.object(cab).pose.y, 0.0)  # in the carcass: refused
+    for stream, kind in (("sample_openable_position", "open"), ("sample_closable_position", "close")):
+        fake = _Recording([inside, *good])
+        out = getattr(_streams(obs, sampler=fake), stream)(cab)
+        assert next(out) == (good[0],) and next(out) == (good[1],)
+        assert fake.asked[:2] == [("can", cab, kind), (kind, cab)]
+        unable = _Recording(good, able=False)
+        assert list(getattr(_streams(obs, sampler=unable), stream)(cab)) == []  # proposes nothing
