@@ -34,6 +34,6 @@ def test_a_missing_path_is_named_with_the_shipped_names(tmp_path):
 
 
 def test_the_package_ships_every_default_config():
-    assert shipped_configs("experiments") == ["paper", "precise", "sensitivity", "smoke"]
+    assert shipped_configs("experiments") == ["cabinets", "paper", "precise", "sensitivity", "smoke"]
     assert shipped_configs("tasks") == ["task1", "task2", "task3", "task4", "task5"]
     assert (CONFIG_DIR / "objects.yaml").is_file()
