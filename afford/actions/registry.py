@@ -14,7 +14,16 @@ ACTIONS: dict[str, ActionType] = {
 AFFORDANCES: dict[str, Learning] = {
     a.learning.affordance: a.learning for a in ACTIONS.values() if a.learning is not None
 }
-"""Affordance name ("pickup", "drop") -> the learning part of its action, in learning order."""
+"""Affordance name ("pickup", "drop", "open", "close") -> the learning part of its action, in
+learning order."""
+
+
+def subjects(catalogue, affordance: str) -> tuple[str, ...]:
+    """The catalogue types `affordance` is learned for: the cabinet types for a part whose
+    `subject` is "cabinet" (open, close), else the object types (pickup, drop)."""
+    part = learning(affordance)
+    kinds = catalogue.cabinets if getattr(part, "subject", "object") == "cabinet" else catalogue.objects
+    return tuple(kinds)
 
 
 def bind(action) -> Step:
