@@ -506,6 +506,7 @@ class World:
         p.restoreState(snap.state_id, physicsClientId=self._client)
         for cab in self._cabinets.values():  # restoreState leaves links' collision transforms stale
             A.set_openness(self._client, cab, A.openness(self._client, cab))
+        self._refresh_broadphase()
         for body in self._bodies.values():
             if body.movable:
                 if body.body_id in snap.awake:
@@ -525,6 +526,20 @@ class World:
             p.changeConstraint(self._constraint, maxForce=HOLD_FORCE, physicsClientId=self._client)
         else:
             self._hand_height = snap.hand_height
+
+    def _refresh_broadphase(self) -> None:
+        """restoreState puts bodies back without updating their broadphase AABBs, and a collision
+        pass updates only the AABBs of active colliders: until a restored body moved again, overlap
+        queries and rays (hence collision checks and visibility) found it where it was before the
+        restore. Re-setting each movable body's velocity to its own restored value activates its
+        collider (changeDynamics' wake-up does not); one collision pass (no integration: poses and
+        velocities untouched) then updates every AABB. The caller re-applies the sleep states."""
+        c = self._client
+        for body in self._bodies.values():
+            if body.movable:
+                lin, ang = p.getBaseVelocity(body.body_id, physicsClientId=c)
+                p.resetBaseVelocity(body.body_id, lin, ang, physicsClientId=c)
+        p.performCollisionDetection(physicsClientId=c)
 
     # ---- rendering ----------------------------------------------------------------------
     def add_marker(self, pose: Pose, half_extents, rgba=(0.2, 0.8, 0.3, 0.5)) -> int:

@@ -125,3 +125,18 @@ def test_body_resting_on_a_teleported_one_falls(make_world, specs):
     world.set_object_pose("crate", Pose.from_xyz_yaw(-2.0, -2.0, 0.125))
     world.settle()
     assert abs(world.object_pose("cube").z - 0.05) < 3e-3
+
+
+def test_restore_after_a_pickup_updates_the_broadphase(make_world, specs):
+    """restoreState moves bodies back without refreshing the broadphase: a restored scene must
+    still report the collisions (and block the rays) of the restored poses, not the old ones."""
+    world = make_world([specs.obj("o0", "crate", 1.0, 0.0)], agent=AgentPose(0.3, 0.0, 0.0))
+    world.settle()
+    snap = world.snapshot()
+    assert world.pickup("o0").ok  # the crate jumps to the hand (its AABB with it)
+    world.set_agent(AgentPose(-2.0, -2.0, 0.0))  # the crate rides along, far from where it was
+    world.restore(snap)
+    assert world.holding is None
+    assert world.agent_collisions(AgentPose(1.0, 0.0, 0.0)) == ["o0"]  # on the restored crate
+    assert world.agent_collisions(AgentPose(-2.0 + 0.6, -2.0, 0.0)) == []  # where the hand was
+
