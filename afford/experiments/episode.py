@@ -26,15 +26,14 @@ from pathlib import Path
 import numpy as np
 
 from afford.affordances.base import replan_after
-from afford.affordances.registry import make_sampler
-from afford.config import load_catalogue
 from afford.domain.execution import Execution, StepRecord, describe, execute_step
 from afford.domain.problem import build_problem
+from afford.experiments import resources
 from afford.experiments.budget import remaining
 from afford.experiments.types import EpisodeResult, EpisodeSpec
 from afford.seeding import Stream, rng
 from afford.tasks import generate, judge, task_of
-from afford.tasks.config import TaskInstance, load_task, task_config_path
+from afford.tasks.config import TaskInstance, task_config_path
 
 MAX_METHOD_REPLANS = 8  # replans a method may ask for in one episode (a bound, not a budget)
 
@@ -181,13 +180,14 @@ def play_episode(
     from afford.sim import World
 
     t0 = time.perf_counter()
-    catalogue = load_catalogue()
-    config = load_task(config_path or task_config_path(spec.task), catalogue)
+    catalogue = resources.catalogue()
+    config = resources.task_config(config_path or task_config_path(spec.task))
     config = episode_config(config, spec)
     instance = generate(config, catalogue, seed=spec.seed)
     world_rng, sampler_rng = episode_rngs(spec)
-    sampler = make_sampler(spec.method, world=config.world, models_dir=spec.models_dir)
-    with World(instance.scene, catalogue, config.world, rng=world_rng) as world:
+    sampler = resources.sampler(spec.method, world=config.world, models_dir=spec.models_dir)
+    with World(instance.scene, catalogue, config.world, rng=world_rng,
+               client=resources.physics_client()) as world:
         obs = world.perceive()
         scene_time = time.perf_counter() - t0
         if frames is not None:

@@ -66,15 +66,24 @@ class World:
         config: WorldConfig = DEFAULT_CONFIG,
         *,
         rng: np.random.Generator,
+        client: PhysicsClient | None = None,
     ) -> None:
+        """With `client` (a worker's reused connection, see PhysicsClient) the World resets that
+        client's simulation and builds on it, which gives the same world as a new connection
+        (body ids, engine parameters, physics bit for bit) without the cost of connecting; closing
+        the World then leaves the connection open for the next one."""
         self.config = config
         self.catalogue = catalogue
         self.scene = scene
         self.room_size = float(scene.room_size)
         self._rng = rng
-        with silenced_fds():
-            self._client = p.connect(p.DIRECT)
-        self._disconnect = weakref.finalize(self, _disconnect, self._client)
+        if client is None:
+            with silenced_fds():
+                self._client = p.connect(p.DIRECT)
+            self._disconnect = weakref.finalize(self, _disconnect, self._client)
+        else:
+            self._client = client.lease(self)
+            self._disconnect = weakref.finalize(self, client.release, self._client)
         self._bodies: dict[str, B.Body] = {}
         self._by_id: dict[int, B.Body] = {}
         self._held: str | None = None
@@ -574,6 +583,36 @@ def _catalogue_entry(entries: dict, spec, what: str):
             f"{what} {spec.name!r}: unknown type {spec.type!r} (catalogue has: {', '.join(sorted(entries))})"
         )
     return kind
+
+
+class PhysicsClient:
+    """One pybullet DIRECT connection reused by the Worlds built one after another in a process
+    (an evaluation worker): connecting costs ~50-70 ms, resetting an existing connection much
+    less. One World at a time holds it; a new World resets the simulation (every body, constraint
+    and saved state is removed, engine parameters back to their defaults) and sets its own."""
+
+    def __init__(self) -> None:
+        self._id: int | None = None
+        self._holder: weakref.ref | None = None
+
+    def lease(self, world: World) -> int:
+        if self._holder is not None and self._holder() is not None and not self._holder().closed:
+            raise RuntimeError("this physics client is in use by another open World")
+        if self._id is None or not p.isConnected(physicsClientId=self._id):
+            with silenced_fds():
+                self._id = p.connect(p.DIRECT)
+        else:
+            p.resetSimulation(physicsClientId=self._id)
+        self._holder = weakref.ref(world)
+        return self._id
+
+    def release(self, client: int) -> None:
+        self._holder = None
+
+    def close(self) -> None:
+        if self._id is not None:
+            _disconnect(self._id)
+        self._id = None
 
 
 def _disconnect(client: int) -> None:

@@ -39,7 +39,7 @@ class _CarefulHand(HandSampler):
 
 
 def test_a_method_can_ask_to_replan_after_a_successful_pickup(monkeypatch):
-    monkeypatch.setattr(episode, "make_sampler", lambda method, **kw: _CarefulHand(kw["world"]))
+    monkeypatch.setattr(episode.resources, "sampler", lambda method, **kw: _CarefulHand(kw["world"]))
     careful = episode.run_episode(EpisodeSpec(task=1, distractors=0, method="hand", run=0, seed=0))
     assert careful.method_replans == 1 and careful.replans == 0
     assert [p.split()[0] for p in careful.plan] == ["move", "pick", "move", "drop"]

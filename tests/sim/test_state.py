@@ -140,3 +140,46 @@ def test_restore_after_a_pickup_updates_the_broadphase(make_world, specs):
     assert world.agent_collisions(AgentPose(1.0, 0.0, 0.0)) == ["o0"]  # on the restored crate
     assert world.agent_collisions(AgentPose(-2.0 + 0.6, -2.0, 0.0)) == []  # where the hand was
 
+
+
+def test_a_world_on_a_reused_client_replays_a_fresh_world_bit_identically(catalogue, specs):
+    from afford.config import WorldConfig
+    from afford.scene import SceneSpec
+    from afford.sim import World
+    from afford.sim.world import PhysicsClient
+
+    scene = SceneSpec((), tuple(_clutter(specs)), AgentPose(0.0, 0.0, 0.0))
+    other = SceneSpec((), tuple(_clutter(specs, 5)), AgentPose(1.0, 0.0, 0.0))
+    with World(scene, catalogue, WorldConfig(), rng=np.random.default_rng(3)) as fresh:
+        alone = _episode(fresh)
+        ids = [fresh.body(n).body_id for n in fresh.names()]
+    client = PhysicsClient()
+    try:
+        with World(other, catalogue, WorldConfig(), rng=np.random.default_rng(9), client=client) as first:
+            _episode(first)
+            first.snapshot()  # a saved state left behind
+            first.add_marker(Pose.from_xyz_yaw(0.0, 0.0, 1.0), (0.1, 0.1, 0.1))
+        with World(scene, catalogue, WorldConfig(), rng=np.random.default_rng(3), client=client) as reused:
+            assert reused.client == first.client
+            assert [reused.body(n).body_id for n in reused.names()] == ids
+            assert _episode(reused) == alone
+    finally:
+        client.close()
+
+
+def test_a_reused_client_serves_one_open_world_at_a_time(catalogue, specs):
+    import pytest
+
+    from afford.config import WorldConfig
+    from afford.scene import SceneSpec
+    from afford.sim import World
+    from afford.sim.world import PhysicsClient
+
+    scene = SceneSpec((), (), AgentPose(0.0, 0.0, 0.0))
+    client = PhysicsClient()
+    try:
+        with World(scene, catalogue, WorldConfig(), rng=np.random.default_rng(0), client=client):
+            with pytest.raises(RuntimeError, match="in use"):
+                World(scene, catalogue, WorldConfig(), rng=np.random.default_rng(0), client=client)
+    finally:
+        client.close()
