@@ -74,28 +74,31 @@ def read_obj_parts(path: Path) -> list[np.ndarray]:
 
 
 def _hull_properties(points: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
-    """Volume, centroid and second moment (sum of r r^T dV about the origin) of a convex hull."""
+    """Volume, centroid and second moment (sum of r r^T dV about the origin) of a convex hull.
+
+    The hull is cut into tetrahedra (apex = the mean of its vertices). The terms of every
+    tetrahedron are computed at once, then added in order with cumulative sums, which add left
+    to right exactly as a loop does: the result is the same, bit for bit, as summing them one by
+    one (tested), at a fraction of the cost (this ran once per mesh type in every worker)."""
     try:
         hull = ConvexHull(points)
     except QhullError:  # flat or degenerate part: no volume
         return 0.0, points.mean(axis=0), np.zeros((3, 3))
     apex = points[hull.vertices].mean(axis=0)
-    vol = 0.0
-    first = np.zeros(3)
-    second = np.zeros((3, 3))
-    for simplex in hull.simplices:
-        a, b, c = points[simplex]
-        tet = np.array([apex, a, b, c])
-        v = abs(np.linalg.det(np.array([a - apex, b - apex, c - apex]))) / 6.0
-        if v <= 0:
-            continue
-        vol += v
-        first += v * tet.mean(axis=0)
-        # exact second moment of a tetrahedron: V/20 * (sum_i x_i x_i^T + s s^T), s = sum_i x_i
-        s = tet.sum(axis=0)
-        second += v / 20.0 * (tet.T @ tet + np.outer(s, s))
-    if vol <= 0:
+    abc = points[hull.simplices]  # (n, 3, 3): each face's three corners
+    v = np.abs(np.linalg.det(abc - apex)) / 6.0
+    keep = v > 0
+    if not keep.any():
         return 0.0, points.mean(axis=0), np.zeros((3, 3))
+    v, abc = v[keep], abc[keep]
+    tet = np.concatenate([np.broadcast_to(apex, (len(abc), 1, 3)), abc], axis=1)  # (n, 4, 3)
+    centroid = tet.mean(axis=1)
+    # exact second moment of a tetrahedron: V/20 * (sum_i x_i x_i^T + s s^T), s = sum_i x_i
+    s = tet.sum(axis=1)
+    moments = (v / 20.0)[:, None, None] * (np.transpose(tet, (0, 2, 1)) @ tet + s[:, :, None] * s[:, None, :])
+    vol = float(np.cumsum(v)[-1])
+    first = np.cumsum(v[:, None] * centroid, axis=0)[-1]
+    second = np.cumsum(moments, axis=0)[-1]
     return vol, first / vol, second
 
 

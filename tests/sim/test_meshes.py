@@ -188,3 +188,37 @@ def test_render_of_every_mesh_object_shows_them(mesh_world, tmp_path):
     floor = np.median(img.reshape(-1, 3), axis=0)
     differs = np.abs(img - floor).sum(axis=2) > 60
     assert differs.mean() > 0.02  # objects, not just floor
+
+
+def _hull_properties_one_by_one(points):
+    """The reference: every tetrahedron's terms added one at a time."""
+    from scipy.spatial import ConvexHull
+
+    hull = ConvexHull(points)
+    apex = points[hull.vertices].mean(axis=0)
+    vol, first, second = 0.0, np.zeros(3), np.zeros((3, 3))
+    for simplex in hull.simplices:
+        a, b, c = points[simplex]
+        tet = np.array([apex, a, b, c])
+        v = abs(np.linalg.det(np.array([a - apex, b - apex, c - apex]))) / 6.0
+        if v <= 0:
+            continue
+        vol += v
+        first += v * tet.mean(axis=0)
+        s = tet.sum(axis=0)
+        second += v / 20.0 * (tet.T @ tet + np.outer(s, s))
+    return vol, first / vol, second
+
+
+@pytest.mark.parametrize("name", MESHES)
+def test_hull_mass_properties_equal_the_one_by_one_sums_bit_for_bit(name):
+    from afford.sim.meshes import _hull_properties, data_path, read_obj_parts
+
+    kind = load_catalogue().objects[name]
+    for part in read_obj_parts(data_path() / kind.mesh)[:20]:
+        part = part * np.asarray(kind.scale)
+        if len(np.unique(part, axis=0)) < 4 or np.linalg.matrix_rank(part - part.mean(axis=0)) < 3:
+            continue  # degenerate part: no hull
+        vol, centroid, second = _hull_properties(part)
+        ref = _hull_properties_one_by_one(part)
+        assert vol == ref[0] and np.array_equal(centroid, ref[1]) and np.array_equal(second, ref[2])
