@@ -62,22 +62,46 @@ class Body:
         return self.kind is BodyKind.OBJECT
 
 
+# Shapes made on each client, by what they are made of. A shape is immutable once made, so bodies
+# (of one World, or of the Worlds a reused client builds one after another) share it: a mesh's
+# collision shape costs 1-125 ms to load, a body made from an existing shape well under 1 ms.
+_SHAPES: dict[int, dict[tuple, object]] = {}
+
+
+def forget_shapes(client: int) -> None:
+    """Drop the shapes recorded for `client` (a new connection, or one whose simulation was reset)."""
+    _SHAPES.pop(client, None)
+
+
+def _shared(client: int, key: tuple, make):
+    shapes = _SHAPES.setdefault(client, {})
+    if key not in shapes:
+        shapes[key] = make()
+    return shapes[key]
+
+
 def box_shapes(client: int, half_extents: Vec3, color) -> tuple[int, int]:
-    col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half_extents, physicsClientId=client)
-    vis = p.createVisualShape(
-        p.GEOM_BOX, halfExtents=half_extents, rgbaColor=color, physicsClientId=client
-    )
-    return col, vis
+    def make() -> tuple[int, int]:
+        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half_extents, physicsClientId=client)
+        vis = p.createVisualShape(
+            p.GEOM_BOX, halfExtents=half_extents, rgbaColor=color, physicsClientId=client
+        )
+        return col, vis
+
+    return _shared(client, ("box", tuple(map(float, half_extents)), tuple(map(float, color))), make)
 
 
 def cylinder_shapes(client: int, radius: float, height: float, color) -> tuple[int, int]:
-    col = p.createCollisionShape(
-        p.GEOM_CYLINDER, radius=radius, height=height, physicsClientId=client
-    )
-    vis = p.createVisualShape(
-        p.GEOM_CYLINDER, radius=radius, length=height, rgbaColor=color, physicsClientId=client
-    )
-    return col, vis
+    def make() -> tuple[int, int]:
+        col = p.createCollisionShape(
+            p.GEOM_CYLINDER, radius=radius, height=height, physicsClientId=client
+        )
+        vis = p.createVisualShape(
+            p.GEOM_CYLINDER, radius=radius, length=height, rgbaColor=color, physicsClientId=client
+        )
+        return col, vis
+
+    return _shared(client, ("cylinder", float(radius), float(height), tuple(map(float, color))), make)
 
 
 def _static(client: int, body: int) -> None:
@@ -169,6 +193,11 @@ def mesh_geometry_of(kind: ObjectType) -> MeshGeometry:
 
 def mesh_shapes(client: int, kind: ObjectType) -> tuple[int, int]:
     """Collision and visual shapes of a mesh type, framed so that the box centre is the origin."""
+    key = ("mesh", kind.mesh, tuple(kind.scale), tuple(kind.upright), kind.visual_mesh, tuple(kind.color))
+    return _shared(client, key, lambda: _load_mesh_shapes(client, kind))
+
+
+def _load_mesh_shapes(client: int, kind: ObjectType) -> tuple[int, int]:
     geo = mesh_geometry_of(kind)
     frame = {"meshScale": list(geo.scale)}
     position = [-v for v in geo.offset]
@@ -200,12 +229,12 @@ def build_agent(client: int, config: WorldConfig) -> Body:
     its heading (a nose at eye height) and its hand (a small sphere at the default hand height)."""
     r, h = config.agent_radius, config.agent_height
     col, vis = cylinder_shapes(client, r, h, AGENT_COLOR)
-    nose = p.createVisualShape(
+    nose = _shared(client, ("agent nose",), lambda: p.createVisualShape(
         p.GEOM_BOX, halfExtents=(0.06, 0.03, 0.03), rgbaColor=HAND_COLOR, physicsClientId=client
-    )
-    hand = p.createVisualShape(
+    ))
+    hand = _shared(client, ("agent hand",), lambda: p.createVisualShape(
         p.GEOM_SPHERE, radius=0.03, rgbaColor=HAND_COLOR, physicsClientId=client
-    )
+    ))
     nose_z = min(config.eye_height, h) - h / 2 - 0.08
     links = [(nose, (r, 0.0, nose_z)), (hand, (config.hand_reach, 0.0, config.default_hand_height - h / 2))]
     bid = p.createMultiBody(

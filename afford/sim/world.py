@@ -80,6 +80,7 @@ class World:
         if client is None:
             with silenced_fds():
                 self._client = p.connect(p.DIRECT)
+            B.forget_shapes(self._client)  # the id of a closed connection may come back
             self._disconnect = weakref.finalize(self, _disconnect, self._client)
         else:
             self._client = client.lease(self)
@@ -587,24 +588,37 @@ def _catalogue_entry(entries: dict, spec, what: str):
 
 class PhysicsClient:
     """One pybullet DIRECT connection reused by the Worlds built one after another in a process
-    (an evaluation worker): connecting costs ~50-70 ms, resetting an existing connection much
-    less. One World at a time holds it; a new World resets the simulation (every body, constraint
-    and saved state is removed, engine parameters back to their defaults) and sets its own."""
+    (an evaluation worker). Connecting costs ~50-70 ms and a mesh type's shapes 1-125 ms to load;
+    a reused connection keeps its shapes (afford.sim.bodies shares them by what they are made of)
+    and only its bodies and constraints are removed between Worlds, the bodies in reverse order so
+    that the next World's bodies get the ids a new connection gives them (0, 1, ...). The World
+    sets its engine parameters on every build. One World at a time holds it."""
 
     def __init__(self) -> None:
         self._id: int | None = None
         self._holder: weakref.ref | None = None
 
     def lease(self, world: World) -> int:
-        if self._holder is not None and self._holder() is not None and not self._holder().closed:
+        holder = self._holder() if self._holder is not None else None
+        if holder is not None and not holder.closed:
             raise RuntimeError("this physics client is in use by another open World")
         if self._id is None or not p.isConnected(physicsClientId=self._id):
             with silenced_fds():
                 self._id = p.connect(p.DIRECT)
+            B.forget_shapes(self._id)
         else:
-            p.resetSimulation(physicsClientId=self._id)
+            self._clear()
         self._holder = weakref.ref(world)
         return self._id
+
+    def _clear(self) -> None:
+        c = self._id
+        constraints = [p.getConstraintUniqueId(i, physicsClientId=c) for i in range(p.getNumConstraints(physicsClientId=c))]
+        for constraint in constraints:
+            p.removeConstraint(constraint, physicsClientId=c)
+        bodies = [p.getBodyUniqueId(i, physicsClientId=c) for i in range(p.getNumBodies(physicsClientId=c))]
+        for body in sorted(bodies, reverse=True):
+            p.removeBody(body, physicsClientId=c)
 
     def release(self, client: int) -> None:
         self._holder = None
@@ -612,6 +626,7 @@ class PhysicsClient:
     def close(self) -> None:
         if self._id is not None:
             _disconnect(self._id)
+            B.forget_shapes(self._id)
         self._id = None
 
 
