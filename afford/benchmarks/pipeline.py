@@ -16,8 +16,9 @@ prints the median of each time, then every target and whether it is met:
   time shared by the workers) plus 100/runs times the episodes' time;
 - Ray with the same number of local workers within 1.3x of the local executor (`--executor both`).
 
-With `--task` or `--runs` the sweep is not the paper table's, and the targets are printed as "n/a
-(not the paper sweep)" beside the figures. Then the episode records of the first local run are
+With `--task` the sweep is not the paper table's, and the targets are printed as "n/a (not the
+paper sweep)" beside the figures; with fewer `--runs` than the config's (every cell, fewer runs) the
+10-run and 100-run figures are extrapolated the same way. Then the episode records of the first local run are
 summed to say where an episode's time goes (scene build, planning, execution), and what the
 harness spends around them.
 """
@@ -78,7 +79,7 @@ class Target:
     def line(self) -> str:
         value = "-" if self.value is None else f"{self.value:.2f}x" if self.unit == "x" else f"{self.value:.1f} s"
         limit = f"<= {self.limit:g}{'x' if self.unit == 'x' else ' s'}"
-        return f"  {self.name:46s} {value:>10s}  {limit:>9s}  {self.verdict}"
+        return f"  {self.name:52s} {value:>10s}  {limit:>9s}  {self.verdict}"
 
 
 def timed(cmd: list[str]) -> float:
@@ -158,9 +159,16 @@ def main() -> None:
         hundred, hundred_name = None, "paper table at 100 runs a cell"
     ratio = median(walls["ray"]) / median(walls["local"]) if len(executors) == 2 else None
     learn_and_table = (learn_s or 0.0) + table_s if table_s is not None and learn_s is not None else None
+    full = args.task is None and Path(args.config).stem == "paper"  # every cell, maybe fewer runs
+    if not paper_sweep and full and local and runs < config_runs:  # a quicker sweep: scale it up
+        table_s = overhead + episodes_share * config_runs / runs
+        learn_and_table = (learn_s or 0.0) + table_s if learn_s is not None else None
+        paper_sweep, table_name = True, f"paper table at {config_runs} runs a cell (extrapolated from {runs})"
+    else:
+        table_name = "paper table at 10 runs a cell (models given)"
     targets = [
         Target("learn + paper table at 10 runs a cell", learn_and_table, LEARN_AND_TABLE_S, "s", paper_sweep),
-        Target("paper table at 10 runs a cell (models given)", table_s, LEARN_AND_TABLE_S, "s", paper_sweep),
+        Target(table_name, table_s, LEARN_AND_TABLE_S, "s", paper_sweep),
         Target(hundred_name, hundred, HUNDRED_RUNS_S, "s", paper_sweep),
         Target(f"ray / local evaluate time ({args.workers} workers)", ratio, RAY_RATIO, "x"),
     ]

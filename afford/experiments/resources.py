@@ -10,9 +10,10 @@ pybullet client (about 50 ms). None of that depends on the episode, so a worker 
 - learned models are frozen too (`AffordanceModel`), cached by models directory and the
   (name, mtime, size) of every file in it; each episode still gets a **fresh sampler** built
   from them, so no sampler state crosses episodes;
-- the physics client is reused (:class:`afford.sim.world.PhysicsClient`): a World built on a leased
-  client resets the simulation, so it starts from the same empty state as a new connection
-  (same body ids, same engine parameters; tested).
+- the physics client is reused (:class:`afford.sim.world.PhysicsClient`): a World built on it
+  removes the previous World's bodies and constraints and keeps the loaded shapes (a mesh type's
+  shapes cost 1-125 ms to load), and its bodies get the ids a new connection gives (tested
+  bit-identical to a World on a new connection).
 
 An episode's result therefore does not depend on what the worker ran before (tested:
 an episode run after others in one process equals the same episode run alone).

@@ -68,10 +68,10 @@ class World:
         rng: np.random.Generator,
         client: PhysicsClient | None = None,
     ) -> None:
-        """With `client` (a worker's reused connection, see PhysicsClient) the World resets that
-        client's simulation and builds on it, which gives the same world as a new connection
-        (body ids, engine parameters, physics bit for bit) without the cost of connecting; closing
-        the World then leaves the connection open for the next one."""
+        """With `client` (a worker's reused connection, see PhysicsClient) the World clears that
+        client's bodies and builds on it, reusing its loaded shapes, which gives the same world as
+        a new connection (body ids, engine parameters, physics bit for bit; tested) without the
+        cost of connecting and loading meshes; closing the World leaves the connection open."""
         self.config = config
         self.catalogue = catalogue
         self.scene = scene
