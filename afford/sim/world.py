@@ -66,15 +66,25 @@ class World:
         config: WorldConfig = DEFAULT_CONFIG,
         *,
         rng: np.random.Generator,
+        client: PhysicsClient | None = None,
     ) -> None:
+        """With `client` (a worker's reused connection, see PhysicsClient) the World clears that
+        client's bodies and builds on it, reusing its loaded shapes, which gives the same world as
+        a new connection (body ids, engine parameters, physics bit for bit; tested) without the
+        cost of connecting and loading meshes; closing the World leaves the connection open."""
         self.config = config
         self.catalogue = catalogue
         self.scene = scene
         self.room_size = float(scene.room_size)
         self._rng = rng
-        with silenced_fds():
-            self._client = p.connect(p.DIRECT)
-        self._disconnect = weakref.finalize(self, _disconnect, self._client)
+        if client is None:
+            with silenced_fds():
+                self._client = p.connect(p.DIRECT)
+            B.forget_shapes(self._client)  # the id of a closed connection may come back
+            self._disconnect = weakref.finalize(self, _disconnect, self._client)
+        else:
+            self._client = client.lease(self)
+            self._disconnect = weakref.finalize(self, client.release, self._client)
         self._bodies: dict[str, B.Body] = {}
         self._by_id: dict[int, B.Body] = {}
         self._held: str | None = None
@@ -506,6 +516,7 @@ class World:
         p.restoreState(snap.state_id, physicsClientId=self._client)
         for cab in self._cabinets.values():  # restoreState leaves links' collision transforms stale
             A.set_openness(self._client, cab, A.openness(self._client, cab))
+        self._refresh_broadphase()
         for body in self._bodies.values():
             if body.movable:
                 if body.body_id in snap.awake:
@@ -525,6 +536,20 @@ class World:
             p.changeConstraint(self._constraint, maxForce=HOLD_FORCE, physicsClientId=self._client)
         else:
             self._hand_height = snap.hand_height
+
+    def _refresh_broadphase(self) -> None:
+        """restoreState puts bodies back without updating their broadphase AABBs, and a collision
+        pass updates only the AABBs of active colliders: until a restored body moved again, overlap
+        queries and rays (hence collision checks and visibility) found it where it was before the
+        restore. Re-setting each movable body's velocity to its own restored value activates its
+        collider (changeDynamics' wake-up does not); one collision pass (no integration: poses and
+        velocities untouched) then updates every AABB. The caller re-applies the sleep states."""
+        c = self._client
+        for body in self._bodies.values():
+            if body.movable:
+                lin, ang = p.getBaseVelocity(body.body_id, physicsClientId=c)
+                p.resetBaseVelocity(body.body_id, lin, ang, physicsClientId=c)
+        p.performCollisionDetection(physicsClientId=c)
 
     # ---- rendering ----------------------------------------------------------------------
     def add_marker(self, pose: Pose, half_extents, rgba=(0.2, 0.8, 0.3, 0.5)) -> int:
@@ -559,6 +584,50 @@ def _catalogue_entry(entries: dict, spec, what: str):
             f"{what} {spec.name!r}: unknown type {spec.type!r} (catalogue has: {', '.join(sorted(entries))})"
         )
     return kind
+
+
+class PhysicsClient:
+    """One pybullet DIRECT connection reused by the Worlds built one after another in a process
+    (an evaluation worker). Connecting costs ~50-70 ms and a mesh type's shapes 1-125 ms to load;
+    a reused connection keeps its shapes (afford.sim.bodies shares them by what they are made of)
+    and only its bodies and constraints are removed between Worlds, the bodies in reverse order so
+    that the next World's bodies get the ids a new connection gives them (0, 1, ...). The World
+    sets its engine parameters on every build. One World at a time holds it."""
+
+    def __init__(self) -> None:
+        self._id: int | None = None
+        self._holder: weakref.ref | None = None
+
+    def lease(self, world: World) -> int:
+        holder = self._holder() if self._holder is not None else None
+        if holder is not None and not holder.closed:
+            raise RuntimeError("this physics client is in use by another open World")
+        if self._id is None or not p.isConnected(physicsClientId=self._id):
+            with silenced_fds():
+                self._id = p.connect(p.DIRECT)
+            B.forget_shapes(self._id)
+        else:
+            self._clear()
+        self._holder = weakref.ref(world)
+        return self._id
+
+    def _clear(self) -> None:
+        c = self._id
+        constraints = [p.getConstraintUniqueId(i, physicsClientId=c) for i in range(p.getNumConstraints(physicsClientId=c))]
+        for constraint in constraints:
+            p.removeConstraint(constraint, physicsClientId=c)
+        bodies = [p.getBodyUniqueId(i, physicsClientId=c) for i in range(p.getNumBodies(physicsClientId=c))]
+        for body in sorted(bodies, reverse=True):
+            p.removeBody(body, physicsClientId=c)
+
+    def release(self, client: int) -> None:
+        self._holder = None
+
+    def close(self) -> None:
+        if self._id is not None:
+            _disconnect(self._id)
+            B.forget_shapes(self._id)
+        self._id = None
 
 
 def _disconnect(client: int) -> None:
