@@ -64,14 +64,19 @@ def collect(
     seed: int,
     world: WorldConfig | None = None,
     on_attempt: Callable[[], None] | None = None,
+    enough: int | None = None,
 ) -> Collection:
-    """Try `action` on `object_type` `attempts` times in an empty room."""
+    """Try `action` on `object_type` up to `attempts` times in an empty room, stopping early once
+    `enough` attempts succeeded (None: never). Attempts are sequential draws, so a collection that
+    stopped after n attempts is exactly the first n of a full one."""
     from afford.sim import World  # pybullet only here
 
     world = world or WorldConfig()
     part = learning(action)
     if attempts <= 0:
         raise ValueError(f"attempts must be positive, got {attempts}")
+    if enough is not None and enough <= 0:
+        raise ValueError(f"enough must be positive, got {enough}")
     kind = catalogue.objects[object_type]
     world_rng, proposal_rng = generator_for(seed, object_type, action, "collect").spawn(2)
     params = np.full((attempts, part.space.dimension), np.nan)
@@ -85,4 +90,7 @@ def collect(
                 params[i] = row
             if on_attempt is not None:
                 on_attempt()
+            if enough is not None and int(success[: i + 1].sum()) >= enough:
+                params, success = params[: i + 1], success[: i + 1]
+                break
     return Collection(object_type, action, params, success, dict(proposal))

@@ -27,6 +27,11 @@ DEFAULT_ATTEMPTS = 400
 CRITERIA = ("success", "loglik")
 DEFAULT_CRITERION = "success"
 DEFAULT_SELECT_TRIALS = 100
+DEFAULT_ENOUGH = 150
+"""A collection stops once this many attempts succeeded: a 4-D KDE's bandwidth hardly changes
+beyond (Scott's factor n^(-1/8): 150 -> 400 points shrinks it by 12%), and easy types (every
+drop of a brick lands upright) would otherwise spend all their attempts re-learning the same
+density. The attempts made are what the model's budget counts."""
 SUCCESS_MULTIPLIERS = (0.1, 0.2, 0.3, 0.5, 0.7, 1.0)  # fewer candidates: each costs simulation
 REFINEMENTS = ("none", "elite", "union")
 """What the final KDE is fitted on, once the bandwidth is chosen by validation success:
@@ -82,6 +87,8 @@ def learn_models(
     world: WorldConfig | None = None,
     criterion: str = DEFAULT_CRITERION,
     select_trials: int = DEFAULT_SELECT_TRIALS,
+    enough: int | None = DEFAULT_ENOUGH,
+    jobs: int = 1,
     on_attempt: Callable[[], None] | None = None,
     on_stage: Callable[[str, str, str], None] | None = None,
     on_model: Callable[[AffordanceModel], None] | None = None,
@@ -91,33 +98,74 @@ def learn_models(
 
     `criterion` chooses the bandwidth: "success" (default) by the learned sampler's success rate
     on `select_trials` simulated validation trials per candidate, "loglik" by k-fold held-out
-    log-likelihood alone (both scores are stored either way when computed).
+    log-likelihood alone (both scores are stored either way when computed). A collection stops
+    once `enough` attempts succeeded (None: all `attempts` are made).
 
-    Progress: `on_attempt()` after every collection attempt, `on_stage(type, action, stage)` as
-    each model's "collecting" and "fitting" begin, `on_model(model)` once it is saved.
+    `jobs` > 1 learns the types in that many worker processes. Every type draws from its own
+    seeded streams (afford.seeding), so the models, and their files, are the same bytes whatever
+    `jobs` is; models are saved, and reported, in the order of `types` x `actions`.
+
+    Progress: `on_attempt()` after every collection attempt (in this process only: not with
+    `jobs` > 1), `on_stage(type, action, stage)` as each model's "collecting" and "fitting" begin
+    (with `jobs` > 1: "learning" as each type is submitted), `on_model(model)` once it is saved.
     `collections`, if given, receives each (type, action)'s Collection (for a generic model).
     """
-    from afford.affordances.collection import collect  # pybullet: only when learning
-
+    types = list(types if types is not None else catalogue.objects)
+    actions = tuple(actions)
+    job = dict(attempts=attempts, seed=seed, world=world or WorldConfig(), criterion=criterion,
+               select_trials=select_trials, enough=enough)
+    if jobs < 1:
+        raise ValueError(f"jobs must be positive, got {jobs}")
+    results = (_learned_types_in_pool(catalogue, types, actions, job, jobs, on_stage) if jobs > 1
+               and len(types) > 1 else
+               (_learn_type(catalogue, t, actions, on_attempt=on_attempt, on_stage=on_stage, **job)
+                for t in types))
     models = []
-    for object_type in types if types is not None else catalogue.objects:
-        for action in actions:
-            if on_stage is not None:
-                on_stage(object_type, action, "collecting")
-            data = collect(catalogue, object_type, action, attempts, seed=seed,
-                           world=world or WorldConfig(), on_attempt=on_attempt)
+    for learned in results:
+        for model, data in learned:
             if collections is not None:
-                collections[(object_type, action)] = data
-            if on_stage is not None:
-                on_stage(object_type, action, "fitting")
-            model = learn_model(catalogue, object_type, action, attempts=attempts, seed=seed,
-                                world=world, criterion=criterion, select_trials=select_trials,
-                                collection=data)
+                collections[(model.object_type, model.action)] = data
             save_model(model, out)
             models.append(model)
             if on_model is not None:
                 on_model(model)
     return models
+
+
+def _learned_types_in_pool(catalogue, types, actions, job, jobs, on_stage):
+    """Each type's [(model, collection)] from a pool of `jobs` processes, in the order of `types`."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
+    with ProcessPoolExecutor(max_workers=min(jobs, len(types)), mp_context=mp.get_context(method)) as pool:
+        futures = []
+        for t in types:
+            if on_stage is not None:
+                on_stage(t, ",".join(actions), "learning")
+            futures.append(pool.submit(_learn_type, catalogue, t, actions, **job))
+        for future in futures:
+            yield future.result()
+
+
+def _learn_type(catalogue, object_type, actions, *, attempts, seed, world, criterion, select_trials,
+                enough, on_attempt=None, on_stage=None) -> list:
+    """[(model, collection)] of one type, for each action (a worker's unit of work)."""
+    from afford.affordances.collection import collect  # pybullet: only when learning
+
+    out = []
+    for action in actions:
+        if on_stage is not None:
+            on_stage(object_type, action, "collecting")
+        data = collect(catalogue, object_type, action, attempts, seed=seed, world=world,
+                       on_attempt=on_attempt, enough=enough)
+        if on_stage is not None:
+            on_stage(object_type, action, "fitting")
+        model = learn_model(catalogue, object_type, action, attempts=data.attempts, seed=seed,
+                            world=world, criterion=criterion, select_trials=select_trials,
+                            collection=data)
+        out.append((model, data))
+    return out
 
 
 def learn_model(

@@ -20,6 +20,7 @@ from afford.affordances.learning import (
     CRITERIA,
     DEFAULT_ATTEMPTS,
     DEFAULT_CRITERION,
+    DEFAULT_ENOUGH,
     DEFAULT_SELECT_TRIALS,
     MODELS_ENV,
     SUCCESS_MULTIPLIERS,
@@ -40,7 +41,7 @@ from afford.affordances.model import (
 from afford.affordances.spaces import ACTIONS, SPACES, ActionSpace
 
 __all__ = [
-    "ACTIONS", "CRITERIA", "DEFAULT_ATTEMPTS", "DEFAULT_CRITERION", "DEFAULT_SELECT_TRIALS", "FORMAT",
+    "ACTIONS", "CRITERIA", "DEFAULT_ATTEMPTS", "DEFAULT_CRITERION", "DEFAULT_ENOUGH", "DEFAULT_SELECT_TRIALS", "FORMAT",
     "MODELS_ENV", "SPACES", "SUCCESS_MULTIPLIERS", "ActionSpace", "AffordanceModel", "ModelError",
     "ModelStatus", "default_models_dir", "ensure_models", "fit_model", "learn_model", "learn_models",
     "load_models", "missing_models", "model_keys", "model_paths", "read_model", "save_model",

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import os
 import time
 from pathlib import Path
 
@@ -15,11 +16,14 @@ from afford.affordances.models import (
     CRITERIA,
     DEFAULT_ATTEMPTS,
     DEFAULT_CRITERION,
+    DEFAULT_ENOUGH,
     DEFAULT_SELECT_TRIALS,
 )
 from afford.cli.app import app
 from afford.cli.output import console, err_console, fail
 from afford.config import ConfigError
+
+DEFAULT_JOBS = min(2, os.cpu_count() or 1)
 
 SUMMARY_FIELDS = (
     "object_type", "action", "attempts", "successes", "proposal_success", "status",
@@ -52,6 +56,8 @@ def learn(
     select_trials: int = typer.Option(DEFAULT_SELECT_TRIALS, "--select-trials", help="Validation trials per bandwidth candidate (--bandwidth success)."),
     curve: bool = typer.Option(False, "--curve", help="Also write OUT/learning_curve.png and .csv: held-out success against training attempts."),
     curve_sizes: str = typer.Option("25,50,100,200,400,800", "--curve-sizes", help="Training attempts of the learning curve's points."),
+    enough: int = typer.Option(DEFAULT_ENOUGH, "--enough", help="Stop a (type, action)'s collection once this many attempts succeeded (0: make all --attempts)."),
+    jobs: int = typer.Option(DEFAULT_JOBS, "--jobs", "-j", help="Worker processes, one object type each (the models are the same bytes for any number)."),
     generic: bool = typer.Option(False, "--generic", help="Also fit one generic model per action over all the types (OUT/generic/), conditioned on perceived features; `--method learned-generic` uses it."),
 ) -> None:
     """Learn the affordance models: try each action on each object type alone in an empty room,
@@ -67,6 +73,10 @@ def learn(
         raise fail(f"--bandwidth must be one of {', '.join(CRITERIA)}, not {bandwidth!r}")
     if select_trials <= 0:
         raise fail(f"--select-trials must be positive, not {select_trials}")
+    if enough < 0:
+        raise fail(f"--enough must be 0 or more, not {enough}")
+    if jobs <= 0:
+        raise fail(f"--jobs must be positive, not {jobs}")
     sizes = _sizes(curve_sizes) if curve else ()
     try:
         from afford.config import load_catalogue
@@ -88,13 +98,14 @@ def learn(
     if out.exists() and not out.is_dir():
         raise fail(f"--out {out} exists and is not a directory")
     try:
-        _run(cat, types, attempts, out, seed, eval_trials, bandwidth, select_trials, sizes, generic)
+        _run(cat, types, attempts, out, seed, eval_trials, bandwidth, select_trials, sizes, generic,
+             enough=enough or None, jobs=jobs)
     except ConfigError as exc:
         raise fail(str(exc)) from None
 
 
 def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials, sizes,
-         generic=False) -> None:
+         generic=False, *, enough=DEFAULT_ENOUGH, jobs=1) -> None:
     from afford.affordances.learning import learn_generic, learn_models
 
     start = time.perf_counter()
@@ -102,19 +113,20 @@ def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials,
     collections: dict = {}
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
     with Progress(*columns, console=err_console, transient=False) as progress:
-        bar = progress.add_task("collecting", total=len(types) * len(ACTIONS) * attempts)
+        bar = progress.add_task("learning", total=len(types) * len(ACTIONS))
 
         def on_stage(object_type: str, action: str, stage: str) -> None:
             progress.update(bar, description=f"{object_type} {action}: {stage}")
 
         def on_model(model) -> None:
+            progress.advance(bar)
             if eval_trials:
                 on_stage(model.object_type, model.action, "evaluating")
             rows.append(_evaluated(cat, model, eval_trials, seed))
 
         learn_models(cat, out, types=types, attempts=attempts, seed=seed, criterion=criterion,
-                     select_trials=select_trials, on_attempt=lambda: progress.advance(bar),
-                     on_stage=on_stage, on_model=on_model, collections=collections)
+                     select_trials=select_trials, enough=enough, jobs=jobs, on_stage=on_stage,
+                     on_model=on_model, collections=collections)
         if generic:
             progress.update(bar, description="generic models: fitting")
             fitted = learn_generic(cat, out, types=types, attempts=attempts, seed=seed,

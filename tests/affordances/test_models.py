@@ -202,3 +202,37 @@ def test_a_scorer_that_saw_no_trial_has_no_successful_draws(catalogue, world):
 
     scorer = SuccessScorer(catalogue, "cube", "drop", trials=5, seed=0, world=world)
     assert scorer.successful_draws().shape == (0, 4)
+
+
+def test_learning_types_in_two_processes_writes_the_same_bytes_as_one(tmp_path, catalogue):
+    for sub, jobs in (("one", 1), ("two", 2)):
+        learn_models(catalogue, tmp_path / sub, types=["plank", "cube"], attempts=30, seed=3,
+                     select_trials=5, jobs=jobs)
+    names = sorted(p.name for p in (tmp_path / "one").iterdir())
+    assert len(names) == 8 and names == sorted(p.name for p in (tmp_path / "two").iterdir())
+    for name in names:
+        assert (tmp_path / "one" / name).read_bytes() == (tmp_path / "two" / name).read_bytes()
+
+
+def test_learned_models_come_back_in_type_then_action_order_from_a_pool(tmp_path, catalogue):
+    models = learn_models(catalogue, tmp_path, types=["slab", "cube"], actions=["drop"],
+                          attempts=20, seed=0, select_trials=3, jobs=2)
+    assert [(m.object_type, m.action) for m in models] == [("slab", "drop"), ("cube", "drop")]
+
+
+def test_a_collection_stops_at_enough_successes_and_is_a_prefix_of_the_full_one(catalogue, world):
+    from afford.affordances.collection import collect
+
+    full = collect(catalogue, "brick", "drop", 40, seed=1, world=world)
+    short = collect(catalogue, "brick", "drop", 40, seed=1, world=world, enough=10)
+    assert int(short.success.sum()) == 10 and short.success[-1]
+    assert short.attempts < full.attempts
+    np.testing.assert_array_equal(short.params, full.params[: short.attempts])
+    np.testing.assert_array_equal(short.success, full.success[: short.attempts])
+
+
+def test_the_budget_counts_the_attempts_an_early_stopped_collection_made(tmp_path, catalogue, world):
+    models = learn_models(catalogue, tmp_path, types=["brick"], actions=["drop"], attempts=60,
+                          seed=0, world=world, select_trials=4, enough=12)
+    (model,) = models
+    assert model.n_successes == 12 and model.attempts == model.budget["collection"] < 60
