@@ -22,6 +22,12 @@ from afford.scene import ObjectState, Observation
 log = logging.getLogger(__name__)
 
 MAX_OUT_OF_REACH = 512  # consecutive draws outside the hand's heights before a drop gives up
+HEIGHT_SLACK = 0.05
+"""m: a drawn hand height at most this far outside the hand's range is moved to the range's end
+instead of being drawn again. Collection releases small objects at the lowest height the hand
+allows, so their models' dz centre on it and about half the KDE's draws fall just below it
+(before this, the duck's model drew out of reach 512 times in a row on every target); releasing
+5 cm higher or lower changes a landing far less than the release noise does."""
 
 
 @dataclass(frozen=True)
@@ -69,12 +75,15 @@ class LearnedSampler:
         """Agent poses and hand heights from which the model expects `obj` to come to rest at
         `target`. Draws whose hand height the body cannot reach are drawn again, at most
         MAX_OUT_OF_REACH times in a row: then the iterator ends (the sampler cannot drop `obj`
-        there, e.g. a model learned in a world whose hand reached lower)."""
+        there, e.g. a model learned in a world whose hand reached lower). Heights within
+        HEIGHT_SLACK of the range are moved into it."""
         frame_xy, frame_yaw = target.xy, target.yaw
         lo, hi = self.world.min_hand_height, self.world.max_hand_height
         misses = 0
         for dx, dy, dyaw, dz in self._draws(obj, "drop", rng):
             hand_height = target.z + float(dz)
+            if lo - HEIGHT_SLACK <= hand_height <= hi + HEIGHT_SLACK:
+                hand_height = min(max(hand_height, lo), hi)
             if not lo <= hand_height <= hi:  # the body cannot reach it: draw again
                 misses += 1
                 if misses >= MAX_OUT_OF_REACH:

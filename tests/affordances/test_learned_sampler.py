@@ -94,3 +94,21 @@ def test_drop_draws_end_when_the_hand_cannot_reach_any_height(catalogue):
     obs = Observation((), AgentPose(0, 0, 0))
     draws = list(sampler.drop_positions(_state(target), target, obs, rng=np.random.default_rng(0)))
     assert draws == []
+
+
+def test_drop_heights_just_below_the_hands_lowest_are_released_from_it(catalogue):
+    from afford.affordances.learned import HEIGHT_SLACK
+    from afford.config import WorldConfig
+
+    world = WorldConfig()  # hand: 0.75-1.35 m
+    rng = np.random.default_rng(0)
+    # every release at the lowest height, seen from a target 1 cm below where the object rested
+    rows = np.column_stack([rng.normal(0.6, 0.01, 40), rng.normal(0, 0.01, 40),
+                            rng.normal(0, 0.05, 40), 0.75 - 0.03 + rng.normal(0, 0.005, 40)])
+    model = fit_model("plank", "drop", rows, 40, seed=0, catalogue=catalogue, world=world)
+    sampler = LearnedSampler({("plank", "drop"): model}, world)
+    target = Pose.from_xyz_yaw(0, 0, 0.02, 0.0)
+    obs = Observation((), AgentPose(0, 0, 0))
+    it = sampler.drop_positions(_state(target), target, obs, rng=np.random.default_rng(1))
+    heights = [next(it)[1] for _ in range(50)]
+    assert min(heights) == world.min_hand_height and max(heights) < 0.75 + HEIGHT_SLACK
