@@ -24,6 +24,7 @@ import numpy as np
 from afford.actions.base import ActionType, Judgement, LearningRoom
 from afford.actions.room import WALL_MARGIN, central_half_width
 from afford.actions.space import ActionSpace
+from afford.config import WorldConfig
 from afford.geometry.landing import landing_error
 from afford.geometry.poses import AgentPose, Pose, planar_to_local
 from afford.scene import Outcome
@@ -65,14 +66,41 @@ def drop_height_range(height: float, world) -> tuple[float, float]:
     return lo, max(lo, min(world.max_hand_height, height + DROP_SPAN))
 
 
+HAND_REACH = WorldConfig().hand_reach
+"""m: the reach of the features' hand point (the default world's; any constant keeps the map
+invertible with unit Jacobian, this one makes it the hand)."""
+
+
+def hand_features(x: np.ndarray) -> np.ndarray:
+    """(dx, dy, dyaw, dz) -> (hx, hy, dyaw, dz): the agent's position replaced by its hand's,
+    both in the target's planar frame. The KDE then draws the hand where the landings put it: a
+    yaw drawn a little off no longer swings the hand `HAND_REACH` away around the target (with the
+    agent's position as a feature, 0.05 rad of yaw scatter moved the hand 2 cm)."""
+    f = np.array(x, dtype=float, copy=True)
+    f[..., 0] += HAND_REACH * np.cos(f[..., 2])
+    f[..., 1] += HAND_REACH * np.sin(f[..., 2])
+    return f
+
+
+def hand_params(f: np.ndarray) -> np.ndarray:
+    """The inverse of :func:`hand_features`."""
+    x = np.array(f, dtype=float, copy=True)
+    x[..., 0] -= HAND_REACH * np.cos(x[..., 2])
+    x[..., 1] -= HAND_REACH * np.sin(x[..., 2])
+    return x
+
+
 SPACE = ActionSpace(
     "drop",
     ("dx", "dy", "dyaw", "dz"),
     (False, False, True, False),
     "agent pose (m, m, rad) in the planar frame of the pose the object came to rest at; "
     "dz = hand height - resting centre z (m)",
-    ("dx", "dy", "dyaw", "dz"),
-    "identity",
+    ("hx", "hy", "dyaw", "dz"),
+    f"hand point in the target's planar frame: hx = dx + r cos dyaw, hy = dy + r sin dyaw, "
+    f"r = {HAND_REACH:g} m (unit Jacobian)",
+    hand_features,
+    hand_params,
 )
 
 

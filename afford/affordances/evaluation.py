@@ -127,6 +127,13 @@ class SuccessScorer:
         self.simulated += result.simulated
         return result.rate
 
+    def labelled(self) -> tuple[np.ndarray, np.ndarray]:
+        """Every validation trial's drawn parameters (n, d) and whether it succeeded (n,)."""
+        from afford.affordances.spaces import SPACES
+
+        x = np.array(self.draws, dtype=float).reshape(-1, SPACES[self.action].dimension)
+        return x, np.array(self.outcomes, dtype=bool)
+
     def successful_draws(self) -> np.ndarray:
         """The parameters of every validation trial that succeeded, (n, d)."""
         from afford.affordances.spaces import SPACES

@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from afford.affordances.classifier import SuccessClassifier
 from afford.affordances.kde import BandwidthSelection, min_points
 from afford.affordances.model import (
     AffordanceModel,
@@ -92,6 +93,8 @@ def _metadata(model: AffordanceModel) -> dict:
         "refinement": model.refinement,
         "collection_successes": model.collection_successes,
         "sharpen": model.sharpen,
+        "ranker": model.ranker,
+        "classifier": model.classifier.to_json() if model.classifier is not None else None,
         "afford_version": model.version,
         "data_file": model_paths(Path("."), model.object_type, model.action)[0].name,
     }
@@ -141,10 +144,15 @@ def read_model(models_dir: Path, object_type: str, action: str) -> AffordanceMod
             budget={str(k): int(v) for k, v in meta.get("budget", {}).items()},
             refinement=str(meta.get("refinement", "none")),
             sharpen=int(meta.get("sharpen", 1)),
+            ranker=str(meta.get("ranker", "density")),
+            classifier=(None if meta.get("classifier") is None
+                        else SuccessClassifier.from_json(meta["classifier"])),
             collection_successes=(None if meta.get("collection_successes") is None
                                   else int(meta["collection_successes"])),
         )
         n_expected = int(meta["successes"])
+        if fields["ranker"] not in ("density", "classifier"):
+            raise ModelError(f"{meta_path}: unknown ranker {fields['ranker']!r}")
     except (KeyError, TypeError, ValueError) as exc:
         if isinstance(exc, ModelError):
             raise

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from afford.affordances.classifier import fit_classifier
 from afford.affordances.files import read_model, save_model, stale_reasons
 from afford.affordances.kde import min_points, scott_factor
 from afford.affordances.model import AffordanceModel, ModelError, fit_model
@@ -26,7 +27,7 @@ MODELS_ENV = "AFFORD_MODELS"
 DEFAULT_ATTEMPTS = 400
 CRITERIA = ("success", "loglik")
 DEFAULT_CRITERION = "success"
-DEFAULT_SELECT_TRIALS = 100
+DEFAULT_SELECT_TRIALS = 50  # per candidate; 6 bandwidths + 3 sharpenings: 450 trials
 DEFAULT_ENOUGH = 150
 """A collection stops once this many attempts succeeded: a 4-D KDE's bandwidth hardly changes
 beyond (Scott's factor n^(-1/8): 150 -> 400 points shrinks it by 12%), and easy types (every
@@ -38,10 +39,16 @@ REFINEMENTS = ("none", "elite", "union")
 "none": the collection's successes (the paper's model); "elite": the parameters of the validation
 trials that succeeded (drawn from the candidate models and judged by the held-out rule, so they
 are successes at what the planner asks, not at landing anywhere); "union": both."""
+DEFAULT_RANK = True  # offer the classifier ranking to the sharpening choice (docs/learning.md)
 DEFAULT_REFINEMENT = "none"  # "elite" and "union" measured no better held out (docs/learning.md)
 SHARPEN_CANDIDATES = (1, 8)
 """Sharpening candidates (each sample the densest of k KDE draws), chosen after the bandwidth by
 validation success on fresh selection trials (counted in the budget as "sharpen")."""
+CLASSIFIER_CANDIDATES = (8,)
+"""Ranking candidates: each sample the most likely to succeed of k KDE draws, by a success
+classifier fitted on the bandwidth selection's labelled trials (afford.affordances.classifier);
+measured on the same "sharpen" trials as the sharpening candidates, and chosen only if it beats
+them there."""
 
 
 def default_models_dir() -> Path:
@@ -181,6 +188,7 @@ def learn_model(
     on_attempt: Callable[[], None] | None = None,
     collection=None,
     refine: str = DEFAULT_REFINEMENT,
+    rank: bool = DEFAULT_RANK,
 ) -> AffordanceModel:
     """Collect (unless `collection` is given) and fit one model, without saving it.
 
@@ -210,24 +218,36 @@ def learn_model(
         return model
     model = model.with_budget(selection=scorer.simulated)
     model = refined(model, scorer.successful_draws(), refine)
-    return sharpened(model, catalogue, select_trials=select_trials, seed=seed, world=world)
+    if rank and model.possible:
+        model = replace(model, classifier=fit_classifier(*scorer.labelled(), model.space.angular))
+    return sharpened(model, catalogue, select_trials=select_trials, seed=seed, world=world,
+                     ranked=CLASSIFIER_CANDIDATES if rank else ())
 
 
 def sharpened(model: AffordanceModel, catalogue: Catalogue, *, select_trials: int, seed: int,
-              world: WorldConfig, candidates: Iterable[int] = SHARPEN_CANDIDATES) -> AffordanceModel:
-    """`model` with the sharpening of `candidates` that succeeds most often on `select_trials`
-    validation trials (stream "sharpen", disjoint from selection and evaluation; ties go to the
-    smaller k). Every trial is added to the budget."""
+              world: WorldConfig, candidates: Iterable[int] = SHARPEN_CANDIDATES,
+              ranked: Iterable[int] = ()) -> AffordanceModel:
+    """`model` with the sharpening of `candidates` (densest of k draws), or the ranking of `ranked`
+    (most likely of k draws by `model.classifier`, if it has one), that succeeds most often on
+    `select_trials` validation trials (stream "sharpen", disjoint from selection and evaluation;
+    ties go to the earlier candidate: density before classifier, smaller k first). Every trial is
+    added to the budget. A model whose ranking is not chosen keeps no classifier."""
     from afford.affordances.evaluation import SuccessScorer
 
-    candidates = tuple(candidates)
-    if not model.possible or len(candidates) < 2:
+    options = [(int(k), "density") for k in candidates]
+    if model.classifier is not None:
+        options += [(int(k), "classifier") for k in ranked]
+    if not model.possible:
         return model
+    if len(options) < 2:
+        return replace(model, classifier=None)
     scorer = SuccessScorer(catalogue, model.object_type, model.action, trials=select_trials,
                            seed=seed, world=world, purpose="sharpen")
-    rates = [scorer(replace(model, sharpen=k)) for k in candidates]
-    best = candidates[int(np.argmax(rates))]  # argmax: the first of equal rates
-    return replace(model, sharpen=best).with_budget(sharpen=scorer.simulated)
+    rates = [scorer(replace(model, sharpen=k, ranker=r)) for k, r in options]
+    k, ranker = options[int(np.argmax(rates))]  # argmax: the first of equal rates
+    chosen = replace(model, sharpen=k, ranker=ranker,
+                     classifier=model.classifier if ranker == "classifier" else None)
+    return chosen.with_budget(sharpen=scorer.simulated)
 
 
 def refined(model: AffordanceModel, elite: np.ndarray, refine: str) -> AffordanceModel:

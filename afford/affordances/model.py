@@ -17,6 +17,7 @@ from functools import cached_property
 import numpy as np
 
 from afford import __version__
+from afford.affordances.classifier import SuccessClassifier
 from afford.affordances.kde import AffordanceKDE, BandwidthSelection, min_points, select_bandwidth
 from afford.affordances.spaces import SPACES, ActionSpace
 from afford.config import Catalogue, ConfigError, WorldConfig
@@ -67,6 +68,10 @@ class AffordanceModel:
     """Each sample is the densest of `sharpen` KDE draws (1: plain KDE sampling). The draws of a
     density of successes scatter as much as the landings did; sharpening moves them toward its
     modes, where the landings were most consistent."""
+    ranker: str = "density"
+    """What picks the kept one of `sharpen` draws: "density" (the KDE's own, the densest) or
+    "classifier" (the most likely to succeed by `classifier`, afford.affordances.classifier)."""
+    classifier: SuccessClassifier | None = None
 
     @property
     def interactions(self) -> int:
@@ -104,8 +109,11 @@ class AffordanceModel:
         k = max(1, int(self.sharpen))
         draws = self.kde.sample(n * k, rng=rng)
         if k > 1:
-            dens = self.kde.logpdf(draws).reshape(n, k)
-            draws = draws.reshape(n, k, -1)[np.arange(n), np.argmax(dens, axis=1)]
+            if self.ranker == "classifier" and self.classifier is not None:
+                score = self.classifier.logit(self.space.from_features(draws)).reshape(n, k)
+            else:
+                score = self.kde.logpdf(draws).reshape(n, k)
+            draws = draws.reshape(n, k, -1)[np.arange(n), np.argmax(score, axis=1)]
         return self.space.from_features(draws)
 
     def with_bandwidth(self, bandwidth: BandwidthSelection) -> AffordanceModel:

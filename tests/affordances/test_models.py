@@ -164,7 +164,8 @@ def test_the_budget_counts_every_simulated_trial_and_survives_the_files(tmp_path
     from afford.affordances.learning import SHARPEN_CANDIDATES
     from afford.affordances.models import SUCCESS_MULTIPLIERS, learn_model
 
-    model = learn_model(catalogue, "cube", "drop", attempts=30, seed=0, world=world, select_trials=7)
+    model = learn_model(catalogue, "cube", "drop", attempts=30, seed=0, world=world, select_trials=7,
+                        rank=False)
     assert model.possible and model.sharpen in SHARPEN_CANDIDATES
     # 30 collection attempts, then 7 validation trials per bandwidth and per sharpening candidate
     selection, sharpen = 7 * len(SUCCESS_MULTIPLIERS), 7 * len(SHARPEN_CANDIDATES)
@@ -236,3 +237,16 @@ def test_the_budget_counts_the_attempts_an_early_stopped_collection_made(tmp_pat
                           seed=0, world=world, select_trials=4, enough=12)
     (model,) = models
     assert model.n_successes == 12 and model.attempts == model.budget["collection"] < 60
+
+
+def test_the_budget_counts_the_classifier_candidates_trials(catalogue, world):
+    from afford.affordances.learning import CLASSIFIER_CANDIDATES, SHARPEN_CANDIDATES
+    from afford.affordances.models import SUCCESS_MULTIPLIERS, learn_model
+
+    model = learn_model(catalogue, "plank", "drop", attempts=60, seed=0, world=world, select_trials=20)
+    assert model.budget["selection"] == 20 * len(SUCCESS_MULTIPLIERS)
+    offered = model.budget["sharpen"] == 20 * (len(SHARPEN_CANDIDATES) + len(CLASSIFIER_CANDIDATES))
+    assert offered or model.budget["sharpen"] == 20 * len(SHARPEN_CANDIDATES)
+    assert (model.ranker == "classifier") <= offered  # chosen only if it was measured
+    assert (model.classifier is not None) == (model.ranker == "classifier")
+    assert model.interactions == sum(model.budget.values())

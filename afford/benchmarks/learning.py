@@ -1,0 +1,148 @@
+"""Held-out success of the per-type samplers, and of the options for the learned one.
+
+`python -m afford.benchmarks.learning [--types a,b] [--trials 300] [--jobs 2]` learns each type's
+models as `afford learn` does (default budget) and measures, on the same held-out trials (stream
+"evaluate", never used for fitting or selection), hand, careful, and the learned model under each
+option: plain KDE, densest of 8, most likely of 8 and 32 by the success classifier, and the one
+learning chose. Rates with 95% Wilson intervals; a CSV (--csv) has every number.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import logging
+import multiprocessing as mp
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
+from pathlib import Path
+
+from afford.affordances.learning import (
+    CLASSIFIER_CANDIDATES,
+    DEFAULT_ATTEMPTS,
+    DEFAULT_ENOUGH,
+    DEFAULT_SELECT_TRIALS,
+    SHARPEN_CANDIDATES,
+    SUCCESS_MULTIPLIERS,
+    sharpened,
+)
+from afford.affordances.spaces import ACTIONS
+from afford.config import WorldConfig, load_catalogue
+from afford.experiments.stats import wilson_interval
+
+OPTIONS = ("plain", "densest8", "classifier8", "classifier32", "chosen")
+FIELDS = ("object_type", "action", "sampler", "successes", "trials", "rate", "low", "high",
+          "collection_successes", "attempts", "interactions", "chosen")
+
+
+def _variants(model, classifier) -> dict:
+    out = {"plain": replace(model, sharpen=1, ranker="density", classifier=None),
+           "densest8": replace(model, sharpen=8, ranker="density", classifier=None)}
+    if classifier is not None:
+        out["classifier8"] = replace(model, sharpen=8, ranker="classifier", classifier=classifier)
+        out["classifier32"] = replace(model, sharpen=32, ranker="classifier", classifier=classifier)
+    return out
+
+
+def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: int = 0,
+                 attempts: int = DEFAULT_ATTEMPTS, enough: int | None = DEFAULT_ENOUGH,
+                 select_trials: int = DEFAULT_SELECT_TRIALS) -> list[dict]:
+    """Rows (one per sampler) of `object_type`'s held-out success for each action."""
+    from afford.affordances.careful import CarefulSampler
+    from afford.affordances.classifier import fit_classifier
+    from afford.affordances.collection import collect
+    from afford.affordances.evaluation import held_out_success, success_scorer
+    from afford.affordances.hand import HandSampler
+    from afford.affordances.learned import LearnedSampler
+    from afford.affordances.model import fit_model
+
+    catalogue, world = load_catalogue(), WorldConfig()
+    rows = []
+    for action in actions:
+        data = collect(catalogue, object_type, action, attempts, seed=seed, world=world, enough=enough)
+        scorer = success_scorer(catalogue, object_type, action, trials=select_trials, seed=seed,
+                                world=world)
+        model = fit_model(object_type, action, data.successes(), data.attempts, seed=seed,
+                          catalogue=catalogue, world=world, proposal=data.proposal, scorer=scorer,
+                          multipliers=SUCCESS_MULTIPLIERS)
+        samplers = {"hand": HandSampler(world), "careful": CarefulSampler(world)}
+        chosen = ""
+        if model.possible:
+            model = model.with_budget(selection=scorer.simulated)
+            classifier = fit_classifier(*scorer.labelled(), model.space.angular)
+            final = sharpened(replace(model, classifier=classifier), catalogue,
+                              select_trials=select_trials, seed=seed, world=world,
+                              candidates=SHARPEN_CANDIDATES, ranked=CLASSIFIER_CANDIDATES)
+            chosen = f"{final.ranker} {final.sharpen}"
+            for name, variant in {**_variants(model, classifier), "chosen": final}.items():
+                samplers[name] = LearnedSampler({(object_type, action): variant}, world)
+        else:
+            final = model
+        for name, sampler in samplers.items():
+            r = held_out_success(sampler, catalogue, object_type, action, trials=trials, seed=seed,
+                                 world=world)
+            lo, hi = wilson_interval(r.successes, r.trials)
+            rows.append({"object_type": object_type, "action": action, "sampler": name,
+                         "successes": r.successes, "trials": r.trials, "rate": f"{r.rate:.3f}",
+                         "low": f"{lo:.3f}", "high": f"{hi:.3f}",
+                         "collection_successes": int(data.success.sum()),
+                         "attempts": data.attempts, "interactions": final.interactions,
+                         "chosen": chosen})
+    return rows
+
+
+def _measure(args) -> list[dict]:
+    object_type, kwargs = args
+    return measure_type(object_type, **kwargs)
+
+
+def markdown(rows: list[dict]) -> str:
+    """One line per (type, action): every sampler's rate [95% Wilson]."""
+    names = ("hand", "careful", *OPTIONS)
+    lines = ["| type | action | " + " | ".join(names) + " | choice | successes / attempts | budget |",
+             "|" + "---|" * (len(names) + 5)]
+    keys = list(dict.fromkeys((r["object_type"], r["action"]) for r in rows))
+    for key in keys:
+        cell = {r["sampler"]: r for r in rows if (r["object_type"], r["action"]) == key}
+        first = next(iter(cell.values()))
+        vals = [f"{float(cell[n]['rate']):.2f} [{float(cell[n]['low']):.2f}, {float(cell[n]['high']):.2f}]"
+                if n in cell else "-" for n in names]
+        lines.append(f"| {key[0]} | {key[1]} | " + " | ".join(vals)
+                     + f" | {first['chosen'] or 'impossible'} | {first['collection_successes']} / "
+                       f"{first['attempts']} | {first['interactions']} |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--types", default=None, help="comma-separated types (default: the catalogue's)")
+    ap.add_argument("--actions", default=",".join(ACTIONS))
+    ap.add_argument("--trials", type=int, default=300)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--csv", type=Path, default=None)
+    a = ap.parse_args(argv)
+    logging.basicConfig(level=logging.ERROR)
+    types = a.types.split(",") if a.types else list(load_catalogue().objects)
+    kwargs = dict(actions=tuple(a.actions.split(",")), trials=a.trials, seed=a.seed)
+    start = time.perf_counter()
+    method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
+    rows: list[dict] = []
+    with ProcessPoolExecutor(max_workers=a.jobs, mp_context=mp.get_context(method)) as pool:
+        for result in pool.map(_measure, [(t, kwargs) for t in types]):
+            rows += result
+            if a.csv is not None:
+                with open(a.csv, "w", newline="") as fh:
+                    w = csv.DictWriter(fh, FIELDS, lineterminator="\n")
+                    w.writeheader()
+                    w.writerows(rows)
+            print(markdown(result).splitlines()[-1], flush=True)
+    print(markdown(rows))
+    print(f"{len(types)} types in {time.perf_counter() - start:.0f} s", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
