@@ -3,7 +3,7 @@
 For each type and action, one collection of max(sizes) attempts is made; the model for N attempts
 is fitted on its first N (the collection's draws are sequential, so this is exactly what learning
 with N attempts would collect). Every point is evaluated on the same held-out trials, and the
-hand-designed sampler's rate on those trials is the horizontal reference line.
+hand-designed and careful samplers' rates on those trials are the horizontal reference lines.
 """
 
 from __future__ import annotations
@@ -33,6 +33,7 @@ class CurvePoint:
     learned: HeldOut
     hand: HeldOut
     interactions: int = 0  # the model's interaction budget (collection + selection trials)
+    careful: HeldOut | None = None  # the careful sampler on the same trials (None: not measured)
 
 
 def learning_curve(
@@ -49,18 +50,21 @@ def learning_curve(
     on_step: Callable[[], None] | None = None,
 ) -> list[CurvePoint]:
     """One point per (type, action, size); `on_step` is called after each point."""
+    from afford.affordances.careful import CarefulSampler
     from afford.affordances.collection import collect
     from afford.affordances.hand import HandSampler
     from afford.affordances.learned import LearnedSampler
 
     world = world or WorldConfig()
-    hand = HandSampler(world)
+    hand, careful = HandSampler(world), CarefulSampler(world)
     points = []
     for object_type in types:
         for action in actions:
             full = collect(catalogue, object_type, action, max(sizes), seed=seed, world=world)
             hand_rate = held_out_success(hand, catalogue, object_type, action, trials=eval_trials,
                                          seed=seed, world=world)
+            careful_rate = held_out_success(careful, catalogue, object_type, action,
+                                            trials=eval_trials, seed=seed, world=world)
             for n in sorted(sizes):
                 model = learn_model(catalogue, object_type, action, attempts=n, seed=seed, world=world,
                                     criterion=criterion, select_trials=select_trials,
@@ -71,7 +75,7 @@ def learning_curve(
                 points.append(CurvePoint(
                     object_type, action, n, model.n_successes, model.possible,
                     model.bandwidth.multiplier if model.bandwidth is not None else None,
-                    learned, hand_rate, model.interactions,
+                    learned, hand_rate, model.interactions, careful_rate,
                 ))
                 if on_step is not None:
                     on_step()
@@ -80,7 +84,7 @@ def learning_curve(
 
 CSV_FIELDS = ("object_type", "action", "attempts", "train_successes", "possible",
               "bandwidth_multiplier", "learned_success", "hand_success", "eval_trials",
-              "interactions")
+              "interactions", "careful_success")
 
 
 def write_curve_csv(points: Sequence[CurvePoint], path: Path) -> Path:
@@ -91,7 +95,8 @@ def write_curve_csv(points: Sequence[CurvePoint], path: Path) -> Path:
             w.writerow([pt.object_type, pt.action, pt.attempts, pt.successes, pt.possible,
                         "" if pt.bandwidth_multiplier is None else pt.bandwidth_multiplier,
                         f"{pt.learned.rate:.3f}", f"{pt.hand.rate:.3f}", pt.learned.trials,
-                        pt.interactions])
+                        pt.interactions,
+                        "" if pt.careful is None else f"{pt.careful.rate:.3f}"])
     return path
 
 
@@ -109,7 +114,9 @@ def read_curve_csv(path: Path) -> list[CurvePoint]:
             points.append(CurvePoint(r["object_type"], r["action"], int(r["attempts"]),
                                      int(r["train_successes"]), r["possible"] == "True", mult,
                                      held("learned", r["learned_success"]), held("hand", r["hand_success"]),
-                                     int(r.get("interactions") or r["attempts"])))
+                                     int(r.get("interactions") or r["attempts"]),
+                                     held("careful", r["careful_success"])
+                                     if r.get("careful_success") else None))
     return points
 
 
@@ -130,7 +137,8 @@ def _wilson(h: HeldOut) -> tuple[float, float]:
 
 def plot_curve(points: Sequence[CurvePoint], path: Path) -> Path:
     """One panel per object type: learned success vs the interaction budget per action (solid,
-    with its 95% Wilson band), the hand sampler's rate (dashed, same colour, its band dotted)."""
+    with its 95% Wilson band), the hand sampler's rate (dashed, same colour, its band dotted) and
+    the careful sampler's (dash-dot, its band shaded): neither learns, so both are flat."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -164,6 +172,11 @@ def plot_curve(points: Sequence[CurvePoint], path: Path) -> Path:
             lo, hi = _wilson(pts[0].hand)
             ax.axhline(lo, color=c, ls=":", lw=0.8)
             ax.axhline(hi, color=c, ls=":", lw=0.8)
+            if pts[0].careful is not None:
+                ax.axhline(pts[0].careful.rate, color=c, ls="-.", lw=1.6, alpha=0.7,
+                           label=f"{action} careful")
+                lo, hi = _wilson(pts[0].careful)
+                ax.axhspan(lo, hi, color=c, alpha=0.07, lw=0)
         ax.set_title(object_type)
         ax.set_xscale("log")
         sizes = sorted({_budget(p) for p in points})
@@ -184,7 +197,7 @@ def plot_curve(points: Sequence[CurvePoint], path: Path) -> Path:
             legend.setdefault(label, h)
     fig.legend(list(legend.values()), list(legend), loc="lower center", ncol=min(3, len(legend)),
                frameon=False)
-    fig.suptitle(f"Learned vs hand-designed samplers ({trials} held-out trials per point)")
+    fig.suptitle(f"Learned vs hand-designed and careful samplers ({trials} held-out trials per point)")
     fig.tight_layout(rect=(0, 0.06 + 0.1 / rows, 1, 0.97))
     fig.savefig(path, dpi=110)
     plt.close(fig)

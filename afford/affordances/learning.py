@@ -41,7 +41,7 @@ trials that succeeded (drawn from the candidate models and judged by the held-ou
 are successes at what the planner asks, not at landing anywhere); "union": both."""
 DEFAULT_RANK = True  # offer the classifier ranking to the sharpening choice (docs/learning.md)
 DEFAULT_REFINEMENT = "none"  # "elite" and "union" measured no better held out (docs/learning.md)
-SHARPEN_CANDIDATES = (1, 8)
+SHARPEN_CANDIDATES = (1, 8, 32)
 """Sharpening candidates (each sample the densest of k KDE draws), chosen after the bandwidth by
 validation success on fresh selection trials (counted in the budget as "sharpen")."""
 CLASSIFIER_CANDIDATES = (8,)

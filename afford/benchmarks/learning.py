@@ -32,14 +32,15 @@ from afford.affordances.spaces import ACTIONS
 from afford.config import WorldConfig, load_catalogue
 from afford.experiments.stats import wilson_interval
 
-OPTIONS = ("plain", "densest8", "classifier8", "classifier32", "chosen")
+OPTIONS = ("plain", "densest8", "densest32", "classifier8", "classifier32", "chosen")
 FIELDS = ("object_type", "action", "sampler", "successes", "trials", "rate", "low", "high",
           "collection_successes", "attempts", "interactions", "chosen")
 
 
 def _variants(model, classifier) -> dict:
     out = {"plain": replace(model, sharpen=1, ranker="density", classifier=None),
-           "densest8": replace(model, sharpen=8, ranker="density", classifier=None)}
+           "densest8": replace(model, sharpen=8, ranker="density", classifier=None),
+           "densest32": replace(model, sharpen=32, ranker="density", classifier=None)}
     if classifier is not None:
         out["classifier8"] = replace(model, sharpen=8, ranker="classifier", classifier=classifier)
         out["classifier32"] = replace(model, sharpen=32, ranker="classifier", classifier=classifier)
@@ -48,7 +49,7 @@ def _variants(model, classifier) -> dict:
 
 def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: int = 0,
                  attempts: int = DEFAULT_ATTEMPTS, enough: int | None = DEFAULT_ENOUGH,
-                 select_trials: int = DEFAULT_SELECT_TRIALS) -> list[dict]:
+                 select_trials: int = DEFAULT_SELECT_TRIALS, options=OPTIONS) -> list[dict]:
     """Rows (one per sampler) of `object_type`'s held-out success for each action."""
     from afford.affordances.careful import CarefulSampler
     from afford.affordances.classifier import fit_classifier
@@ -77,7 +78,8 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
                               candidates=SHARPEN_CANDIDATES, ranked=CLASSIFIER_CANDIDATES)
             chosen = f"{final.ranker} {final.sharpen}"
             for name, variant in {**_variants(model, classifier), "chosen": final}.items():
-                samplers[name] = LearnedSampler({(object_type, action): variant}, world)
+                if name in options:
+                    samplers[name] = LearnedSampler({(object_type, action): variant}, world)
         else:
             final = model
         for name, sampler in samplers.items():
@@ -123,10 +125,12 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--csv", type=Path, default=None)
+    ap.add_argument("--options", default=",".join(OPTIONS), help="learned variants to measure")
     a = ap.parse_args(argv)
     logging.basicConfig(level=logging.ERROR)
     types = a.types.split(",") if a.types else list(load_catalogue().objects)
-    kwargs = dict(actions=tuple(a.actions.split(",")), trials=a.trials, seed=a.seed)
+    kwargs = dict(actions=tuple(a.actions.split(",")), trials=a.trials, seed=a.seed,
+                  options=tuple(a.options.split(",")))
     start = time.perf_counter()
     method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
     rows: list[dict] = []

@@ -7,9 +7,13 @@ def test_the_learning_curve_is_written_read_back_and_plotted(tmp_path, catalogue
     assert [(p.attempts, p.hand.trials) for p in points] == [(10, 10), (20, 10)]
     csv_path = write_curve_csv(points, tmp_path / "curve.csv")
     back = read_curve_csv(csv_path)
-    assert [(p.attempts, p.learned.rate, p.hand.rate, p.interactions) for p in back] == [
-        (p.attempts, p.learned.rate, p.hand.rate, p.interactions) for p in points
+    assert [(p.attempts, p.learned.rate, p.hand.rate, p.careful.rate, p.interactions)
+            for p in back] == [
+        (p.attempts, p.learned.rate, p.hand.rate, p.careful.rate, p.interactions) for p in points
     ]
+    # careful learns nothing: one flat line, measured on the same trials as the others
+    assert len({(p.careful.successes, p.careful.trials) for p in points}) == 1
+    assert points[0].careful.trials == points[0].hand.trials
     # the budget of a point counts its attempts and, for a possible model, its validation trials
     for p in points:
         assert p.interactions >= p.attempts and (p.interactions > p.attempts) == p.possible
