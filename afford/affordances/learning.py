@@ -39,16 +39,19 @@ REFINEMENTS = ("none", "elite", "union")
 "none": the collection's successes (the paper's model); "elite": the parameters of the validation
 trials that succeeded (drawn from the candidate models and judged by the held-out rule, so they
 are successes at what the planner asks, not at landing anywhere); "union": both."""
-DEFAULT_RANK = True  # offer the classifier ranking to the sharpening choice (docs/learning.md)
+DEFAULT_RANK = False  # the classifier ranking measured worse than density held out (docs/learning.md)
 DEFAULT_REFINEMENT = "none"  # "elite" and "union" measured no better held out (docs/learning.md)
-SHARPEN_CANDIDATES = (1, 8, 32)
-"""Sharpening candidates (each sample the densest of k KDE draws), chosen after the bandwidth by
-validation success on fresh selection trials (counted in the budget as "sharpen")."""
+SHARPEN_CANDIDATES = (32,)
+"""Sharpening candidates (each sample the densest of k KDE draws). With more than one, the choice
+is made after the bandwidth by validation success on fresh trials (stream "sharpen", counted in
+the budget as "sharpen"); with one, it is used and costs no trial. k = 32 was chosen by held-out
+measurement (docs/learning.md: densest of 32 >= densest of 8 >= plain KDE on every type measured),
+so the default spends no trial choosing it."""
 CLASSIFIER_CANDIDATES = (8,)
 """Ranking candidates: each sample the most likely to succeed of k KDE draws, by a success
 classifier fitted on the bandwidth selection's labelled trials (afford.affordances.classifier);
 measured on the same "sharpen" trials as the sharpening candidates, and chosen only if it beats
-them there."""
+them there. Off by default (DEFAULT_RANK): held out it lost to the densest draw."""
 
 
 def default_models_dir() -> Path:
@@ -239,8 +242,10 @@ def sharpened(model: AffordanceModel, catalogue: Catalogue, *, select_trials: in
         options += [(int(k), "classifier") for k in ranked]
     if not model.possible:
         return model
-    if len(options) < 2:
-        return replace(model, classifier=None)
+    if len(options) == 1:  # nothing to choose: no trial
+        k, ranker = options[0]
+        return replace(model, sharpen=k, ranker=ranker,
+                       classifier=model.classifier if ranker == "classifier" else None)
     scorer = SuccessScorer(catalogue, model.object_type, model.action, trials=select_trials,
                            seed=seed, world=world, purpose="sharpen")
     rates = [scorer(replace(model, sharpen=k, ranker=r)) for k, r in options]

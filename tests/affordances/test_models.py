@@ -167,9 +167,12 @@ def test_the_budget_counts_every_simulated_trial_and_survives_the_files(tmp_path
     model = learn_model(catalogue, "cube", "drop", attempts=30, seed=0, world=world, select_trials=7,
                         rank=False)
     assert model.possible and model.sharpen in SHARPEN_CANDIDATES
-    # 30 collection attempts, then 7 validation trials per bandwidth and per sharpening candidate
-    selection, sharpen = 7 * len(SUCCESS_MULTIPLIERS), 7 * len(SHARPEN_CANDIDATES)
-    assert dict(model.budget) == {"collection": 30, "selection": selection, "sharpen": sharpen}
+    # 30 collection attempts, then 7 validation trials per bandwidth candidate and per sharpening
+    # candidate if there are several to choose from (one is used without a trial)
+    selection = 7 * len(SUCCESS_MULTIPLIERS)
+    sharpen = 7 * len(SHARPEN_CANDIDATES) if len(SHARPEN_CANDIDATES) > 1 else 0
+    expected = {"collection": 30, "selection": selection, **({"sharpen": sharpen} if sharpen else {})}
+    assert dict(model.budget) == expected
     assert model.interactions == 30 + selection + sharpen
     save_model(model, tmp_path)
     info = json.loads(model_paths(tmp_path, "cube", "drop")[1].read_text())
@@ -243,10 +246,28 @@ def test_the_budget_counts_the_classifier_candidates_trials(catalogue, world):
     from afford.affordances.learning import CLASSIFIER_CANDIDATES, SHARPEN_CANDIDATES
     from afford.affordances.models import SUCCESS_MULTIPLIERS, learn_model
 
-    model = learn_model(catalogue, "plank", "drop", attempts=60, seed=0, world=world, select_trials=20)
+    model = learn_model(catalogue, "plank", "drop", attempts=60, seed=0, world=world, select_trials=20,
+                        rank=True)
     assert model.budget["selection"] == 20 * len(SUCCESS_MULTIPLIERS)
-    offered = model.budget["sharpen"] == 20 * (len(SHARPEN_CANDIDATES) + len(CLASSIFIER_CANDIDATES))
-    assert offered or model.budget["sharpen"] == 20 * len(SHARPEN_CANDIDATES)
+    # the classifier is offered when the selection's trials hold enough successes and failures:
+    # then every option (sharpenings and rankings) is measured on 20 "sharpen" trials
+    options = len(SHARPEN_CANDIDATES) + len(CLASSIFIER_CANDIDATES)
+    offered = model.budget.get("sharpen", 0) == 20 * options
+    assert offered or model.budget.get("sharpen", 0) == (
+        20 * len(SHARPEN_CANDIDATES) if len(SHARPEN_CANDIDATES) > 1 else 0)
     assert (model.ranker == "classifier") <= offered  # chosen only if it was measured
     assert (model.classifier is not None) == (model.ranker == "classifier")
     assert model.interactions == sum(model.budget.values())
+
+
+def test_one_sharpening_candidate_is_used_without_a_trial(catalogue, world):
+    from afford.affordances.learning import sharpened
+    from afford.affordances.models import learn_model
+
+    model = learn_model(catalogue, "cube", "drop", attempts=30, seed=0, world=world, select_trials=5,
+                        rank=False)
+    before = dict(model.budget)
+    one = sharpened(model, catalogue, select_trials=5, seed=0, world=world, candidates=(16,))
+    assert one.sharpen == 16 and dict(one.budget) == before
+    two = sharpened(model, catalogue, select_trials=5, seed=0, world=world, candidates=(1, 16))
+    assert two.budget["sharpen"] == 10 and two.interactions == one.interactions + 10
