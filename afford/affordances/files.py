@@ -129,6 +129,12 @@ def read_model(models_dir: Path, object_type: str, action: str) -> AffordanceMod
             )
         if action not in SPACES or list(SPACES[action].params) != meta["parameters"]:
             raise ModelError(f"{meta_path}: unknown action or parameters {meta['parameters']}")
+        feature_map = meta.get("kde_feature_map", SPACES[action].feature_map)
+        if feature_map != SPACES[action].feature_map:
+            raise ModelError(
+                f"{meta_path}: learned with the KDE over {feature_map!r}, not "
+                f"{SPACES[action].feature_map!r}; re-run `afford learn --out {models_dir}`"
+            )
         status = ModelStatus(meta["status"])
         bandwidth = (
             BandwidthSelection.from_json(meta["bandwidth"]) if meta["bandwidth"] is not None else None

@@ -87,3 +87,17 @@ def test_the_classifier_is_a_function_of_parameters_alone():
     # what it sees is the proposal's parameters: nothing about the simulator can reach it
     assert set(SuccessClassifier.__dataclass_fields__) == {
         "angular", "mean", "scale", "weights", "trials", "successes"}
+
+
+def test_a_model_learned_over_another_feature_map_is_a_model_error(tmp_path, catalogue, world):
+    from afford.affordances.model import ModelError
+
+    x, y = _trials()
+    save_model(fit_model("plank", "drop", x[y], len(y), seed=0, catalogue=catalogue, world=world),
+               tmp_path)
+    path = tmp_path / "plank.drop.json"
+    info = json.loads(path.read_text())
+    info["kde_feature_map"] = "identity"  # the first pass's drop models
+    path.write_text(json.dumps(info))
+    with pytest.raises(ModelError, match="re-run"):
+        read_model(tmp_path, "plank", "drop")
