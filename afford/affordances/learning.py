@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from afford.actions import subjects
+from afford.affordances.classifier import fit_classifier
 from afford.affordances.files import read_model, save_model, stale_reasons
 from afford.affordances.kde import min_points, scott_factor
 from afford.affordances.model import AffordanceModel, ModelError, fit_model
@@ -27,17 +28,31 @@ MODELS_ENV = "AFFORD_MODELS"
 DEFAULT_ATTEMPTS = 400
 CRITERIA = ("success", "loglik")
 DEFAULT_CRITERION = "success"
-DEFAULT_SELECT_TRIALS = 100
+DEFAULT_SELECT_TRIALS = 50  # per candidate; 6 bandwidths + 3 sharpenings: 450 trials
+DEFAULT_ENOUGH = 150
+"""A collection stops once this many attempts succeeded: a 4-D KDE's bandwidth hardly changes
+beyond (Scott's factor n^(-1/8): 150 -> 400 points shrinks it by 12%), and easy types (every
+drop of a brick lands upright) would otherwise spend all their attempts re-learning the same
+density. The attempts made are what the model's budget counts."""
 SUCCESS_MULTIPLIERS = (0.1, 0.2, 0.3, 0.5, 0.7, 1.0)  # fewer candidates: each costs simulation
 REFINEMENTS = ("none", "elite", "union")
 """What the final KDE is fitted on, once the bandwidth is chosen by validation success:
 "none": the collection's successes (the paper's model); "elite": the parameters of the validation
 trials that succeeded (drawn from the candidate models and judged by the held-out rule, so they
 are successes at what the planner asks, not at landing anywhere); "union": both."""
+DEFAULT_RANK = False  # the classifier ranking measured worse than density held out (docs/learning.md)
 DEFAULT_REFINEMENT = "none"  # "elite" and "union" measured no better held out (docs/learning.md)
-SHARPEN_CANDIDATES = (1, 8)
-"""Sharpening candidates (each sample the densest of k KDE draws), chosen after the bandwidth by
-validation success on fresh selection trials (counted in the budget as "sharpen")."""
+SHARPEN_CANDIDATES = (32,)
+"""Sharpening candidates (each sample the densest of k KDE draws). With more than one, the choice
+is made after the bandwidth by validation success on fresh trials (stream "sharpen", counted in
+the budget as "sharpen"); with one, it is used and costs no trial. k = 32 was chosen by held-out
+measurement (docs/learning.md: densest of 32 >= densest of 8 >= plain KDE on every type measured),
+so the default spends no trial choosing it."""
+CLASSIFIER_CANDIDATES = (8,)
+"""Ranking candidates: each sample the most likely to succeed of k KDE draws, by a success
+classifier fitted on the bandwidth selection's labelled trials (afford.affordances.classifier);
+measured on the same "sharpen" trials as the sharpening candidates, and chosen only if it beats
+them there. Off by default (DEFAULT_RANK): held out it lost to the densest draw."""
 
 
 def default_models_dir() -> Path:
@@ -85,6 +100,8 @@ def learn_models(
     world: WorldConfig | None = None,
     criterion: str = DEFAULT_CRITERION,
     select_trials: int = DEFAULT_SELECT_TRIALS,
+    enough: int | None = DEFAULT_ENOUGH,
+    jobs: int = 1,
     on_attempt: Callable[[], None] | None = None,
     on_stage: Callable[[str, str, str], None] | None = None,
     on_model: Callable[[AffordanceModel], None] | None = None,
@@ -94,35 +111,76 @@ def learn_models(
 
     `criterion` chooses the bandwidth: "success" (default) by the learned sampler's success rate
     on `select_trials` simulated validation trials per candidate, "loglik" by k-fold held-out
-    log-likelihood alone (both scores are stored either way when computed).
+    log-likelihood alone (both scores are stored either way when computed). A collection stops
+    once `enough` attempts succeeded (None: all `attempts` are made).
 
-    Progress: `on_attempt()` after every collection attempt, `on_stage(type, action, stage)` as
-    each model's "collecting" and "fitting" begin, `on_model(model)` once it is saved.
+    `jobs` > 1 learns the types in that many worker processes. Every type draws from its own
+    seeded streams (afford.seeding), so the models, and their files, are the same bytes whatever
+    `jobs` is; models are saved, and reported, in the order of `types` x `actions`.
+
+    Progress: `on_attempt()` after every collection attempt (in this process only: not with
+    `jobs` > 1), `on_stage(type, action, stage)` as each model's "collecting" and "fitting" begin
+    (with `jobs` > 1: "learning" as each type is submitted), `on_model(model)` once it is saved.
     `collections`, if given, receives each (type, action)'s Collection (for a generic model).
     """
-    from afford.affordances.collection import collect  # pybullet: only when learning
-
+    types = list(types if types is not None else [*catalogue.objects, *catalogue.cabinets])
+    actions = tuple(actions)
+    job = dict(attempts=attempts, seed=seed, world=world or WorldConfig(), criterion=criterion,
+               select_trials=select_trials, enough=enough)
+    if jobs < 1:
+        raise ValueError(f"jobs must be positive, got {jobs}")
+    results = (_learned_types_in_pool(catalogue, types, actions, job, jobs, on_stage) if jobs > 1
+               and len(types) > 1 else
+               (_learn_type(catalogue, t, actions, on_attempt=on_attempt, on_stage=on_stage, **job)
+                for t in types))
     models = []
-    for object_type in types if types is not None else [*catalogue.objects, *catalogue.cabinets]:
-        for action in actions:
-            if object_type not in subjects(catalogue, action):  # open/close: cabinet types only
-                continue
-            if on_stage is not None:
-                on_stage(object_type, action, "collecting")
-            data = collect(catalogue, object_type, action, attempts, seed=seed,
-                           world=world or WorldConfig(), on_attempt=on_attempt)
+    for learned in results:
+        for model, data in learned:
             if collections is not None:
-                collections[(object_type, action)] = data
-            if on_stage is not None:
-                on_stage(object_type, action, "fitting")
-            model = learn_model(catalogue, object_type, action, attempts=attempts, seed=seed,
-                                world=world, criterion=criterion, select_trials=select_trials,
-                                collection=data)
+                collections[(model.object_type, model.action)] = data
             save_model(model, out)
             models.append(model)
             if on_model is not None:
                 on_model(model)
     return models
+
+
+def _learned_types_in_pool(catalogue, types, actions, job, jobs, on_stage):
+    """Each type's [(model, collection)] from a pool of `jobs` processes, in the order of `types`."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
+    with ProcessPoolExecutor(max_workers=min(jobs, len(types)), mp_context=mp.get_context(method)) as pool:
+        futures = []
+        for t in types:
+            if on_stage is not None:
+                on_stage(t, ",".join(actions), "learning")
+            futures.append(pool.submit(_learn_type, catalogue, t, actions, **job))
+        for future in futures:
+            yield future.result()
+
+
+def _learn_type(catalogue, object_type, actions, *, attempts, seed, world, criterion, select_trials,
+                enough, on_attempt=None, on_stage=None) -> list:
+    """[(model, collection)] of one type, for each action (a worker's unit of work)."""
+    from afford.affordances.collection import collect  # pybullet: only when learning
+
+    out = []
+    for action in actions:
+        if object_type not in subjects(catalogue, action):  # open/close: cabinet types only
+            continue
+        if on_stage is not None:
+            on_stage(object_type, action, "collecting")
+        data = collect(catalogue, object_type, action, attempts, seed=seed, world=world,
+                       on_attempt=on_attempt, enough=enough)
+        if on_stage is not None:
+            on_stage(object_type, action, "fitting")
+        model = learn_model(catalogue, object_type, action, attempts=data.attempts, seed=seed,
+                            world=world, criterion=criterion, select_trials=select_trials,
+                            collection=data)
+        out.append((model, data))
+    return out
 
 
 def learn_model(
@@ -138,6 +196,7 @@ def learn_model(
     on_attempt: Callable[[], None] | None = None,
     collection=None,
     refine: str = DEFAULT_REFINEMENT,
+    rank: bool = DEFAULT_RANK,
 ) -> AffordanceModel:
     """Collect (unless `collection` is given) and fit one model, without saving it.
 
@@ -167,24 +226,38 @@ def learn_model(
         return model
     model = model.with_budget(selection=scorer.simulated)
     model = refined(model, scorer.successful_draws(), refine)
-    return sharpened(model, catalogue, select_trials=select_trials, seed=seed, world=world)
+    if rank and model.possible:
+        model = replace(model, classifier=fit_classifier(*scorer.labelled(), model.space.angular))
+    return sharpened(model, catalogue, select_trials=select_trials, seed=seed, world=world,
+                     ranked=CLASSIFIER_CANDIDATES if rank else ())
 
 
 def sharpened(model: AffordanceModel, catalogue: Catalogue, *, select_trials: int, seed: int,
-              world: WorldConfig, candidates: Iterable[int] = SHARPEN_CANDIDATES) -> AffordanceModel:
-    """`model` with the sharpening of `candidates` that succeeds most often on `select_trials`
-    validation trials (stream "sharpen", disjoint from selection and evaluation; ties go to the
-    smaller k). Every trial is added to the budget."""
+              world: WorldConfig, candidates: Iterable[int] = SHARPEN_CANDIDATES,
+              ranked: Iterable[int] = ()) -> AffordanceModel:
+    """`model` with the sharpening of `candidates` (densest of k draws), or the ranking of `ranked`
+    (most likely of k draws by `model.classifier`, if it has one), that succeeds most often on
+    `select_trials` validation trials (stream "sharpen", disjoint from selection and evaluation;
+    ties go to the earlier candidate: density before classifier, smaller k first). Every trial is
+    added to the budget. A model whose ranking is not chosen keeps no classifier."""
     from afford.affordances.evaluation import SuccessScorer
 
-    candidates = tuple(candidates)
-    if not model.possible or len(candidates) < 2:
+    options = [(int(k), "density") for k in candidates]
+    if model.classifier is not None:
+        options += [(int(k), "classifier") for k in ranked]
+    if not model.possible:
         return model
+    if len(options) == 1:  # nothing to choose: no trial
+        k, ranker = options[0]
+        return replace(model, sharpen=k, ranker=ranker,
+                       classifier=model.classifier if ranker == "classifier" else None)
     scorer = SuccessScorer(catalogue, model.object_type, model.action, trials=select_trials,
                            seed=seed, world=world, purpose="sharpen")
-    rates = [scorer(replace(model, sharpen=k)) for k in candidates]
-    best = candidates[int(np.argmax(rates))]  # argmax: the first of equal rates
-    return replace(model, sharpen=best).with_budget(sharpen=scorer.simulated)
+    rates = [scorer(replace(model, sharpen=k, ranker=r)) for k, r in options]
+    k, ranker = options[int(np.argmax(rates))]  # argmax: the first of equal rates
+    chosen = replace(model, sharpen=k, ranker=ranker,
+                     classifier=model.classifier if ranker == "classifier" else None)
+    return chosen.with_budget(sharpen=scorer.simulated)
 
 
 def refined(model: AffordanceModel, elite: np.ndarray, refine: str) -> AffordanceModel:

@@ -164,11 +164,15 @@ def test_the_budget_counts_every_simulated_trial_and_survives_the_files(tmp_path
     from afford.affordances.learning import SHARPEN_CANDIDATES
     from afford.affordances.models import SUCCESS_MULTIPLIERS, learn_model
 
-    model = learn_model(catalogue, "cube", "drop", attempts=30, seed=0, world=world, select_trials=7)
+    model = learn_model(catalogue, "cube", "drop", attempts=30, seed=0, world=world, select_trials=7,
+                        rank=False)
     assert model.possible and model.sharpen in SHARPEN_CANDIDATES
-    # 30 collection attempts, then 7 validation trials per bandwidth and per sharpening candidate
-    selection, sharpen = 7 * len(SUCCESS_MULTIPLIERS), 7 * len(SHARPEN_CANDIDATES)
-    assert dict(model.budget) == {"collection": 30, "selection": selection, "sharpen": sharpen}
+    # 30 collection attempts, then 7 validation trials per bandwidth candidate and per sharpening
+    # candidate if there are several to choose from (one is used without a trial)
+    selection = 7 * len(SUCCESS_MULTIPLIERS)
+    sharpen = 7 * len(SHARPEN_CANDIDATES) if len(SHARPEN_CANDIDATES) > 1 else 0
+    expected = {"collection": 30, "selection": selection, **({"sharpen": sharpen} if sharpen else {})}
+    assert dict(model.budget) == expected
     assert model.interactions == 30 + selection + sharpen
     save_model(model, tmp_path)
     info = json.loads(model_paths(tmp_path, "cube", "drop")[1].read_text())
@@ -202,3 +206,68 @@ def test_a_scorer_that_saw_no_trial_has_no_successful_draws(catalogue, world):
 
     scorer = SuccessScorer(catalogue, "cube", "drop", trials=5, seed=0, world=world)
     assert scorer.successful_draws().shape == (0, 4)
+
+
+def test_learning_types_in_two_processes_writes_the_same_bytes_as_one(tmp_path, catalogue):
+    for sub, jobs in (("one", 1), ("two", 2)):
+        learn_models(catalogue, tmp_path / sub, types=["plank", "cube"], attempts=30, seed=3,
+                     select_trials=5, jobs=jobs)
+    names = sorted(p.name for p in (tmp_path / "one").iterdir())
+    assert len(names) == 8 and names == sorted(p.name for p in (tmp_path / "two").iterdir())
+    for name in names:
+        assert (tmp_path / "one" / name).read_bytes() == (tmp_path / "two" / name).read_bytes()
+
+
+def test_learned_models_come_back_in_type_then_action_order_from_a_pool(tmp_path, catalogue):
+    models = learn_models(catalogue, tmp_path, types=["slab", "cube"], actions=["drop"],
+                          attempts=20, seed=0, select_trials=3, jobs=2)
+    assert [(m.object_type, m.action) for m in models] == [("slab", "drop"), ("cube", "drop")]
+
+
+def test_a_collection_stops_at_enough_successes_and_is_a_prefix_of_the_full_one(catalogue, world):
+    from afford.affordances.collection import collect
+
+    full = collect(catalogue, "brick", "drop", 40, seed=1, world=world)
+    short = collect(catalogue, "brick", "drop", 40, seed=1, world=world, enough=10)
+    assert int(short.success.sum()) == 10 and short.success[-1]
+    assert short.attempts < full.attempts
+    np.testing.assert_array_equal(short.params, full.params[: short.attempts])
+    np.testing.assert_array_equal(short.success, full.success[: short.attempts])
+
+
+def test_the_budget_counts_the_attempts_an_early_stopped_collection_made(tmp_path, catalogue, world):
+    models = learn_models(catalogue, tmp_path, types=["brick"], actions=["drop"], attempts=60,
+                          seed=0, world=world, select_trials=4, enough=12)
+    (model,) = models
+    assert model.n_successes == 12 and model.attempts == model.budget["collection"] < 60
+
+
+def test_the_budget_counts_the_classifier_candidates_trials(catalogue, world):
+    from afford.affordances.learning import CLASSIFIER_CANDIDATES, SHARPEN_CANDIDATES
+    from afford.affordances.models import SUCCESS_MULTIPLIERS, learn_model
+
+    model = learn_model(catalogue, "plank", "drop", attempts=60, seed=0, world=world, select_trials=20,
+                        rank=True)
+    assert model.budget["selection"] == 20 * len(SUCCESS_MULTIPLIERS)
+    # the classifier is offered when the selection's trials hold enough successes and failures:
+    # then every option (sharpenings and rankings) is measured on 20 "sharpen" trials
+    options = len(SHARPEN_CANDIDATES) + len(CLASSIFIER_CANDIDATES)
+    offered = model.budget.get("sharpen", 0) == 20 * options
+    assert offered or model.budget.get("sharpen", 0) == (
+        20 * len(SHARPEN_CANDIDATES) if len(SHARPEN_CANDIDATES) > 1 else 0)
+    assert (model.ranker == "classifier") <= offered  # chosen only if it was measured
+    assert (model.classifier is not None) == (model.ranker == "classifier")
+    assert model.interactions == sum(model.budget.values())
+
+
+def test_one_sharpening_candidate_is_used_without_a_trial(catalogue, world):
+    from afford.affordances.learning import sharpened
+    from afford.affordances.models import learn_model
+
+    model = learn_model(catalogue, "cube", "drop", attempts=30, seed=0, world=world, select_trials=5,
+                        rank=False)
+    before = dict(model.budget)
+    one = sharpened(model, catalogue, select_trials=5, seed=0, world=world, candidates=(16,))
+    assert one.sharpen == 16 and dict(one.budget) == before
+    two = sharpened(model, catalogue, select_trials=5, seed=0, world=world, candidates=(1, 16))
+    assert two.budget["sharpen"] == 10 and two.interactions == one.interactions + 10
