@@ -10,6 +10,10 @@ distractors: [0, 20]
 methods: [hand, careful, learned]
 runs: 10
 seed: 0
-max_planning_time: 60.0   # s, the planner's budget per episode (the same for both methods)
-episode_timeout: 180.0    # s, hard limit per episode (the worker is killed beyond it)
+# The planning budget is planner work (40 Fast Downward searches, 4000 stream calls: the defaults of
+# afford.experiments.budget), the same for every method. The wall-clock limit is only a safety net, set
+# high enough that it never decides an episode on a loaded 2-core machine (at 60 s it decided 5 of
+# the 300 episodes of the first reference table, which made that table depend on the machine's load).
+max_planning_time: 300.0  # s, safety limit only (its failures are recorded as "timeout")
+episode_timeout: 420.0    # s, hard limit per episode (the worker is killed beyond it)
 workers: 2
