@@ -7,7 +7,7 @@ from afford.experiments.config import EXPERIMENTS_DIR, ExperimentConfig, load_ex
 def test_shipped_configs_load():
     paper = load_experiment_config()
     assert (paper.tasks, paper.distractors, paper.methods, paper.runs) == (
-        [1, 2, 3, 4, 5], [0, 20], ["hand", "careful", "learned"], 10,
+        [1, 2, 3, 4, 5], [0, 20], ["hand", "careful", "learned"], 100,
     )  # fmt: skip
     assert load_experiment_config(EXPERIMENTS_DIR / "precise.yaml").runs == 100
     smoke = load_experiment_config(EXPERIMENTS_DIR / "smoke.yaml")

@@ -1,6 +1,6 @@
 # The paper's setting (Table 1): every task, with 0 and 20 extra objects, the three methods
 # (hand: the paper's baseline; careful: the held pose re-read after pickup; learned: the KDEs),
-# 10 runs per cell. Run r of a cell uses the same scene seed and target type for every method
+# 100 runs per cell (`--runs 10` gives the paper's own size). Run r of a cell uses the same scene seed and target type for every method
 # (paired); target types are balanced over a cell's runs.
 #   afford evaluate --task all            # -> runs/paper/
 # Tasks 4 (cabinet) and 5 (search closed cabinets) are beyond the paper: extra columns, marked so.
@@ -8,7 +8,7 @@ name: paper
 tasks: [1, 2, 3, 4, 5]
 distractors: [0, 20]
 methods: [hand, careful, learned]
-runs: 10
+runs: 100
 seed: 0
 # The planning budget is planner work (40 Fast Downward searches, 4000 stream calls: the defaults of
 # afford.experiments.budget), the same for every method. The wall-clock limit is only a safety net, set

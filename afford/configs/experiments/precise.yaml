@@ -6,6 +6,6 @@ distractors: [0, 20]
 methods: [hand, careful, learned]
 runs: 100
 seed: 0
-max_planning_time: 30.0
-episode_timeout: 120.0
+max_planning_time: 300.0  # s, a safety limit only: the work budget decides (see paper.yaml)
+episode_timeout: 420.0
 workers: 2
