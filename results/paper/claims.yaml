@@ -1,0 +1,27 @@
+# The comparisons the README states about results/paper (checked by tests/results): in each cell,
+# `better`'s success rate is above `worse`'s; `significant: true` also needs exact McNemar p < 0.05.
+# At 100 runs a cell these are every paired gap with p < 0.05 in the committed table.
+claims:
+  # careful beats the paper's hand design
+  - {task: 1, distractors: 0, better: careful, worse: hand, significant: true}
+  - {task: 1, distractors: 20, better: careful, worse: hand, significant: true}
+  - {task: 2, distractors: 20, better: careful, worse: hand, significant: true}
+  - {task: 3, distractors: 0, better: careful, worse: hand, significant: true}
+  - {task: 3, distractors: 20, better: careful, worse: hand, significant: true}
+  - {task: 4, distractors: 0, better: careful, worse: hand, significant: true}
+  - {task: 4, distractors: 20, better: careful, worse: hand, significant: true}
+  - {task: 5, distractors: 0, better: careful, worse: hand, significant: true}
+  - {task: 5, distractors: 20, better: careful, worse: hand, significant: true}
+  # careful beats learned
+  - {task: 1, distractors: 20, better: careful, worse: learned, significant: true}
+  - {task: 2, distractors: 0, better: careful, worse: learned, significant: true}
+  - {task: 2, distractors: 20, better: careful, worse: learned, significant: true}
+  - {task: 3, distractors: 0, better: careful, worse: learned, significant: true}
+  - {task: 3, distractors: 20, better: careful, worse: learned, significant: true}
+  - {task: 4, distractors: 20, better: careful, worse: learned, significant: true}
+  - {task: 5, distractors: 0, better: careful, worse: learned, significant: true}
+  - {task: 5, distractors: 20, better: careful, worse: learned, significant: true}
+  # learned against the paper's hand design: worse on Task 2, better on Task 4 with 20 extra objects
+  - {task: 2, distractors: 0, better: hand, worse: learned, significant: true}
+  - {task: 2, distractors: 20, better: hand, worse: learned, significant: true}
+  - {task: 4, distractors: 20, better: learned, worse: hand, significant: true}
