@@ -1,18 +1,25 @@
 """Planning time on the project's tasks, and of incremental vs focused as irrelevant objects grow.
 
-    python -m afford.benchmarks.planner [--seeds 20] [--methods hand,learned] [--skip-toys]
+    python -m afford.benchmarks.planner [--seeds 20] [--tail-seeds 100] [--methods hand,learned]
+        [--skip-toys] [--csv after.csv] [--baseline before.csv]
 
 Part 1, the project's tasks (the issue's targets): Tasks 1-3 built exactly as an episode
 builds them (scene, perception, samplers, streams), with ``--distractors`` extra objects
 (default 20), planned with the focused algorithm; per task and method the median and the
 maximum planning time over ``--seeds`` seeds, how many solved, and how many took over 5 s.
 Targets (issue 10), each printed with "met" or "NOT met" under its row: Tasks 1 and 3 median
-<= 0.1 s, Task 2 median <= 0.3 s and none over 5 s (measure it with ``--seeds 100``).
+<= 0.1 s, Task 2 median <= 0.3 s and none over 5 s (over ``--tail-seeds`` seeds, 100 for the
+target; by default ``--seeds``).
 
 Part 2, toys (the scaling target): the 1-D blocker problem and the afford-shaped toys, with
 0 .. 100 irrelevant objects; median time over ``--reps`` seeds, and the ratio
 focused(100) / focused(0) (target <= 1.5, printed with its verdict). Incremental is only run up to
 ``--incremental-max`` extra objects, since its grounding grows quadratically.
+
+``--csv PATH`` writes one row per solve (both parts); ``--baseline PATH`` reads such a file from
+an earlier run (say, before a change) and prints, under each row, the baseline's median, maximum
+and count over 5 s and the ratio of the medians (now / baseline, below 1 is faster).
+Measure the baseline and the change back to back, in the same conditions.
 
 Unsolved runs count as their full time. The machine's load shows in every number: run it on a
 quiet machine, and compare medians and ratios, not single runs.
@@ -21,10 +28,73 @@ quiet machine, and compare medians and ratios, not single runs.
 from __future__ import annotations
 
 import argparse
+import csv
 import statistics
 import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
 
 from afford.planner import Status, solve
+
+
+@dataclass(frozen=True)
+class Row:
+    """One timed solve, as the CSV holds it."""
+
+    part: str  # "task" or "toy"
+    problem: str  # "task 2" or a toy's name
+    method: str  # task: the sampler method; toy: the algorithm
+    extra: int  # extra (irrelevant) objects
+    seed: int
+    time_s: float
+    solved: bool
+    searches: int
+
+
+OVER_S = 5.0  # the Task 2 tail criterion: no solve over this many seconds
+
+
+@dataclass(frozen=True)
+class Summary:
+    median: float
+    max: float
+    over: int  # solves over OVER_S seconds
+    n: int
+
+
+def summarize(times: list[float]) -> Summary:
+    return Summary(statistics.median(times), max(times), sum(t > OVER_S for t in times), len(times))
+
+
+def write_rows(path: Path, rows: list[Row]) -> None:
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(Row.__dataclass_fields__))
+        writer.writeheader()
+        for row in rows:
+            writer.writerow(asdict(row))
+
+
+def read_rows(path: Path) -> list[Row]:
+    with open(path, newline="") as f:
+        return [Row(r["part"], r["problem"], r["method"], int(r["extra"]), int(r["seed"]), float(r["time_s"]),
+                    r["solved"] == "True", int(r["searches"])) for r in csv.DictReader(f)]  # fmt: skip
+
+
+def baseline_times(rows: list[Row]) -> dict[tuple[str, str, str, int], list[float]]:
+    out: dict[tuple[str, str, str, int], list[float]] = {}
+    for r in rows:
+        out.setdefault((r.part, r.problem, r.method, r.extra), []).append(r.time_s)
+    return out
+
+
+def baseline_line(now: Summary, before: list[float] | None) -> str | None:
+    """The baseline's figures for a row and the ratio of the medians (now / baseline)."""
+    if not before:
+        return None
+    b = summarize(before)
+    ratio = now.median / b.median if b.median > 0 else float("nan")
+    return (f"  baseline: median {b.median:.3f}s, max {b.max:.2f}s, {b.over} over {OVER_S:g} s in {b.n}; "
+            f"median now / baseline = {ratio:.2f}")  # fmt: skip
 
 
 # -- part 1: the project's tasks -------------------------------------------------------------
@@ -61,30 +131,42 @@ def target_line(what: str, value: float, limit: float, unit: str = "s") -> str:
     return f"  target {what} <= {limit:g}{unit}: {value:.3g}{unit} -> {verdict}"
 
 
-def bench_tasks(tasks, methods, distractors: int, seeds: int, max_time: float) -> None:
+def bench_tasks(
+    tasks, methods, distractors: int, seeds: int, max_time: float, *, tail_seeds: int | None = None,
+    rows: list[Row] | None = None, baseline: dict | None = None,
+) -> None:  # fmt: skip
+    rows = [] if rows is None else rows
+    baseline = baseline or {}
     models_dir = None
     if "learned" in methods:
         from afford.affordances.models import ensure_models
 
         models_dir = str(ensure_models(None))
-    print(f"Part 1: focused planning time, {distractors} extra objects, seeds 0..{seeds - 1}; "
-          f"max_time {max_time:g} s")  # fmt: skip
+    tail = seeds if tail_seeds is None else tail_seeds
+    print(f"Part 1: focused planning time, {distractors} extra objects, seeds 0..{seeds - 1} "
+          f"(tasks with a tail target: 0..{tail - 1}); max_time {max_time:g} s")  # fmt: skip
     print(f"{'task':>4} {'method':<8} {'median':>8} {'max':>8} {'solved':>8} {'>5 s':>5} "
           f"{'searches (median)':>18}")  # fmt: skip
     for task in tasks:
         for method in methods:
             times, searches, solved = [], [], 0
-            for seed in range(seeds):
+            n = tail if TASK_TARGETS.get(task, (None, None))[1] is not None else seeds
+            for seed in range(n):
                 problem = task_problem(task, distractors, seed, method, models_dir)
                 t0 = time.perf_counter()
                 solution = solve(problem, "focused", max_time=max_time)
                 times.append(time.perf_counter() - t0)
                 searches.append(solution.stats.search_calls)
-                solved += solution.stats.status is Status.SOLVED
-            over = sum(t > 5.0 for t in times)
-            median = statistics.median(times)
+                ok = solution.stats.status is Status.SOLVED
+                solved += ok
+                rows.append(Row("task", f"task {task}", method, distractors, seed, times[-1], ok, searches[-1]))
+            summary = summarize(times)
+            over, median = summary.over, summary.median
             print(f"{task:>4} {method:<8} {median:7.3f}s {max(times):7.2f}s "
-                  f"{solved:>4}/{seeds:<3} {over:>5} {statistics.median(searches):>18g}", flush=True)  # fmt: skip
+                  f"{solved:>4}/{n:<3} {over:>5} {statistics.median(searches):>18g}", flush=True)  # fmt: skip
+            line = baseline_line(summary, baseline.get(("task", f"task {task}", method, distractors)))
+            if line:
+                print(line)
             if task in TASK_TARGETS:
                 limit, max_over = TASK_TARGETS[task]
                 print(target_line(f"Task {task} {method} median", median, limit))
@@ -111,18 +193,28 @@ def _afford(goal: str):
 PROBLEMS = {"1-D blocker": _one_d, "afford mid-air": _afford("midair"), "afford holding": _afford("holding")}
 
 
-def run(problem_builder, algorithm: str, n: int, reps: int, max_time: float) -> tuple[float, int]:
+def run(
+    problem_builder, algorithm: str, n: int, reps: int, max_time: float, *, name: str = "",
+    rows: list[Row] | None = None,
+) -> tuple[float, int]:  # fmt: skip
     times, solved = [], 0
     for seed in range(reps):
         problem = problem_builder(n, seed)
         t0 = time.monotonic()
         solution = solve(problem, algorithm, max_time=max_time)
         times.append(time.monotonic() - t0)
-        solved += solution.stats.status is Status.SOLVED
+        ok = solution.stats.status is Status.SOLVED
+        solved += ok
+        if rows is not None:
+            rows.append(Row("toy", name, algorithm, n, seed, times[-1], ok, solution.stats.search_calls))
     return statistics.median(times), solved
 
 
-def bench_toys(problems, sizes, reps: int, max_time: float, incremental_max: int) -> None:
+def bench_toys(
+    problems, sizes, reps: int, max_time: float, incremental_max: int, *, rows: list[Row] | None = None,
+    baseline: dict | None = None,
+) -> None:  # fmt: skip
+    baseline = baseline or {}
     print(f"Part 2: toys, median planning time over {reps} seeds (solved/{reps}); max_time {max_time:g} s")
     print(f"{'problem':<16} {'extra':>5}  {'incremental':>16}  {'focused':>16}")
     for name in problems:
@@ -130,13 +222,17 @@ def bench_toys(problems, sizes, reps: int, max_time: float, incremental_max: int
         focused_at: dict[int, float] = {}
         for n in sizes:
             if n <= incremental_max:
-                t, ok = run(builder, "incremental", n, reps, max_time)
+                t, ok = run(builder, "incremental", n, reps, max_time, name=name, rows=rows)
                 inc = f"{t:7.2f} s ({ok}/{reps})"
             else:
                 inc = "not run (capped)"
-            t, ok = run(builder, "focused", n, reps, max_time)
+            t, ok = run(builder, "focused", n, reps, max_time, name=name, rows=rows)
             focused_at[n] = t
             print(f"{name:<16} {n:>5}  {inc:>16}  {t:7.2f} s ({ok}/{reps})", flush=True)
+            before = baseline.get(("toy", name, "focused", n))
+            if before:
+                b = statistics.median(before)
+                print(f"  baseline focused: {b:.3f} s; now / baseline = {t / b if b > 0 else float('nan'):.2f}")
         if sizes[0] in focused_at and sizes[-1] in focused_at and focused_at[sizes[0]] > 0:
             ratio = focused_at[sizes[-1]] / focused_at[sizes[0]]
             print(f"{name:<16} focused({sizes[-1]}) / focused({sizes[0]}) = {ratio:.2f}")
@@ -151,6 +247,10 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--methods", default="hand,learned")
     parser.add_argument("--distractors", type=int, default=20)
     parser.add_argument("--seeds", type=int, default=20)
+    parser.add_argument("--tail-seeds", type=int, default=None,
+                        help="seeds for tasks with a tail target (Task 2: none over 5 s); 100 for the target")
+    parser.add_argument("--csv", type=Path, default=None, help="write one row per solve here")
+    parser.add_argument("--baseline", type=Path, default=None, help="a --csv file of an earlier run to compare with")
     parser.add_argument("--task-max-time", type=float, default=60.0)
     parser.add_argument("--skip-tasks", action="store_true")
     parser.add_argument("--skip-toys", action="store_true")
@@ -160,12 +260,20 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--incremental-max", type=int, default=10)
     parser.add_argument("--problems", default=",".join(PROBLEMS))
     args = parser.parse_args(argv)
-    if not args.skip_tasks:
-        bench_tasks([int(t) for t in args.tasks.split(",")], args.methods.split(","), args.distractors,
-                    args.seeds, args.task_max_time)  # fmt: skip
-    if not args.skip_toys:
-        bench_toys(args.problems.split(","), [int(s) for s in args.sizes.split(",")], args.reps,
-                   args.max_time, args.incremental_max)  # fmt: skip
+    rows: list[Row] = []
+    baseline = baseline_times(read_rows(args.baseline)) if args.baseline else {}
+    try:
+        if not args.skip_tasks:
+            bench_tasks([int(t) for t in args.tasks.split(",")], args.methods.split(","), args.distractors,
+                        args.seeds, args.task_max_time, tail_seeds=args.tail_seeds, rows=rows,
+                        baseline=baseline)  # fmt: skip
+        if not args.skip_toys:
+            bench_toys(args.problems.split(","), [int(s) for s in args.sizes.split(",")], args.reps,
+                       args.max_time, args.incremental_max, rows=rows, baseline=baseline)  # fmt: skip
+    finally:
+        if args.csv is not None:
+            write_rows(args.csv, rows)
+            print(f"{len(rows)} solves written to {args.csv}")
 
 
 if __name__ == "__main__":

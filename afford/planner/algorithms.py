@@ -527,16 +527,22 @@ def shorten(engine: Engine, outcome: Outcome) -> Outcome:
     return Outcome(outcome.status, plan, check, outcome.message)
 
 
-def run_algorithm(name: str, engine: Engine, *, max_iterations: int | None) -> Outcome:
+def run_algorithm(
+    name: str, engine: Engine, *, max_iterations: int | None, shorten_plan: bool = True
+) -> Outcome:
+    """Run the algorithm ``name``; its plan shortened by :func:`shorten` if ``shorten_plan`` (a
+    caller that follows with an optimal search, :func:`afford.planner.optimize.optimize`, skips
+    it: that search finds any shorter plan, and shortening an 8-step plan costs 8 plan checks)."""
+    finish = (lambda o: shorten(engine, o)) if shorten_plan else (lambda o: o)
     try:
         if name == "incremental":
-            return shorten(engine, incremental(engine, max_iterations=max_iterations))
+            return finish(incremental(engine, max_iterations=max_iterations))
         from afford.planner.variants import (
             FOCUSED_VARIANTS,  # adaptive, binding (they import Focused)
         )
 
         focused = FOCUSED_VARIANTS.get(name, Focused)
-        return shorten(engine, focused(engine, max_iterations=max_iterations).run())
+        return finish(focused(engine, max_iterations=max_iterations).run())
     except TimeUp:
         return Outcome(Status.TIMEOUT, message="max_time reached (the wall-clock safety limit)")
     except BudgetSpent as spent:

@@ -129,7 +129,7 @@ def solve(
     budget = Budget(max_search_calls=max_search_calls, max_stream_calls=max_stream_calls)
     engine = Engine(task, backend, start + max_time, stats, budget)
     engine.compiler = compiler
-    outcome = run_algorithm(algorithm, engine, max_iterations=max_iterations)
+    outcome = run_algorithm(algorithm, engine, max_iterations=max_iterations, shorten_plan=not polish)
     if polish:
         outcome = optimize(engine, outcome, costs)
     stats.status = outcome.status
