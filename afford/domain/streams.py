@@ -53,6 +53,7 @@ class StreamContext:
     max_draws: int = 25  # candidates drawn per stream call before the call reports nothing
     _grids: dict = field(default_factory=dict)
     _placed: list = field(default_factory=list)  # objects at poses the streams made so far
+    _start_labels: frozenset | None = None  # components the agent's start reaches (reachable)
 
     def state(self, name: str, pose: Pose | None = None) -> ObjectState:
         obj = self.obs.object(name)
@@ -177,10 +178,15 @@ class StreamContext:
     def reachable(self, q: AgentPose) -> bool:
         """Whether q is in a free-space component of the agent's start, in the perceived room."""
         grid = self.grid(frozenset())
-        start = self.obs.agent
-        here = {int(grid.labels[c]) for c in grid._connections(np.array([start.x, start.y]), grid.radius)}
+        if self._start_labels is None:  # the start's components, found once per context
+            start = self.obs.agent
+            self._start_labels = frozenset(
+                int(grid.labels[c]) for c in grid._connections(np.array([start.x, start.y]), grid.radius)
+            )
+        if not self._start_labels:
+            return False
         there = {int(grid.labels[c]) for c in grid._connections(np.array([q.x, q.y]), grid.radius)}
-        return bool(here & there)
+        return bool(self._start_labels & there)
 
     def plan_motion(self, q1: AgentPose, q2: AgentPose, fluents=()):
         # Paths in order of preference, each avoiding the furniture:

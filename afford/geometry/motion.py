@@ -263,11 +263,11 @@ class OccupancyGrid:
         ix, iy = ix + lo[0], iy + lo[1]
         centers = self.cell_centers(ix, iy)
         order = np.argsort(np.einsum("ij,ij->i", centers - xy, centers - xy), kind="stable")
+        cells = ix[order] * self.n + iy[order]
         found: list[int] = []
         seen_labels: set[int] = set()
-        for k in order:
-            cell = int(ix[k] * self.n + iy[k])
-            label = int(self.labels[cell])
+        # plain ints for the loop (most cells are skipped: their component is connected already)
+        for k, cell, label in zip(order.tolist(), cells.tolist(), self.labels[cells].tolist(), strict=True):
             if label in seen_labels:
                 continue  # one (the nearest) connection per component is enough
             if self.segment_free(xy, centers[k], radius):
