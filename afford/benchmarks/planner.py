@@ -16,7 +16,8 @@ Part 2, toys (the scaling target): the 1-D blocker problem and the afford-shaped
 focused(100) / focused(0) (target <= 1.5, printed with its verdict). Incremental is only run up to
 ``--incremental-max`` extra objects, since its grounding grows quadratically.
 
-``--csv PATH`` writes one row per solve (both parts); ``--baseline PATH`` reads such a file from
+``--csv PATH`` writes one row per solve (both parts); ``--report PATH`` prints the tables of such a
+file without running anything; ``--baseline PATH`` reads such a file from
 an earlier run (say, before a change) and prints, under each row, the baseline's median, maximum
 and count over 5 s and the ratio of the medians (now / baseline, below 1 is faster).
 Measure the baseline and the change back to back, in the same conditions.
@@ -149,29 +150,68 @@ def bench_tasks(
           f"{'searches (median)':>18}")  # fmt: skip
     for task in tasks:
         for method in methods:
-            times, searches, solved = [], [], 0
             n = tail if TASK_TARGETS.get(task, (None, None))[1] is not None else seeds
+            cell: list[Row] = []
             for seed in range(n):
                 problem = task_problem(task, distractors, seed, method, models_dir)
                 t0 = time.perf_counter()
                 solution = solve(problem, "focused", max_time=max_time)
-                times.append(time.perf_counter() - t0)
-                searches.append(solution.stats.search_calls)
+                elapsed = time.perf_counter() - t0
                 ok = solution.stats.status is Status.SOLVED
-                solved += ok
-                rows.append(Row("task", f"task {task}", method, distractors, seed, times[-1], ok, searches[-1]))
-            summary = summarize(times)
-            over, median = summary.over, summary.median
-            print(f"{task:>4} {method:<8} {median:7.3f}s {max(times):7.2f}s "
-                  f"{solved:>4}/{n:<3} {over:>5} {statistics.median(searches):>18g}", flush=True)  # fmt: skip
-            line = baseline_line(summary, baseline.get(("task", f"task {task}", method, distractors)))
-            if line:
-                print(line)
-            if task in TASK_TARGETS:
-                limit, max_over = TASK_TARGETS[task]
-                print(target_line(f"Task {task} {method} median", median, limit))
-                if max_over is not None:
-                    print(target_line(f"Task {task} {method} episodes over 5 s", over, max_over, unit=""))
+                cell.append(Row("task", f"task {task}", method, distractors, seed, elapsed, ok,
+                                solution.stats.search_calls))  # fmt: skip
+            rows.extend(cell)
+            print_task_row(task, method, cell, baseline)
+
+
+def print_task_row(task: int, method: str, cell: list[Row], baseline: dict) -> None:
+    """One row of part 1 (median, max, solved, over 5 s, searches), the baseline's figures and
+    the ratio if ``baseline`` has the cell, and the cell's targets with their verdicts."""
+    times = [r.time_s for r in cell]
+    summary = summarize(times)
+    solved = sum(r.solved for r in cell)
+    searches = statistics.median(r.searches for r in cell)
+    print(f"{task:>4} {method:<8} {summary.median:7.3f}s {summary.max:7.2f}s "
+          f"{solved:>4}/{len(cell):<3} {summary.over:>5} {searches:>18g}", flush=True)  # fmt: skip
+    line = baseline_line(summary, baseline.get(("task", f"task {task}", method, cell[0].extra)))
+    if line:
+        print(line)
+    if task in TASK_TARGETS:
+        limit, max_over = TASK_TARGETS[task]
+        print(target_line(f"Task {task} {method} median", summary.median, limit))
+        if max_over is not None:
+            print(target_line(f"Task {task} {method} episodes over 5 s", summary.over, max_over, unit=""))
+
+
+def report(rows: list[Row], baseline: dict) -> None:
+    """Print both parts from recorded rows (``--report``): the tables, targets and ratios."""
+    cells: dict[tuple, list[Row]] = {}
+    for r in rows:
+        cells.setdefault((r.part, r.problem, r.method, r.extra), []).append(r)
+    task_cells = [k for k in cells if k[0] == "task"]
+    if task_cells:
+        print("Part 1: focused planning time (from recorded solves)")
+        print(f"{'task':>4} {'method':<8} {'median':>8} {'max':>8} {'solved':>8} {'>5 s':>5} "
+              f"{'searches (median)':>18}")  # fmt: skip
+        for key in task_cells:
+            print_task_row(int(key[1].split()[-1]), key[2], cells[key], baseline)
+    toys = sorted({k[1] for k in cells if k[0] == "toy"})
+    if toys:
+        print("Part 2: toys, focused median planning time (from recorded solves)")
+    for name in toys:
+        sizes = sorted(k[3] for k in cells if k[0] == "toy" and k[1] == name and k[2] == "focused")
+        at = {n: statistics.median(r.time_s for r in cells[("toy", name, "focused", n)]) for n in sizes}
+        for n in sizes:
+            solved = sum(r.solved for r in cells[("toy", name, "focused", n)])
+            line = f"{name:<16} {n:>5}  {at[n]:7.3f} s ({solved}/{len(cells[('toy', name, 'focused', n)])})"
+            before = baseline.get(("toy", name, "focused", n))
+            if before:
+                b = statistics.median(before)
+                line += f"   baseline {b:.3f} s, now / baseline = {at[n] / b if b > 0 else float('nan'):.2f}"
+            print(line)
+        if len(sizes) > 1 and at[sizes[0]] > 0:
+            ratio = at[sizes[-1]] / at[sizes[0]]
+            print(target_line(f"{name} focused({sizes[-1]}) / focused({sizes[0]})", ratio, RATIO_TARGET, unit="x"))
 
 
 # -- part 2: toys ----------------------------------------------------------------------------
@@ -251,6 +291,8 @@ def main(argv: list[str] | None = None) -> None:
                         help="seeds for tasks with a tail target (Task 2: none over 5 s); 100 for the target")
     parser.add_argument("--csv", type=Path, default=None, help="write one row per solve here")
     parser.add_argument("--baseline", type=Path, default=None, help="a --csv file of an earlier run to compare with")
+    parser.add_argument("--report", type=Path, default=None,
+                        help="print the tables of a --csv file (with --baseline: the ratios) and run nothing")
     parser.add_argument("--task-max-time", type=float, default=60.0)
     parser.add_argument("--skip-tasks", action="store_true")
     parser.add_argument("--skip-toys", action="store_true")
@@ -262,6 +304,9 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     rows: list[Row] = []
     baseline = baseline_times(read_rows(args.baseline)) if args.baseline else {}
+    if args.report is not None:
+        report(read_rows(args.report), baseline)
+        return
     try:
         if not args.skip_tasks:
             bench_tasks([int(t) for t in args.tasks.split(",")], args.methods.split(","), args.distractors,
