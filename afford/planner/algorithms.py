@@ -426,7 +426,12 @@ class Focused:
         return added
 
     def relaxed_reachable(self, facts: FactIndex) -> bool:
-        """Delete-relaxed reachability of the goal (negations assumed true), in Python."""
+        """Delete-relaxed reachability of the goal (negations assumed true), in Python.
+
+        Facts an action adds are visible at once to the actions evaluated after it (the fixpoint
+        is the same as layer by layer, in fewer rounds); a round's evaluator may have memoized a
+        derived fact as false before its support arrived, so the answer is "unreachable" only
+        after a round with a fresh evaluator adds nothing."""
         engine = self.engine
         domain = engine.task.domain
         db = FactIndex(facts)
@@ -438,18 +443,16 @@ class Focused:
                            optimistic=engine.test_predicates)  # fmt: skip
             if ev.holds(engine.task.goal):
                 return True
-            new = []
+            added = 0
             for schema in domain.actions.values():
                 pre = _typed(schema.parameters, schema.precondition)
                 for b, _ in ev.solutions(pre):
                     for a in schema.add:
                         f = Fact(a.predicate, tuple(b.get(x, x) for x in a.args))
-                        if f not in db and f not in fluent:
-                            new.append(f)
-            if not new:
+                        if f not in db and fluent.add(f):
+                            added += 1
+            if not added:
                 return False
-            for f in new:
-                fluent.add(f)
 
 
 def _fluent_last(order: list[OptNode], states: dict[int, tuple[Fact, ...]]) -> list[OptNode]:
