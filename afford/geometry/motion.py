@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import ndimage
 from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import connected_components, dijkstra
+from scipy.sparse.csgraph import dijkstra
 
 from afford.geometry.boxes import bounding_radius, footprint
 from afford.geometry.collision import (
@@ -58,7 +58,7 @@ class OccupancyGrid:
     n: int = field(init=False, repr=False)
     clearance: np.ndarray = field(init=False, repr=False)  # (n, n) indexed [ix, iy]
     free: np.ndarray = field(init=False, repr=False)
-    graph: csr_matrix = field(init=False, repr=False)
+    _graph_built: list = field(init=False, repr=False)  # [graph] once a path query needed it
     labels: np.ndarray = field(init=False, repr=False)  # connected component per cell
     _trees: OrderedDict = field(init=False, repr=False)
     _finer: list = field(init=False, repr=False)  # the refined grid, built on first need
@@ -81,11 +81,11 @@ class OccupancyGrid:
         free = clearance >= self.radius + self.margin
         object.__setattr__(self, "clearance", clearance)
         object.__setattr__(self, "free", free)
-        graph = self._graph(free)
-        object.__setattr__(self, "graph", graph)
-        _, labels = connected_components(graph, directed=False)
-        labels = np.where(free.ravel(), labels, -1)
-        object.__setattr__(self, "labels", labels)
+        # the components from the free mask (the same partition as the graph's: see
+        # free_components); the graph itself is built on the first path query, since many grids
+        # only answer which component a point is in (measured: a third of a grid's cost)
+        object.__setattr__(self, "labels", free_components(free))
+        object.__setattr__(self, "_graph_built", [])
         object.__setattr__(self, "_trees", OrderedDict())
         object.__setattr__(self, "_finer", [])
 
@@ -147,6 +147,13 @@ class OccupancyGrid:
         if len(_DISTANCES) > _DISTANCE_CACHE:
             _DISTANCES.popitem(last=False)
         return found
+
+    @property
+    def graph(self) -> csr_matrix:
+        """The free cells' 8-connected graph (no corner cutting), edge weights their distances."""
+        if not self._graph_built:
+            self._graph_built.append(self._graph(self.free))
+        return self._graph_built[0]
 
     def _graph(self, free: np.ndarray) -> csr_matrix:
         n, res = self.n, self.resolution
