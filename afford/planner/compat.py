@@ -15,7 +15,7 @@ afford does not implement is named, not silently dropped:
   ``replan_actions``, ``success_cost``, ``max_memory``, ``initial_complexity``,
   ``complexity_step``, ``max_complexity``, ``max_skeletons``, ``search_sample_ratio``,
   ``max_planner_time``, ``unit_efforts``, ``max_effort``, ``effort_weight``, ``reorder``,
-  ``visualize``, ``bind``, ``use_unique``, ``max_failures``, ``debug``;
+  ``visualize``, ``bind``, ``use_unique``, ``max_failures``, ``debug``, ``hierarchy``;
 - refused with a :class:`PlannerError`: ``PlanConstraints(groups=...)`` and ``hint=True``, and
   any keyword PDDLStream does not have either.
 """
@@ -37,7 +37,7 @@ from afford.planner.problem import PDDLProblem
 from afford.planner.sexpr import SList, parse_sexpr
 from afford.planner.skeleton import WILD as WILD  # re-exported: PDDLStream imports it from here
 from afford.planner.solution import Solution
-from afford.planner.streams import StreamFn, from_list_fn, from_test
+from afford.planner.streams import StreamFn, from_list_fn
 
 log = logging.getLogger("afford.planner")
 
@@ -93,8 +93,14 @@ def from_constant(constant: Sequence[Any]) -> StreamFn:
     return from_list_fn(lambda *args: [outputs])
 
 
-universe_test: StreamFn = from_test(lambda *args: True)
-empty_test: StreamFn = from_test(lambda *args: False)
+def universe_test(*args: Any) -> bool:
+    """A test that always holds (wrap it: ``from_test(universe_test)``, as in PDDLStream)."""
+    return True
+
+
+def empty_test(*args: Any) -> bool:
+    """A test that never holds (wrap it: ``from_test(empty_test)``)."""
+    return False
 
 
 # -- stream information (PDDLStream's search tuning; accepted, not used) ----------------------
@@ -164,7 +170,7 @@ IGNORED_KEYWORDS = frozenset({
     "stream_info", "replan_actions", "success_cost", "max_memory",
     "initial_complexity", "complexity_step", "max_complexity", "max_skeletons",
     "search_sample_ratio", "max_planner_time", "unit_efforts", "max_effort", "effort_weight",
-    "reorder", "visualize", "bind", "use_unique", "max_failures", "debug",
+    "reorder", "visualize", "bind", "use_unique", "max_failures", "debug", "hierarchy",
 })  # fmt: skip
 UNBUILT_ALGORITHMS: tuple[str, ...] = ()
 # PDDLStream's names of Fast Downward configurations; afford uses its own default for them
@@ -290,13 +296,14 @@ def print_solution(solution: Solution | tuple | None, file: TextIO | None = None
         out.write(f"{i:2}) {name} {' '.join(map(str, args))}\n")
 
 
-def create_parser(default_algorithm: str = "focused", default_unit: bool = False) -> argparse.ArgumentParser:
-    """The command-line parser PDDLStream's examples start from (``-a``, ``-u``, ...)."""
+def create_parser(default_algorithm: str = "adaptive") -> argparse.ArgumentParser:
+    """The command-line parser PDDLStream's examples start from: ``-a/--algorithm`` (one of
+    afford's algorithms, ``adaptive`` by default as in PDDLStream) and ``-u/--unit`` (unit costs),
+    and nothing else, so that an example can add its own ``-t``, ``-c``, ... as it does there."""
+    from afford.planner.solve import ALGORITHMS
+
     parser = argparse.ArgumentParser()
-    parser.add_argument("-a", "--algorithm", default=default_algorithm, help="incremental or focused")
-    parser.add_argument("-u", "--unit", action="store_true", default=default_unit, help="unit costs")
-    parser.add_argument("-c", "--cfree", action="store_true", help="disable collisions (example-defined)")
-    parser.add_argument("-d", "--deterministic", action="store_true", help="fix the random seed")
-    parser.add_argument("-t", "--max_time", type=float, default=math.inf, help="maximum time in seconds")
-    parser.add_argument("-v", "--visualize", action="store_true", help="ignored")
+    parser.add_argument("-a", "--algorithm", default=default_algorithm, choices=ALGORITHMS,
+                        help="the algorithm to solve with")  # fmt: skip
+    parser.add_argument("-u", "--unit", action="store_true", help="unit costs")
     return parser

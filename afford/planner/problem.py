@@ -2,23 +2,33 @@
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from afford.planner.domain import Domain, Predicate, parse_domain
-from afford.planner.errors import PlannerError, ProblemError, StreamBindingError
+from afford.planner.errors import (
+    PlannerError,
+    ProblemError,
+    StreamBindingError,
+    StreamDefinitionError,
+)
 from afford.planner.logic import TRUE, And, Atom, Equals, Exists, Fact, Forall, Formula, Not, Or
 from afford.planner.streams import (
     FunctionSpec,
     StreamFn,
     StreamKind,
     StreamSpec,
+    fold_rules,
     parse_functions,
     parse_streams,
+    rule_consequences,
 )
 from afford.planner.values import ValueTable
+
+log = logging.getLogger("afford.planner")
 
 
 @dataclass(frozen=True, eq=False)
@@ -28,7 +38,7 @@ class PDDLProblem:
 
     domain_pddl: str | Path
     constant_map: Mapping[str, Any]
-    stream_pddl: str | Path | None
+    stream_pddl: str | Path | Sequence[str | Path] | None
     stream_map: Mapping[str, StreamFn]
     init: Sequence[tuple]
     goal: tuple
@@ -102,15 +112,21 @@ def compile_problem(problem: PDDLProblem) -> Task:
     streams: dict[str, StreamSpec] = {}
     functions: dict[str, FunctionSpec] = {}
     predicates = dict(domain.predicates)
-    if problem.stream_pddl is not None:
-        stext, ssource = _read(problem.stream_pddl, "stream.pddl")
-        streams = parse_streams(stext, ssource, domain)
-        functions = parse_functions(stext, ssource, domain)
+    # PDDLStream also takes a list of stream files (its examples' ``external_pddl``)
+    texts = problem.stream_pddl if isinstance(problem.stream_pddl, list | tuple) else [problem.stream_pddl]
+    for pddl in (t for t in texts if t is not None):
+        stext, ssource = _read(pddl, "stream.pddl")
+        for name, spec in parse_streams(stext, ssource, domain).items():
+            if name in streams:
+                raise StreamDefinitionError(f"stream {name!r} is defined in two stream files")
+            streams[name] = spec
+        functions.update(parse_functions(stext, ssource, domain))
         for spec in streams.values():
             for atom in (*spec.domain, *spec.certified):
                 if atom.predicate not in predicates:
                     params = tuple((f"?x{i}", "object") for i in range(len(atom.args)))
                     predicates[atom.predicate] = Predicate(atom.predicate, params, atom.predicate)
+    streams, rules = fold_rules(streams)
     stream_map = {str(k).lower(): v for k, v in dict(problem.stream_map or {}).items()}
     function_fns = _function_fns(domain, functions, stream_map)
     unbound = [n for n in streams if n not in stream_map]
@@ -119,6 +135,11 @@ def compile_problem(problem: PDDLProblem) -> Task:
             f"stream(s) {', '.join(unbound)} in stream.pddl have no entry in stream_map "
             "(bind each with from_gen_fn / from_fn / from_list_fn / from_test / from_sampler)"
         )
+    # a plain callable that no stream names is the caller's helper (PDDLStream's examples keep
+    # some in stream_map): logged; a wrapped stream that no stream names is a misspelling
+    for name in [n for n in stream_map if n not in streams and not isinstance(stream_map[n], StreamFn)]:
+        log.info("stream_map[%r] matches no (:stream ...) or (:function ...) in stream.pddl: unused", name)
+        del stream_map[name]
     extra = [n for n in stream_map if n not in streams]
     if extra:
         raise StreamBindingError(
@@ -146,6 +167,12 @@ def compile_problem(problem: PDDLProblem) -> Task:
         if fact not in seen:
             seen.add(fact)
             task.init.append(fact)
+    for fact in task.init:  # grows while it is read: (:rule ...) consequences of the init facts
+        for pred, names in rule_consequences(rules, fact.predicate, fact.args):
+            new = task.add_fact(pred, names, f"a (:rule ...) consequence of init fact {fact.pddl()}")
+            if new not in seen:
+                seen.add(new)
+                task.init.append(new)
     task.goal = _goal(task, problem.goal, {})
     return task
 

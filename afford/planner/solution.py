@@ -24,6 +24,10 @@ class Action:
     name: str
     args: tuple[Any, ...]
 
+    def __iter__(self):
+        """Unpacks as PDDLStream's action: ``name, args = action``."""
+        return iter((self.name, self.args))
+
 
 @dataclass
 class StreamStats:

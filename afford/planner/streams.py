@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import Enum
 from typing import Any
 
@@ -99,6 +99,7 @@ class StreamSpec:
     input_types: tuple[str, ...] = ()
     output_types: tuple[str, ...] = ()
     fluents: tuple[str, ...] = ()  # predicates whose facts in the current state the stream sees
+    rule: bool = False  # a (:rule ...): its certified facts hold wherever its domain does
 
     @property
     def is_test(self) -> bool:
@@ -215,20 +216,33 @@ def parse_streams(text: str, source: str, domain: Domain) -> dict[str, StreamSpe
 
     if len(tree) < 2 or tree[0] != "define" or not isinstance(tree[1], SList) or tree[1][:1] != ["stream"]:
         raise err("expected (define (stream NAME) (:stream ...) ...)", tree)
-    decls = [d for d in tree[2:] if not (isinstance(d, SList) and d and d[0] == ":function")]
-    # First pass: predicates certified by streams but not in the domain are declared implicitly.
+    decls = []
+    rules = 0
+    for d in tree[2:]:
+        if isinstance(d, SList) and d and d[0] == ":function":
+            continue
+        if isinstance(d, SList) and d and d[0] == ":rule":
+            # PDDLStream's rule: (:rule :inputs :domain :certified), a test that always holds
+            rules += 1
+            d = SList([Sym(":stream", d.line), Sym(f"rule-{rules}", d.line), *d[1:]], d.line)
+            d.rule = True
+        decls.append(d)
+    # First pass: predicates certified by streams, or named in their :domain (facts the init
+    # gives), but not in the domain are declared implicitly, as PDDLStream does.
     for decl in decls:
         if not isinstance(decl, SList) or not decl or decl[0] != ":stream":
             head = decl[0] if isinstance(decl, SList) and decl else decl
-            raise err(f"expected (:stream ...) or (:function ...), found {head!r} (only those are supported)", decl)
+            raise err(f"expected (:stream ...), (:rule ...) or (:function ...), found {head!r} "
+                      "(only those are supported)", decl)  # fmt: skip
         fields = _fields(decl, err)
-        cert = fields.get(":certified")
-        for atom in _conjuncts(cert, err) if cert is not None else []:
-            if isinstance(atom, SList) and atom and isinstance(atom[0], Sym):
-                name = str(atom[0])
-                if name not in ctx.predicates:
-                    params = tuple((f"?x{i}", "object") for i in range(len(atom) - 1))
-                    ctx.predicates[name] = Predicate(name, params, name)
+        for key in (":domain", ":certified"):
+            node = fields.get(key)
+            for atom in _conjuncts(node, err) if node is not None else []:
+                if isinstance(atom, SList) and atom and isinstance(atom[0], Sym):
+                    name = str(atom[0])
+                    if name not in ctx.predicates:
+                        params = tuple((f"?x{i}", "object") for i in range(len(atom) - 1))
+                        ctx.predicates[name] = Predicate(name, params, name)
     specs: dict[str, StreamSpec] = {}
     derived = set(domain.axioms)
     fluents = domain.fluents
@@ -296,8 +310,49 @@ def parse_streams(text: str, source: str, domain: Domain) -> dict[str, StreamSpe
             tuple(t for _, t in inputs),
             tuple(t for _, t in outputs),
             tuple(fluent_preds),
+            bool(getattr(decl, "rule", False)),
         )
     return specs
+
+
+def fold_rules(specs: dict[str, StreamSpec]) -> tuple[dict[str, StreamSpec], tuple[StreamSpec, ...]]:
+    """PDDLStream's ``(:rule :inputs :domain :certified)``: wherever its domain fact holds, its
+    certified facts hold too. afford folds each rule into every stream that certifies a fact
+    matching its domain (that stream then certifies the rule's facts as well) and returns the
+    rules, for :func:`rule_consequences` to apply to the init facts. A rule's domain must be one
+    fact (a :class:`StreamDefinitionError` names a rule with more)."""
+    rules = tuple(s for s in specs.values() if s.rule)
+    for rule in rules:
+        if len(rule.domain) != 1:
+            raise StreamDefinitionError(f"(:rule ...) number {rule.name.split('-')[-1]}: a rule's :domain must be "
+                                        "one fact in afford.planner (rules over several facts are not supported)")  # fmt: skip
+    folded: dict[str, StreamSpec] = {}
+    for name, spec in specs.items():
+        if spec.rule:
+            continue
+        certified = list(spec.certified)
+        for atom in certified:  # grows while it is read: rules chain
+            for fact in rule_consequences(rules, atom.predicate, atom.args):
+                new = Atom(fact[0], fact[1])
+                if new not in certified:
+                    certified.append(new)
+        folded[name] = replace(spec, certified=tuple(certified))
+    return folded, rules
+
+
+def rule_consequences(rules: tuple[StreamSpec, ...], predicate: str, args: tuple[str, ...]) -> list[tuple]:
+    """``(predicate, args)`` for each fact the rules certify from the fact ``predicate(args)``
+    (args are names, or a stream's ``?variables``)."""
+    out = []
+    for rule in rules:
+        (domain,) = rule.domain
+        if domain.predicate != predicate or len(domain.args) != len(args):
+            continue
+        binding: dict[str, str] = {}
+        if all(binding.setdefault(v, a) == a if v.startswith("?") else v == a
+               for v, a in zip(domain.args, args, strict=True)):  # fmt: skip
+            out.extend((c.predicate, tuple(binding.get(x, x) for x in c.args)) for c in rule.certified)
+    return out
 
 
 def _fields(decl: SList, err) -> dict:
@@ -343,6 +398,8 @@ __all__ = [
     "from_list_fn",
     "from_sampler",
     "from_test",
+    "fold_rules",
     "parse_functions",
     "parse_streams",
+    "rule_consequences",
 ]

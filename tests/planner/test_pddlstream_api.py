@@ -32,6 +32,7 @@ from afford.planner import (
     from_constant,
     from_gen_fn,
     from_list_fn,
+    from_test,
     get_cost_scale,
     get_defer_all_unbound,
     get_defer_any_unbound,
@@ -70,7 +71,7 @@ def test_every_pddlstream_name_is_importable_and_builds_what_pddlstream_builds()
     assert get_defer_all_unbound("?x")() and get_defer_any_unbound("?x")()
     assert PlanConstraints().empty and not PlanConstraints(skeletons=[[("move", WILD)]]).empty
     args = create_parser().parse_args(["-a", "incremental", "-u"])
-    assert args.algorithm == "incremental" and args.unit and args.max_time == math.inf
+    assert args.algorithm == "incremental" and args.unit and not hasattr(args, "max_time")  # -t is the example's own
 
 
 def test_solution_and_problem_unpack_like_pddlstream_tuples():
@@ -146,7 +147,7 @@ def test_a_stream_with_no_inputs_is_called(algorithm):
 
 def test_from_constant_and_the_universal_tests_behave_as_in_pddlstream():
     assert list(from_constant((1, 2)).calls((5,))) == [[(1, 2)]]
-    assert list(universe_test.calls((1,))) == [[()]] and list(empty_test.calls((1,))) == [[]]
+    assert list(from_test(universe_test).calls((1,))) == [[()]] and list(from_test(empty_test).calls((1,))) == [[]]
     assert list(from_list_fn(lambda x: [(x,), (x + 1,)]).calls((1,))) == [[(1,), (2,)]]
 
 

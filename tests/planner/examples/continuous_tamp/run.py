@@ -3,6 +3,7 @@ afford with the geometry in numpy; only the imports name afford."""
 
 from __future__ import annotations
 
+import math
 from collections import namedtuple
 from pathlib import Path
 
@@ -78,7 +79,9 @@ def pddlstream_from_tamp(tamp: Problem, *, seed: int = 0) -> PDDLProblem:
 
 
 def main(argv: list[str] | None = None, *, seed: int = 0):
-    args = create_parser().parse_args(argv)
+    parser = create_parser()
+    parser.add_argument("-t", "--max_time", default=math.inf, type=float)
+    args = parser.parse_args(argv)
     tamp = two_block_problem()
     problem = pddlstream_from_tamp(tamp, seed=seed)
     stream_info = {"test-cfree": StreamInfo(negate=True), "distance": FunctionInfo(opt_fn=lambda q1, q2: 1.0)}

@@ -3,6 +3,8 @@ integers made by increment/decrement streams, a goal reached once a large enough
 
 from __future__ import annotations
 
+import math
+
 from afford.planner import (
     PDDLProblem,
     StreamInfo,
@@ -38,7 +40,9 @@ def counting_problem(n: int = 5) -> PDDLProblem:
 
 
 def main(argv: list[str] | None = None, n: int = 5):
-    args = create_parser().parse_args(argv)
+    parser = create_parser()
+    parser.add_argument("-t", "--max_time", default=math.inf, type=float)
+    args = parser.parse_args(argv)
     problem = counting_problem(n)
     info = {"increment": StreamInfo(p_success=0.01, overhead=1), "decrement": StreamInfo(p_success=1, overhead=1)}
     solution = solve(problem, algorithm=args.algorithm, unit_costs=args.unit, stream_info=info,

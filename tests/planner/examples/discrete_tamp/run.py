@@ -66,6 +66,7 @@ def pddlstream_from_tamp(tamp: Problem) -> PDDLProblem:
 
 def main(argv: list[str] | None = None):
     parser = create_parser()
+    parser.add_argument("-t", "--max_time", default=math.inf, type=float)
     args = parser.parse_args(argv)
     tamp = shift_one_problem()
     problem = pddlstream_from_tamp(tamp)
