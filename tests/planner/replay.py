@@ -27,6 +27,8 @@ def key(value: Any) -> Any:
         return value.lower()
     if isinstance(value, tuple):
         return tuple(key(v) for v in value)
+    if isinstance(value, list):  # e.g. a trajectory of configurations
+        return ("list", tuple(key(v) for v in value))
     return value
 
 
