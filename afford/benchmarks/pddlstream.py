@@ -270,12 +270,9 @@ def bench_examples(names, algorithms, reps: int, max_time: float, out: Path) -> 
     write_csv(rows, out / "examples.csv")
 
 
-def bench_tasks(tasks, methods, algorithms, seeds: int, distractors: int, max_time: float, out: Path) -> None:
-    models_dir = None
-    if "learned" in methods:
-        from afford.affordances.models import ensure_models
-
-        models_dir = str(ensure_models(None))
+def bench_tasks(tasks, methods, algorithms, seeds: int, distractors: int, max_time: float, out: Path,
+                models: Path) -> None:
+    models_dir = str(models) if "learned" in methods else None
     rows: list[dict] = []
     jobs = []
     for task in tasks:
@@ -308,6 +305,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--methods", default="hand,learned")
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--distractors", type=int, default=20)
+    parser.add_argument("--models", type=Path, default=REPO / "results" / "paper" / "models",
+                        help="the learned models (default: the shipped reference models)")
     parser.add_argument("--out", type=Path, default=Path(tempfile.gettempdir()) / "afford-pddlstream")
     args = parser.parse_args(argv)
     why = installed()
@@ -324,7 +323,7 @@ def main(argv: list[str] | None = None) -> int:
     tasks = [int(t) for t in args.tasks.split(",") if t]
     if tasks:
         bench_tasks(tasks, [m for m in args.methods.split(",") if m], algorithms, args.seeds, args.distractors,
-                    args.max_time, args.out)  # fmt: skip
+                    args.max_time, args.out, args.models)  # fmt: skip
     return 0
 
 
