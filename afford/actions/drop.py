@@ -1,23 +1,37 @@
 """DropHandObject: release the held object from a hand height; physics decides where it lands.
 
 PDDL: ``(drop ?o ?p ?q ?h)``. Judged by its landing error (afford.geometry.landing): a drop that
-comes to rest farther than LANDING_TOLERANCE from its planned pose missed it. Learned affordance
-"drop": the agent pose in the planar frame of the pose the object came to rest at, and dz = hand
-height - resting centre z: the inverse question the planner asks.
+comes to rest farther than LANDING_TOLERANCE (x-y) from its planned pose missed it. Learned
+affordance "drop": the agent pose in the planar frame of the pose the object came to rest at, and
+dz = hand height - the centre height it would rest at upright on the floor: the inverse question
+the planner asks (its targets are upright poses on a support).
+
+The learning rule is the executor's verdict (``DropRule.ON_TARGET``, the default). A held-out trial
+succeeds iff the object comes to rest (settles, no longer held) within LANDING_TOLERANCE x-y of its
+target, whatever its orientation: exactly what :meth:`Drop.judge` checks when a plan's drop is
+executed, and what Tasks 1 and 4 accept (the footprint in the region). A collection attempt
+succeeds iff the object comes to rest, and records where (any orientation): the affordance is then
+the density of the event a plan's execution is judged by. Why: the first two passes required the
+object to rest *upright* (``DropRule.UPRIGHT_ON_TARGET``), so learned refused the types that never
+land upright from the hand's lowest release (can, mug, teddy, jenga, domino: no success, an
+`impossible` model), while hand and careful place them in Task 1 a third to a half of the time and
+the executor counts those drops as landed. This rule was changed after seeing those results; the
+old one is kept to measure both (docs/learning.md, "Third pass"). Model files name their rule
+(``success_rule``) and a file learned under another is refused.
 
 Collection: the object is held by an agent at a random pose, with the hand at a height drawn
 uniformly from [min_hand_height, min(max_hand_height, object height + DROP_SPAN)] (a span relative
-to the object's perceivable size, never its grip) and dropped. Success = it rests upright on the
-floor. A drop the world refuses (the held object would hit the floor: hand too low for the grip)
-fails. Held-out trial: a target rest pose on the floor; the object is held (at the default hand
-height) and perceived in the hand; the sampler proposes one (agent pose, hand height) from that
-Observation; success = it came to rest upright and on target.
+to the object's perceivable size, never its grip) and dropped. A drop the world refuses (the held
+object would hit the floor: hand too low for the grip) fails. Held-out trial: a target rest pose on
+the floor; the object is held (at the default hand height) and perceived in the hand; the sampler
+proposes one (agent pose, hand height) from that Observation.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from enum import Enum
 
 import numpy as np
 
@@ -104,15 +118,42 @@ SPACE = ActionSpace(
 )
 
 
+class DropRule(Enum):
+    """What counts as a successful drop when learning (collection) and measuring (held out)."""
+
+    ON_TARGET = "on-target"
+    """Held out: it rests within LANDING_TOLERANCE x-y of the target, any orientation (the
+    executor's verdict). Collection: it rests (where, in any orientation, is the datum)."""
+    UPRIGHT_ON_TARGET = "upright-on-target"
+    """The first two passes' rule. Held out: upright and on target. Collection: upright on the
+    floor."""
+
+
+LEGACY_RULE = DropRule.UPRIGHT_ON_TARGET
+"""The rule of a model file that names none (learned before the field existed)."""
+
+
+@dataclass(frozen=True)
 class DropLearning:
-    affordance = "drop"
-    space = SPACE
+    rule: DropRule = DropRule.ON_TARGET
+    affordance: str = "drop"
+    space: ActionSpace = SPACE
+    legacy_rule: str = LEGACY_RULE.value
+
+    @property
+    def success_rule(self) -> str:
+        return self.rule.value
 
     def proposal(self, room: LearningRoom) -> dict:
         b = central_half_width(room.world, WALL_MARGIN - 1.0)
         lo, hi = drop_height_range(room.kind.size[2], room.world)
         return {"agent_xy": f"uniform in [-{b:g}, {b:g}]^2", "agent_yaw": "uniform",
                 "hand_height": f"uniform in [{lo:g}, {hi:g}] m"}
+
+    @staticmethod
+    def _rested(room: LearningRoom) -> bool:
+        """The drop's settle ended because everything was at rest, not at the step limit."""
+        return room.w.last_settle_steps < room.world.max_settle_steps
 
     def attempt(self, room: LearningRoom, *, rng: np.random.Generator) -> tuple[tuple | None, bool]:
         b = central_half_width(room.world, WALL_MARGIN - 1.0)
@@ -131,7 +172,9 @@ class DropLearning:
         rest = room.w.object_pose(room.name)
         rel = planar_to_local(agent, rest.xy, rest.yaw)
         floor = Pose((rest.x, rest.y, room.half_z))  # where it would rest upright on the floor
-        return (rel.x, rel.y, rel.yaw, height - rest.z), landing_error(rest, floor).on_floor
+        if self.rule is DropRule.UPRIGHT_ON_TARGET:
+            return (rel.x, rel.y, rel.yaw, height - rest.z), landing_error(rest, floor).on_floor
+        return (rel.x, rel.y, rel.yaw, height - floor.z), self._rested(room)
 
     def trial(self, room: LearningRoom, sampler, obj, pose, obs, *, rng: np.random.Generator) -> bool:
         # The object is put aside (it will be held); `pose` is where it should come to rest.
@@ -154,7 +197,9 @@ class DropLearning:
             room.w.set_object_pose(room.name, pose)
             return False
         landing = landing_error(room.w.object_pose(room.name), pose)
-        return landing.on_target and landing.upright
+        if self.rule is DropRule.UPRIGHT_ON_TARGET:
+            return landing.on_target and landing.upright
+        return self._rested(room) and landing.on_target
 
 
 ACTION = ActionType("drop", Drop.bind, DropLearning())

@@ -65,14 +65,16 @@ def collect(
     world: WorldConfig | None = None,
     on_attempt: Callable[[], None] | None = None,
     enough: int | None = None,
+    part=None,
 ) -> Collection:
     """Try `action` on `object_type` up to `attempts` times in an empty room, stopping early once
     `enough` attempts succeeded (None: never). Attempts are sequential draws, so a collection that
-    stopped after n attempts is exactly the first n of a full one."""
+    stopped after n attempts is exactly the first n of a full one. `part` replaces the action's
+    learning part (e.g. drop's under another success rule, for a measurement)."""
     from afford.sim import World  # pybullet only here
 
     world = world or WorldConfig()
-    part = learning(action)
+    part = part if part is not None else learning(action)
     if attempts <= 0:
         raise ValueError(f"attempts must be positive, got {attempts}")
     if enough is not None and enough <= 0:

@@ -57,15 +57,17 @@ def held_out_success(
     yaw: float | None = None,
     purpose: str = "evaluate",
     on_trial: Callable[[bool], None] | None = None,
+    part=None,
 ) -> HeldOut:
     """Success rate of `sampler` over `trials` fresh trials (`yaw` fixes the object's or the
     target's yaw; None draws it uniformly). `purpose` names the stream of trials: "evaluate" for
     reported rates, "select" for choosing a bandwidth, so the two never share a trial.
-    `on_trial(success)` is called after each simulated trial."""
+    `on_trial(success)` is called after each simulated trial. `part` replaces the action's
+    learning part (e.g. drop's under another success rule)."""
     from afford.sim import World  # pybullet only here
 
     world = world or WorldConfig()
-    part = learning(action)
+    part = part if part is not None else learning(action)
     kind = subject_kind(catalogue, object_type)
     world_rng, scene_rng, sampler_rng = generator_for(seed, object_type, action, purpose).spawn(3)
     a = central_half_width(world, WALL_MARGIN)
@@ -102,10 +104,10 @@ class SuccessScorer:
     which refinement reuses."""
 
     def __init__(self, catalogue: Catalogue, object_type: str, action: str, *, trials: int,
-                 seed: int, world: WorldConfig | None = None, purpose: str = "select"):
+                 seed: int, world: WorldConfig | None = None, purpose: str = "select", part=None):
         self.catalogue, self.object_type, self.action = catalogue, object_type, action
         self.trials, self.seed, self.world = int(trials), int(seed), world or WorldConfig()
-        self.purpose = purpose
+        self.purpose, self.part = purpose, part
         self.simulated = 0
         self.draws: list[np.ndarray] = []
         self.outcomes: list[bool] = []
@@ -126,7 +128,7 @@ class SuccessScorer:
         sampler = LearnedSampler({(self.object_type, self.action): model}, self.world, on_draw=drawn)
         result = held_out_success(
             sampler, self.catalogue, self.object_type, self.action, trials=self.trials,
-            seed=self.seed, world=self.world, purpose=self.purpose, on_trial=tried,
+            seed=self.seed, world=self.world, purpose=self.purpose, on_trial=tried, part=self.part,
         )
         self.simulated += result.simulated
         return result.rate
@@ -154,6 +156,8 @@ def success_scorer(
     trials: int,
     seed: int,
     world: WorldConfig | None = None,
+    part=None,
 ) -> SuccessScorer:
     """See :class:`SuccessScorer`."""
-    return SuccessScorer(catalogue, object_type, action, trials=trials, seed=seed, world=world)
+    return SuccessScorer(catalogue, object_type, action, trials=trials, seed=seed, world=world,
+                         part=part)

@@ -41,7 +41,7 @@ from afford.affordances.model import (
     type_digest,
     world_digest,
 )
-from afford.affordances.spaces import SPACES
+from afford.affordances.spaces import SPACES, legacy_rule, success_rule
 from afford.config import Catalogue, WorldConfig
 
 log = logging.getLogger(__name__)
@@ -93,6 +93,7 @@ def _metadata(model: AffordanceModel) -> dict:
         "refinement": model.refinement,
         "collection_successes": model.collection_successes,
         "sharpen": model.sharpen,
+        "success_rule": model.success_rule,
         "ranker": model.ranker,
         "classifier": model.classifier.to_json() if model.classifier is not None else None,
         "afford_version": model.version,
@@ -135,6 +136,12 @@ def read_model(models_dir: Path, object_type: str, action: str) -> AffordanceMod
                 f"{meta_path}: learned with the KDE over {feature_map!r}, not "
                 f"{SPACES[action].feature_map!r}; re-run `afford learn --out {models_dir}`"
             )
+        rule = str(meta.get("success_rule", legacy_rule(action)))
+        if rule != success_rule(action):
+            raise ModelError(
+                f"{meta_path}: learned with success rule {rule!r}, not {success_rule(action)!r} "
+                f"(its data means something else now); re-run `afford learn --out {models_dir}`"
+            )
         status = ModelStatus(meta["status"])
         bandwidth = (
             BandwidthSelection.from_json(meta["bandwidth"]) if meta["bandwidth"] is not None else None
@@ -153,6 +160,7 @@ def read_model(models_dir: Path, object_type: str, action: str) -> AffordanceMod
             ranker=str(meta.get("ranker", "density")),
             classifier=(None if meta.get("classifier") is None
                         else SuccessClassifier.from_json(meta["classifier"])),
+            success_rule=rule,
             collection_successes=(None if meta.get("collection_successes") is None
                                   else int(meta["collection_successes"])),
         )

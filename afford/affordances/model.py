@@ -19,7 +19,7 @@ import numpy as np
 from afford import __version__
 from afford.affordances.classifier import SuccessClassifier
 from afford.affordances.kde import AffordanceKDE, BandwidthSelection, min_points, select_bandwidth
-from afford.affordances.spaces import SPACES, ActionSpace
+from afford.affordances.spaces import SPACES, ActionSpace, success_rule
 from afford.config import Catalogue, ConfigError, WorldConfig
 
 
@@ -73,6 +73,13 @@ class AffordanceModel:
     """What picks the kept one of `sharpen` draws: "density" (the KDE's own, the densest) or
     "classifier" (the most likely to succeed by `classifier`, afford.affordances.classifier)."""
     classifier: SuccessClassifier | None = None
+    success_rule: str = ""
+    """What its collection counted as a success (the action's learning part's rule, e.g. drop's
+    "on-target"); "" means the action's current rule (afford.affordances.spaces.success_rule)."""
+
+    def __post_init__(self) -> None:
+        if not self.success_rule:
+            object.__setattr__(self, "success_rule", success_rule(self.action))
 
     @property
     def interactions(self) -> int:
@@ -137,11 +144,13 @@ def fit_model(
     scorer: Callable[[AffordanceModel], float] | None = None,
     scorer_name: str = "validation success rate",
     multipliers: Sequence[float] | None = None,
+    rule: str | None = None,
 ) -> AffordanceModel:
     """Fit the KDE of one (type, action) on its successful parameter vectors.
 
     The bandwidth is chosen by k-fold held-out log-likelihood, or, given `scorer` (a candidate
-    model -> its measured success rate), by that rate; see ``kde.select_bandwidth``.
+    model -> its measured success rate), by that rate; see ``kde.select_bandwidth``. `rule`
+    names the success rule the successes were collected under (default: the action's current).
     """
     space = SPACES[action]
     successes = np.asarray(successes, dtype=float).reshape(-1, space.dimension)
@@ -159,6 +168,7 @@ def fit_model(
         world_hash=world_digest(world),
         proposal=dict(proposal or {}),
         budget={"collection": int(attempts)},
+        success_rule=rule or "",
     )
     if not possible:
         return model

@@ -1,10 +1,13 @@
 """Held-out success of the per-type samplers, and of the options for the learned one.
 
-`python -m afford.benchmarks.learning [--types a,b] [--trials 300] [--jobs 2]` learns each type's
-models as `afford learn` does (default budget) and measures, on the same held-out trials (stream
-"evaluate", never used for fitting or selection), hand, careful, and the learned model under each
-option: plain KDE, densest of 8, most likely of 8 and 32 by the success classifier, and the one
-learning chose. Rates with 95% Wilson intervals; a CSV (--csv) has every number.
+`python -m afford.benchmarks.learning [--types a,b] [--trials 300] [--jobs 2] [--rule R]` learns
+each type's models as `afford learn` does (default budget) and measures, on the same held-out
+trials (stream "evaluate", never used for fitting or selection), hand, careful, and the learned
+model under each option of `--options` (default: the one learning chose; also plain KDE, densest
+of 8 and 32, most likely of 8 and 32 by the success classifier). `--rule` is the drop's success
+rule for collection, selection and the held-out verdict alike (afford.actions.drop.DropRule:
+"on-target", the executor's, by default; "upright-on-target", the earlier passes'). Rates with 95%
+Wilson intervals; a CSV (--csv) has every number.
 """
 
 from __future__ import annotations
@@ -19,10 +22,12 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 
+from afford.actions.drop import DropLearning, DropRule
 from afford.affordances.learning import (
     CLASSIFIER_CANDIDATES,
     DEFAULT_ATTEMPTS,
     DEFAULT_ENOUGH,
+    DEFAULT_RANK,
     DEFAULT_SELECT_TRIALS,
     SHARPEN_CANDIDATES,
     SUCCESS_MULTIPLIERS,
@@ -33,7 +38,7 @@ from afford.config import WorldConfig, load_catalogue
 from afford.experiments.stats import wilson_interval
 
 OPTIONS = ("plain", "densest8", "densest32", "classifier8", "classifier32", "chosen")
-FIELDS = ("object_type", "action", "sampler", "successes", "trials", "rate", "low", "high",
+FIELDS = ("rule", "object_type", "action", "sampler", "successes", "trials", "rate", "low", "high",
           "collection_successes", "attempts", "interactions", "chosen")
 
 
@@ -49,8 +54,10 @@ def _variants(model, classifier) -> dict:
 
 def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: int = 0,
                  attempts: int = DEFAULT_ATTEMPTS, enough: int | None = DEFAULT_ENOUGH,
-                 select_trials: int = DEFAULT_SELECT_TRIALS, options=OPTIONS) -> list[dict]:
-    """Rows (one per sampler) of `object_type`'s held-out success for each action."""
+                 select_trials: int = DEFAULT_SELECT_TRIALS, options=OPTIONS,
+                 rule: str = DropRule.ON_TARGET.value) -> list[dict]:
+    """Rows (one per sampler) of `object_type`'s held-out success for each action, every drop
+    judged by `rule` (a DropRule value)."""
     from afford.affordances.careful import CarefulSampler
     from afford.affordances.classifier import fit_classifier
     from afford.affordances.collection import collect
@@ -62,12 +69,15 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
     catalogue, world = load_catalogue(), WorldConfig()
     rows = []
     for action in actions:
-        data = collect(catalogue, object_type, action, attempts, seed=seed, world=world, enough=enough)
+        part = DropLearning(DropRule(rule)) if action == "drop" else None
+        data = collect(catalogue, object_type, action, attempts, seed=seed, world=world, enough=enough,
+                       part=part)
         scorer = success_scorer(catalogue, object_type, action, trials=select_trials, seed=seed,
-                                world=world)
+                                world=world, part=part)
         model = fit_model(object_type, action, data.successes(), data.attempts, seed=seed,
                           catalogue=catalogue, world=world, proposal=data.proposal, scorer=scorer,
-                          multipliers=SUCCESS_MULTIPLIERS)
+                          multipliers=SUCCESS_MULTIPLIERS,
+                          rule=part.success_rule if part is not None else None)
         samplers = {"hand": HandSampler(world), "careful": CarefulSampler(world)}
         chosen = ""
         if model.possible:
@@ -75,7 +85,8 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
             classifier = fit_classifier(*scorer.labelled(), model.space.angular)
             final = sharpened(replace(model, classifier=classifier), catalogue,
                               select_trials=select_trials, seed=seed, world=world,
-                              candidates=SHARPEN_CANDIDATES, ranked=CLASSIFIER_CANDIDATES)
+                              candidates=SHARPEN_CANDIDATES,
+                              ranked=CLASSIFIER_CANDIDATES if DEFAULT_RANK else ())
             chosen = f"{final.ranker} {final.sharpen}"
             for name, variant in {**_variants(model, classifier), "chosen": final}.items():
                 if name in options:
@@ -84,9 +95,9 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
             final = model
         for name, sampler in samplers.items():
             r = held_out_success(sampler, catalogue, object_type, action, trials=trials, seed=seed,
-                                 world=world)
+                                 world=world, part=part)
             lo, hi = wilson_interval(r.successes, r.trials)
-            rows.append({"object_type": object_type, "action": action, "sampler": name,
+            rows.append({"rule": rule if action == "drop" else "", "object_type": object_type, "action": action, "sampler": name,
                          "successes": r.successes, "trials": r.trials, "rate": f"{r.rate:.3f}",
                          "low": f"{lo:.3f}", "high": f"{hi:.3f}",
                          "collection_successes": int(data.success.sum()),
@@ -102,7 +113,8 @@ def _measure(args) -> list[dict]:
 
 def markdown(rows: list[dict]) -> str:
     """One line per (type, action): every sampler's rate [95% Wilson]."""
-    names = ("hand", "careful", *OPTIONS)
+    present = {r["sampler"] for r in rows}
+    names = tuple(n for n in ("hand", "careful", *OPTIONS) if n in present)
     lines = ["| type | action | " + " | ".join(names) + " | choice | successes / attempts | budget |",
              "|" + "---|" * (len(names) + 5)]
     keys = list(dict.fromkeys((r["object_type"], r["action"]) for r in rows))
@@ -125,12 +137,15 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--csv", type=Path, default=None)
-    ap.add_argument("--options", default=",".join(OPTIONS), help="learned variants to measure")
+    ap.add_argument("--options", default="chosen",
+                    help=f"learned variants to measure (of {','.join(OPTIONS)})")
+    ap.add_argument("--rule", default=DropRule.ON_TARGET.value, choices=[r.value for r in DropRule],
+                    help="the drop's success rule (collection, selection and held-out verdict)")
     a = ap.parse_args(argv)
     logging.basicConfig(level=logging.ERROR)
     types = a.types.split(",") if a.types else list(load_catalogue().objects)
     kwargs = dict(actions=tuple(a.actions.split(",")), trials=a.trials, seed=a.seed,
-                  options=tuple(a.options.split(",")))
+                  options=tuple(a.options.split(",")), rule=a.rule)
     start = time.perf_counter()
     method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
     rows: list[dict] = []
