@@ -60,6 +60,7 @@ class ObjectType(Strict):
     pickupable: bool = True
     mesh: str | None = None
     visual_mesh: str | None = None  # a finer mesh to draw (defaults to `mesh`)
+    collision: Literal["mesh", "sphere"] = "mesh"  # a mesh's collision shape (see afford.sim.bodies)
     scale: Vec3 = (1.0, 1.0, 1.0)
     upright: Vec3 = (0.0, 0.0, 0.0)
     size_class: SizeClass | None = None  # None: from the largest extent (see `klass`)
@@ -90,6 +91,8 @@ class ObjectType(Strict):
             raise ValueError("a cylinder's size must have x == y (its diameter)")
         if self.shape != "mesh" and (self.mesh or self.visual_mesh):
             raise ValueError("`mesh` is only for shape: mesh")
+        if self.collision == "sphere" and (self.shape != "mesh" or max(self.size) - min(self.size) > 0.01):
+            raise ValueError("collision: sphere is for a round mesh (extents within 1 cm of each other)")
         if min(self.scale) <= 0:
             raise ValueError("scale must be positive on every axis")
         for g, s in zip(self.grip, self.size, strict=True):

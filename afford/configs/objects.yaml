@@ -99,6 +99,7 @@ objects:
   soccerball:    # a size-5 football: 22 cm, 0.43 kg; FIFA's bounce test (2 m drop, 1.2-1.65 m
     shape: mesh  # rebound) means restitution 0.8; low rolling friction on a hard floor
     mesh: soccerball.obj
+    collision: sphere  # exact for a ball (its mesh's hull is a faceted sphere) and ~10x cheaper a bounce
     size: [0.2202, 0.2203, 0.2216]  # the file's bounding box after scale and upright
     scale: [0.22, 0.22, 0.22]
     mass: 0.43

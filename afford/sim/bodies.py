@@ -4,6 +4,16 @@ Every body is made with createCollisionShape + createVisualShape + createMultiBo
 own client: boxes and cylinders from primitives, mesh objects from OBJ files inside the pybullet
 wheel (afford.sim.meshes), shifted so that the body's link frame is the mesh's bounding-box centre,
 with the mesh's own centre of mass (`Body.com`) and inertia.
+
+A mesh type whose catalogue entry says ``collision: sphere`` (the soccer ball) collides as a sphere
+of its bounding box's mean radius, centred on the box centre, and is drawn with its mesh. For a
+ball that is the exact shape, not an approximation: the 4526-vertex hull pybullet builds from the
+ball's mesh is itself a faceted sphere (extents 22.02-22.16 cm), and a bouncing ball (restitution
+0.8) spends about 1000 steps against it, at ~115 us a step against the hull; a sphere contact is
+analytic. Mass and inertia stay the mesh's; the centre of mass is the centre (the mesh's is 2e-9 m
+from it). It must be given no inertial frame offset: pybullet then wraps the sphere in a compound
+shape of zero collision margin, on which a restitution-0.8 ball never stops micro-bouncing
+(measured: 2000 steps, still 0.18 m/s; with the plain sphere it rests after ~650).
 """
 
 from __future__ import annotations
@@ -158,8 +168,9 @@ def build_object(
     inertial: dict = {}
     if kind.shape == "mesh":
         geo = mesh_geometry_of(kind)
-        com = geo.com
-        inertial = {"baseInertialFramePosition": com}
+        if kind.collision != "sphere":  # a ball's centre of mass is its centre (the mesh's: 2e-9 m off)
+            com = geo.com
+            inertial = {"baseInertialFramePosition": com}
         extra["localInertiaDiagonal"] = [float(kind.mass * v) for v in np.diag(geo.inertia)]
     bid = p.createMultiBody(
         kind.mass, shape_id, visual_id, pose.position, pose.orientation, physicsClientId=client,
@@ -191,9 +202,15 @@ def mesh_geometry_of(kind: ObjectType) -> MeshGeometry:
     return mesh_geometry(kind.mesh, tuple(kind.scale), tuple(kind.upright))
 
 
+def sphere_radius(kind: ObjectType) -> float:
+    """The collision sphere of a ``collision: sphere`` type: its bounding box's mean half extent."""
+    return float(sum(kind.size)) / 6
+
+
 def mesh_shapes(client: int, kind: ObjectType) -> tuple[int, int]:
     """Collision and visual shapes of a mesh type, framed so that the box centre is the origin."""
-    key = ("mesh", kind.mesh, tuple(kind.scale), tuple(kind.upright), kind.visual_mesh, tuple(kind.color))
+    key = ("mesh", kind.mesh, tuple(kind.scale), tuple(kind.upright), kind.visual_mesh, tuple(kind.color),
+           kind.collision)
     return _shared(client, key, lambda: _load_mesh_shapes(client, kind))
 
 
@@ -201,10 +218,13 @@ def _load_mesh_shapes(client: int, kind: ObjectType) -> tuple[int, int]:
     geo = mesh_geometry_of(kind)
     frame = {"meshScale": list(geo.scale)}
     position = [-v for v in geo.offset]
-    col = p.createCollisionShape(
-        p.GEOM_MESH, fileName=str(geo.path), collisionFramePosition=position,
-        collisionFrameOrientation=geo.orientation, physicsClientId=client, **frame,
-    )
+    if kind.collision == "sphere":
+        col = p.createCollisionShape(p.GEOM_SPHERE, radius=sphere_radius(kind), physicsClientId=client)
+    else:
+        col = p.createCollisionShape(
+            p.GEOM_MESH, fileName=str(geo.path), collisionFramePosition=position,
+            collisionFrameOrientation=geo.orientation, physicsClientId=client, **frame,
+        )
     visual = data_path() / kind.visual_mesh if kind.visual_mesh else geo.path
     vis = p.createVisualShape(
         p.GEOM_MESH, fileName=str(visual), visualFramePosition=position,

@@ -58,7 +58,8 @@ def test_mesh_is_perceived_as_a_box_holding_its_mesh_with_its_pivot(mesh_world, 
     lo, hi = (np.asarray(v) for v in p.getAABB(body.body_id, physicsClientId=mesh_world.client))
     box_lo, box_hi = aabb_of(obs.half_extents, obs.pose)
     assert np.all(lo + AABB_MARGIN >= box_lo - 1e-4) and np.all(hi - AABB_MARGIN <= box_hi + 1e-4)
-    assert np.all(lo - AABB_MARGIN <= box_lo) and np.all(hi + AABB_MARGIN >= box_hi)  # and is tight
+    if load_catalogue().objects[name].collision != "sphere":  # a turned sphere's AABB does not turn
+        assert np.all(lo - AABB_MARGIN <= box_lo) and np.all(hi + AABB_MARGIN >= box_hi)  # and is tight
     assert obs.shape == "mesh" and obs.movable and obs.pickupable
     expected = np.asarray(obs.pose.position) + obs.pose.rotation() @ np.asarray(body.grip)
     assert np.allclose(obs.pivot, expected, atol=1e-9)
@@ -71,7 +72,8 @@ def test_mesh_has_its_own_centre_of_mass_and_inertia(mesh_world, name):
     geo = mesh_geometry(kind.mesh, tuple(kind.scale), tuple(kind.upright))
     info = p.getDynamicsInfo(mesh_world.body(name).body_id, -1, physicsClientId=mesh_world.client)
     assert math.isclose(info[0], kind.mass)
-    assert np.allclose(info[3], geo.com, atol=1e-9)
+    com = (0.0, 0.0, 0.0) if kind.collision == "sphere" else geo.com  # a ball's is its centre
+    assert np.allclose(info[3], com, atol=1e-9)
     assert np.allclose(info[2], kind.mass * np.diag(geo.inertia), rtol=1e-6)
 
 
@@ -139,11 +141,13 @@ def test_same_seed_gives_the_same_mesh_landing():
     assert c != a
 
 
-def test_a_ball_rolls_away_under_the_same_release():
+def test_a_ball_bounces_to_rest_and_lands_differently_under_the_same_release():
+    # A sphere (afford.sim.bodies: collision: sphere) bounces nearly in place; its 4526-vertex
+    # hull used to scatter each bounce and roll it 0.3-1 m away.
     hand = hand_point(AgentPose(0, 0, 0), 0.45, 0.75)
     offsets = [float(np.hypot(*(r.xy - hand[:2]))) for r in _landings("soccerball", seeds=range(6))]
-    assert max(offsets) > 0.3  # bounces and rolls far from under the hand
-    assert max(offsets) - min(offsets) > 0.1  # and where it ends differs from drop to drop
+    assert max(offsets) > 0.05  # some drops miss the landing tolerance
+    assert max(offsets) - min(offsets) > 0.05  # and where it ends differs from drop to drop
 
 
 def test_standing_domino_and_jenga_topple_where_a_flat_mesh_stays_put():
@@ -222,3 +226,10 @@ def test_hull_mass_properties_equal_the_one_by_one_sums_bit_for_bit(name):
         vol, centroid, second = _hull_properties(part)
         ref = _hull_properties_one_by_one(part)
         assert vol == ref[0] and np.array_equal(centroid, ref[1]) and np.array_equal(second, ref[2])
+
+
+def test_a_sphere_collision_is_only_for_a_round_mesh():
+    with pytest.raises(ValueError, match="round mesh"):
+        ObjectType(size=(0.1, 0.1, 0.2), mass=0.1, collision="sphere")
+    ball = load_catalogue().objects["soccerball"]
+    assert ball.collision == "sphere"
