@@ -104,6 +104,41 @@ def hand_params(f: np.ndarray) -> np.ndarray:
     return x
 
 
+def object_features(x: np.ndarray, offset) -> np.ndarray:
+    """(dx, dy, dyaw, dz) -> (ox, oy, oyaw, oz): where the held object's box centre is at release,
+    in the target's planar frame, its yaw relative to the target's, and its height above the
+    target's centre (= its bottom's clearance above the target's bottom), given `offset`, where
+    the object sits in the hand (afford.affordances.careful.HeldOffset: perceived, never the
+    grip). Unit Jacobian: a rigid shift of the hand point by R(dyaw) @ offset."""
+    f = hand_features(x)
+    cx, cy, cz = offset.centre
+    c, s = np.cos(f[..., 2]), np.sin(f[..., 2])
+    f[..., 0] += c * cx - s * cy
+    f[..., 1] += s * cx + c * cy
+    f[..., 2] = f[..., 2] + offset.yaw
+    f[..., 3] += cz
+    return f
+
+
+def object_params(f: np.ndarray, offset) -> np.ndarray:
+    """The inverse of :func:`object_features`: an agent pose (in the target's frame) and dz that
+    put the object held at `offset` where `f` says (careful's conversion, for a drawn pose)."""
+    x = np.array(f, dtype=float, copy=True)
+    cx, cy, cz = offset.centre
+    x[..., 2] = x[..., 2] - offset.yaw
+    c, s = np.cos(x[..., 2]), np.sin(x[..., 2])
+    x[..., 0] -= c * cx - s * cy
+    x[..., 1] -= s * cx + c * cy
+    x[..., 3] -= cz
+    return hand_params(x)
+
+
+OBJECT_FEATURES = ("ox", "oy", "oyaw", "oz")
+OBJECT_FEATURE_MAP = ("held object's box centre at release in the target's planar frame (ox, oy), its "
+                      "yaw relative to the target (oyaw) and its height above the target's centre (oz), "
+                      "through the perceived held offset (unit Jacobian)")
+
+
 SPACE = ActionSpace(
     "drop",
     ("dx", "dy", "dyaw", "dz"),

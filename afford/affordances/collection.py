@@ -20,7 +20,9 @@ import numpy as np
 
 from afford.actions import LearningRoom, learning
 from afford.actions.room import OBJECT, empty_room, subject_kind
+from afford.affordances.careful import HeldOffset, held_offset
 from afford.config import Catalogue, WorldConfig
+from afford.geometry.poses import AgentPose, Pose
 from afford.seeding import Stream, rng
 
 __all__ = ["OBJECT", "Collection", "collect", "empty_room", "generator_for"]
@@ -40,6 +42,9 @@ class Collection:
     params: np.ndarray
     success: np.ndarray
     proposal: Mapping[str, object] = field(default_factory=dict)
+    held_offset: HeldOffset | None = None
+    """Drop: where the object sits in the hand, perceived once in the collection's room
+    (:func:`perceived_held_offset`); None for other actions."""
 
     @property
     def attempts(self) -> int:
@@ -52,7 +57,21 @@ class Collection:
 
     def prefix(self, first: int) -> Collection:
         return Collection(self.object_type, self.action, self.params[:first], self.success[:first],
-                          self.proposal)
+                          self.proposal, self.held_offset)
+
+
+def perceived_held_offset(room: LearningRoom) -> HeldOffset:
+    """Where the room's object sits in the hand, read from perception exactly as careful reads it
+    (afford.affordances.careful.held_offset): held at the default height by an agent near the
+    room's centre, then perceived. It is put back on the floor afterwards; no physics step runs."""
+    home = Pose.from_xyz_yaw(0.0, 0.0, room.half_z)
+    room.w.set_object_pose(room.name, home)
+    room.w.set_agent(AgentPose(-1.0, 0.0, 0.0))
+    room.w.hold(room.name, room.world.default_hand_height)
+    obs = room.w.perceive()
+    off = held_offset(obs.object(room.name), obs, room.world, room.world.default_hand_height)
+    room.w.set_object_pose(room.name, home)
+    return off
 
 
 def collect(
@@ -86,6 +105,7 @@ def collect(
     with World(empty_room(catalogue, object_type, world), catalogue, world, rng=world_rng) as w:
         room = LearningRoom(w, kind, world, OBJECT)
         proposal = part.proposal(room)
+        offset = perceived_held_offset(room) if action == "drop" else None
         for i in range(attempts):
             row, success[i] = part.attempt(room, rng=proposal_rng)
             if row is not None:
@@ -95,4 +115,4 @@ def collect(
             if enough is not None and int(success[: i + 1].sum()) >= enough:
                 params, success = params[: i + 1], success[: i + 1]
                 break
-    return Collection(object_type, action, params, success, dict(proposal))
+    return Collection(object_type, action, params, success, dict(proposal), offset)

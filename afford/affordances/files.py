@@ -32,6 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
+from afford.actions.drop import OBJECT_FEATURE_MAP, OBJECT_FEATURES
+from afford.affordances.careful import HeldOffset
 from afford.affordances.classifier import SuccessClassifier
 from afford.affordances.kde import BandwidthSelection, min_points
 from afford.affordances.model import (
@@ -77,8 +79,11 @@ def _metadata(model: AffordanceModel) -> dict:
         "parameters": list(space.params),
         "angular": list(space.angular),
         "frame": space.frame,
-        "kde_features": list(space.features),
-        "kde_feature_map": space.feature_map,
+        "kde_features": list(OBJECT_FEATURES if model.held_offset is not None else space.features),
+        "kde_feature_map": OBJECT_FEATURE_MAP if model.held_offset is not None else space.feature_map,
+        "held_offset": (None if model.held_offset is None else
+                        {"centre": [float(v) for v in model.held_offset.centre],
+                         "yaw": float(model.held_offset.yaw)}),
         "attempts": model.attempts,
         "successes": model.n_successes,
         "success_rate": round(model.success_rate, 6),
@@ -131,7 +136,9 @@ def read_model(models_dir: Path, object_type: str, action: str) -> AffordanceMod
         if action not in SPACES or list(SPACES[action].params) != meta["parameters"]:
             raise ModelError(f"{meta_path}: unknown action or parameters {meta['parameters']}")
         feature_map = meta.get("kde_feature_map", SPACES[action].feature_map)
-        if feature_map != SPACES[action].feature_map:
+        offset = meta.get("held_offset")
+        expected = OBJECT_FEATURE_MAP if offset is not None else SPACES[action].feature_map
+        if feature_map != expected or (offset is not None and action != "drop"):
             raise ModelError(
                 f"{meta_path}: learned with the KDE over {feature_map!r}, not "
                 f"{SPACES[action].feature_map!r}; re-run `afford learn --out {models_dir}`"
@@ -161,6 +168,8 @@ def read_model(models_dir: Path, object_type: str, action: str) -> AffordanceMod
             classifier=(None if meta.get("classifier") is None
                         else SuccessClassifier.from_json(meta["classifier"])),
             success_rule=rule,
+            held_offset=(None if offset is None else
+                         HeldOffset(tuple(float(v) for v in offset["centre"]), float(offset["yaw"]))),
             collection_successes=(None if meta.get("collection_successes") is None
                                   else int(meta["collection_successes"])),
         )

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from afford.affordances.careful import CarefulSampler
 from afford.affordances.hand import DOOR_ACTIONS
 from afford.affordances.model import AffordanceModel
 from afford.config import WorldConfig
@@ -62,12 +63,13 @@ class LearnedSampler:
         able = obj.openable if action in DOOR_ACTIONS else obj.pickupable
         return able and model is not None and model.possible
 
-    def _draws(self, obj: ObjectState, action: str, rng: np.random.Generator) -> Iterator[np.ndarray]:
+    def _draws(self, obj: ObjectState, action: str, rng: np.random.Generator,
+               offset=None) -> Iterator[np.ndarray]:
         model = self._model(obj.type, action)
         if model is None or not model.possible:
             raise ValueError(f"the learned sampler cannot {action} {obj.type!r} (check can() first)")
         while True:
-            for row in model.sample(self.batch, rng=rng):
+            for row in model.sample(self.batch, rng=rng, offset=offset):
                 if self.on_draw is not None:
                     self.on_draw(row)
                 yield row
@@ -90,7 +92,11 @@ class LearnedSampler:
         frame_xy, frame_yaw = target.xy, target.yaw
         lo, hi = self.world.min_hand_height, self.world.max_hand_height
         misses = 0
-        for dx, dy, dyaw, dz in self._draws(obj, "drop", rng):
+        model = self.models.get((obj.type, "drop"))
+        offset = None
+        if model is not None and model.held_offset is not None:  # drawn where the object goes
+            offset = CarefulSampler(self.world).offset(obj, obs)
+        for dx, dy, dyaw, dz in self._draws(obj, "drop", rng, offset):
             hand_height = target.z + float(dz)
             if lo - HEIGHT_SLACK <= hand_height <= hi + HEIGHT_SLACK:
                 hand_height = min(max(hand_height, lo), hi)
@@ -134,7 +140,8 @@ class GenericSampler(LearnedSampler):
             return LearnedSampler.can(self, obj, action)
         return obj.pickupable and action in self.generic
 
-    def _draws(self, obj: ObjectState, action: str, rng: np.random.Generator) -> Iterator[np.ndarray]:
+    def _draws(self, obj: ObjectState, action: str, rng: np.random.Generator,
+               offset=None) -> Iterator[np.ndarray]:
         if action in DOOR_ACTIONS:
             yield from LearnedSampler._draws(self, obj, action, rng)
             return

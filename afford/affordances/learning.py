@@ -41,6 +41,10 @@ REFINEMENTS = ("none", "elite", "union")
 trials that succeeded (drawn from the candidate models and judged by the held-out rule, so they
 are successes at what the planner asks, not at landing anywhere); "union": both."""
 DEFAULT_RANK = False  # the classifier ranking measured worse than density held out (docs/learning.md)
+DROP_FRAMES = ("hand", "object")
+DEFAULT_DROP_FRAME = "hand"
+"""The drop KDE's features: "hand" (the hand point in the target's frame) or "object" (where the
+held object is at release, through the perceived held offset; AffordanceModel.held_offset)."""
 DEFAULT_REFINEMENT = "none"  # "elite" and "union" measured no better held out (docs/learning.md)
 SHARPEN_CANDIDATES = (32,)
 """Sharpening candidates (each sample the densest of k KDE draws). With more than one, the choice
@@ -197,6 +201,7 @@ def learn_model(
     collection=None,
     refine: str = DEFAULT_REFINEMENT,
     rank: bool = DEFAULT_RANK,
+    drop_frame: str = DEFAULT_DROP_FRAME,
 ) -> AffordanceModel:
     """Collect (unless `collection` is given) and fit one model, without saving it.
 
@@ -208,6 +213,8 @@ def learn_model(
     world = world or WorldConfig()
     if criterion not in CRITERIA:
         raise ValueError(f"unknown bandwidth criterion {criterion!r} (choose from: {', '.join(CRITERIA)})")
+    if drop_frame not in DROP_FRAMES:
+        raise ValueError(f"unknown drop frame {drop_frame!r} (choose from: {', '.join(DROP_FRAMES)})")
     if refine not in REFINEMENTS:
         raise ValueError(f"unknown refinement {refine!r} (choose from: {', '.join(REFINEMENTS)})")
     data = collection if collection is not None else collect(
@@ -221,6 +228,7 @@ def learn_model(
         world=world, proposal=data.proposal, scorer=scorer,
         scorer_name=f"validation success rate ({select_trials} simulated trials per candidate)",
         multipliers=SUCCESS_MULTIPLIERS if scorer is not None else None,
+        held_offset=data.held_offset if drop_frame == "object" else None,
     )
     if scorer is None:
         return model

@@ -17,6 +17,8 @@ from functools import cached_property
 import numpy as np
 
 from afford import __version__
+from afford.actions.drop import object_features, object_params
+from afford.affordances.careful import HeldOffset
 from afford.affordances.classifier import SuccessClassifier
 from afford.affordances.kde import AffordanceKDE, BandwidthSelection, min_points, select_bandwidth
 from afford.affordances.spaces import SPACES, ActionSpace, success_rule
@@ -77,6 +79,13 @@ class AffordanceModel:
     """What its collection counted as a success (the action's learning part's rule, e.g. drop's
     "on-target"); "" means the action's current rule (afford.affordances.spaces.success_rule)."""
 
+    held_offset: HeldOffset | None = None
+    """Drop only: where the object sat in the hand in its collection (perceived). When set, the KDE
+    is over where the *object* is at release relative to the target (afford.actions.drop.
+    object_features), and a draw becomes an agent pose and hand height through the offset
+    perceived when it is used (careful's, afford.affordances.careful); None: the space's own
+    features (the hand point)."""
+
     def __post_init__(self) -> None:
         if not self.success_rule:
             object.__setattr__(self, "success_rule", success_rule(self.action))
@@ -104,25 +113,38 @@ class AffordanceModel:
     def possible(self) -> bool:
         return self.status is ModelStatus.POSSIBLE
 
+    def features(self, params: np.ndarray) -> np.ndarray:
+        """Parameters -> the KDE's features (the object frame if `held_offset` is set)."""
+        if self.held_offset is not None:
+            return object_features(params, self.held_offset)
+        return self.space.to_features(params)
+
+    def params(self, features: np.ndarray, offset: HeldOffset | None = None) -> np.ndarray:
+        """The KDE's features -> parameters, through `offset` (default: the collection's) when
+        the model is in the object frame."""
+        if self.held_offset is not None:
+            return object_params(features, offset if offset is not None else self.held_offset)
+        return self.space.from_features(features)
+
     @cached_property
     def kde(self) -> AffordanceKDE:
         if not self.possible or self.bandwidth is None:
             raise ModelError(f"{self.object_type}.{self.action}: the action is impossible; no KDE")
-        space = self.space
-        return AffordanceKDE(space.to_features(self.successes), space.angular, self.bandwidth.factor)
+        return AffordanceKDE(self.features(self.successes), self.space.angular, self.bandwidth.factor)
 
-    def sample(self, n: int, *, rng: np.random.Generator) -> np.ndarray:
+    def sample(self, n: int, *, rng: np.random.Generator, offset: HeldOffset | None = None) -> np.ndarray:
         """n parameter vectors, shape (n, d), in the action's frame (each the densest of
-        `sharpen` draws)."""
+        `sharpen` draws); an object-frame drop model converts them through `offset` (the held
+        offset perceived now; default: its collection's)."""
         k = max(1, int(self.sharpen))
         draws = self.kde.sample(n * k, rng=rng)
         if k > 1:
             if self.ranker == "classifier" and self.classifier is not None:
-                score = self.classifier.logit(self.space.from_features(draws)).reshape(n, k)
+                score = self.classifier.logit(self.params(draws)).reshape(n, k)
             else:
                 score = self.kde.logpdf(draws).reshape(n, k)
             draws = draws.reshape(n, k, -1)[np.arange(n), np.argmax(score, axis=1)]
-        return self.space.from_features(draws)
+        return self.params(draws, offset)
 
     def with_bandwidth(self, bandwidth: BandwidthSelection) -> AffordanceModel:
         return replace(self, bandwidth=bandwidth)
@@ -145,12 +167,14 @@ def fit_model(
     scorer_name: str = "validation success rate",
     multipliers: Sequence[float] | None = None,
     rule: str | None = None,
+    held_offset: HeldOffset | None = None,
 ) -> AffordanceModel:
     """Fit the KDE of one (type, action) on its successful parameter vectors.
 
     The bandwidth is chosen by k-fold held-out log-likelihood, or, given `scorer` (a candidate
     model -> its measured success rate), by that rate; see ``kde.select_bandwidth``. `rule`
-    names the success rule the successes were collected under (default: the action's current).
+    names the success rule the successes were collected under (default: the action's current);
+    `held_offset` (drop) fits the KDE in the held object's frame (see AffordanceModel.held_offset).
     """
     space = SPACES[action]
     successes = np.asarray(successes, dtype=float).reshape(-1, space.dimension)
@@ -169,6 +193,7 @@ def fit_model(
         proposal=dict(proposal or {}),
         budget={"collection": int(attempts)},
         success_rule=rule or "",
+        held_offset=held_offset if action == "drop" else None,
     )
     if not possible:
         return model
@@ -179,5 +204,5 @@ def fit_model(
             return scorer(model.with_bandwidth(trial))
 
         kwargs.update(success=success, success_name=scorer_name)
-    features = space.to_features(successes)
+    features = model.features(successes)
     return model.with_bandwidth(select_bandwidth(features, space.angular, **kwargs))

@@ -26,9 +26,11 @@ from afford.actions.drop import DropLearning, DropRule
 from afford.affordances.learning import (
     CLASSIFIER_CANDIDATES,
     DEFAULT_ATTEMPTS,
+    DEFAULT_DROP_FRAME,
     DEFAULT_ENOUGH,
     DEFAULT_RANK,
     DEFAULT_SELECT_TRIALS,
+    DROP_FRAMES,
     SHARPEN_CANDIDATES,
     SUCCESS_MULTIPLIERS,
     sharpened,
@@ -38,7 +40,7 @@ from afford.config import WorldConfig, load_catalogue
 from afford.experiments.stats import wilson_interval
 
 OPTIONS = ("plain", "densest8", "densest32", "classifier8", "classifier32", "chosen")
-FIELDS = ("rule", "object_type", "action", "sampler", "successes", "trials", "rate", "low", "high",
+FIELDS = ("rule", "drop_frame", "object_type", "action", "sampler", "successes", "trials", "rate", "low", "high",
           "collection_successes", "attempts", "interactions", "chosen")
 
 
@@ -55,7 +57,7 @@ def _variants(model, classifier) -> dict:
 def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: int = 0,
                  attempts: int = DEFAULT_ATTEMPTS, enough: int | None = DEFAULT_ENOUGH,
                  select_trials: int = DEFAULT_SELECT_TRIALS, options=OPTIONS,
-                 rule: str = DropRule.ON_TARGET.value) -> list[dict]:
+                 rule: str = DropRule.ON_TARGET.value, drop_frame: str = DEFAULT_DROP_FRAME) -> list[dict]:
     """Rows (one per sampler) of `object_type`'s held-out success for each action, every drop
     judged by `rule` (a DropRule value)."""
     from afford.affordances.careful import CarefulSampler
@@ -77,7 +79,8 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
         model = fit_model(object_type, action, data.successes(), data.attempts, seed=seed,
                           catalogue=catalogue, world=world, proposal=data.proposal, scorer=scorer,
                           multipliers=SUCCESS_MULTIPLIERS,
-                          rule=part.success_rule if part is not None else None)
+                          rule=part.success_rule if part is not None else None,
+                          held_offset=data.held_offset if drop_frame == "object" else None)
         samplers = {"hand": HandSampler(world), "careful": CarefulSampler(world)}
         chosen = ""
         if model.possible:
@@ -97,7 +100,8 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
             r = held_out_success(sampler, catalogue, object_type, action, trials=trials, seed=seed,
                                  world=world, part=part)
             lo, hi = wilson_interval(r.successes, r.trials)
-            rows.append({"rule": rule if action == "drop" else "", "object_type": object_type, "action": action, "sampler": name,
+            rows.append({"rule": rule if action == "drop" else "",
+                         "drop_frame": drop_frame if action == "drop" else "", "object_type": object_type, "action": action, "sampler": name,
                          "successes": r.successes, "trials": r.trials, "rate": f"{r.rate:.3f}",
                          "low": f"{lo:.3f}", "high": f"{hi:.3f}",
                          "collection_successes": int(data.success.sum()),
@@ -139,13 +143,16 @@ def main(argv=None) -> int:
     ap.add_argument("--csv", type=Path, default=None)
     ap.add_argument("--options", default="chosen",
                     help=f"learned variants to measure (of {','.join(OPTIONS)})")
+    ap.add_argument("--drop-frame", default=DEFAULT_DROP_FRAME, choices=list(DROP_FRAMES),
+                    help="the drop KDE's features: the hand point, or the held object (perceived)")
     ap.add_argument("--rule", default=DropRule.ON_TARGET.value, choices=[r.value for r in DropRule],
                     help="the drop's success rule (collection, selection and held-out verdict)")
     a = ap.parse_args(argv)
     logging.basicConfig(level=logging.ERROR)
     types = a.types.split(",") if a.types else list(load_catalogue().objects)
     kwargs = dict(actions=tuple(a.actions.split(",")), trials=a.trials, seed=a.seed,
-                  options=tuple(a.options.split(",")), rule=a.rule)
+                  options=tuple(a.options.split(",")), rule=a.rule,
+                  drop_frame=a.drop_frame)
     start = time.perf_counter()
     method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
     rows: list[dict] = []
