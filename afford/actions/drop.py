@@ -10,8 +10,9 @@ The learning rule is the executor's verdict (``DropRule.ON_TARGET``, the default
 succeeds iff the object comes to rest (settles, no longer held) within LANDING_TOLERANCE x-y of its
 target, whatever its orientation: exactly what :meth:`Drop.judge` checks when a plan's drop is
 executed, and what Tasks 1 and 4 accept (the footprint in the region). A collection attempt
-succeeds iff the object comes to rest, and records where (any orientation): the affordance is then
-the density of the event a plan's execution is judged by. Why: the first two passes required the
+succeeds iff the object comes to rest, and records where (any orientation; the frame's yaw is the
+body's heading with its tilt taken out, :func:`rest_heading`): the affordance is then the density
+of the event a plan's execution is judged by. Why: the first two passes required the
 object to rest *upright* (``DropRule.UPRIGHT_ON_TARGET``), so learned refused the types that never
 land upright from the hand's lowest release (can, mug, teddy, jenga, domino: no success, an
 `impossible` model), while hand and careful place them in Task 1 a third to a half of the time and
@@ -73,6 +74,23 @@ class Drop:
 
     def label(self) -> str:
         return f"drop {self.obj}"
+
+
+def rest_heading(rest: Pose) -> float:
+    """The heading of a resting body with its tilt taken out: R = S @ Rz(heading), S the smallest
+    rotation taking the world's z axis to the body's. Upright, it is the yaw; for a body lying on
+    its side it is the heading it fell with (the x axis's yaw is arbitrary once that axis points
+    up: a cube tipped onto a face would put the collection's frame at a random turn). Upside down
+    (no unique S) it is the yaw."""
+    r = rest.rotation()
+    b = r[:, 2]
+    if b[2] < -0.999:
+        return rest.yaw
+    k = np.array((-b[1], b[0], 0.0))  # e_z x b, |k| = sin(tilt)
+    kx = np.array(((0.0, -k[2], k[1]), (k[2], 0.0, -k[0]), (-k[1], k[0], 0.0)))
+    swing = np.eye(3) + kx + kx @ kx / (1.0 + b[2])  # Rodrigues for the unit vectors e_z -> b
+    twist = swing.T @ r
+    return float(math.atan2(twist[1, 0], twist[0, 0]))
 
 
 def drop_height_range(height: float, world) -> tuple[float, float]:
@@ -205,10 +223,11 @@ class DropLearning:
             room.w.set_object_pose(room.name, home)
             return None, False
         rest = room.w.object_pose(room.name)
-        rel = planar_to_local(agent, rest.xy, rest.yaw)
         floor = Pose((rest.x, rest.y, room.half_z))  # where it would rest upright on the floor
         if self.rule is DropRule.UPRIGHT_ON_TARGET:
+            rel = planar_to_local(agent, rest.xy, rest.yaw)
             return (rel.x, rel.y, rel.yaw, height - rest.z), landing_error(rest, floor).on_floor
+        rel = planar_to_local(agent, rest.xy, rest_heading(rest))
         return (rel.x, rel.y, rel.yaw, height - floor.z), self._rested(room)
 
     def trial(self, room: LearningRoom, sampler, obj, pose, obs, *, rng: np.random.Generator) -> bool:

@@ -109,3 +109,15 @@ def test_a_held_out_drop_that_lands_on_its_side_on_target_counts_only_under_the_
     assert not landing.upright  # a can falls over from the hand's lowest release
     assert verdicts[DropRule.ON_TARGET] == landing.on_target
     assert not verdicts[DropRule.UPRIGHT_ON_TARGET]
+
+
+def test_the_rest_heading_is_the_yaw_upright_and_the_fall_heading_on_a_side():
+    from scipy.spatial.transform import Rotation
+
+    from afford.actions.drop import rest_heading
+
+    for yaw in (-2.0, 0.3, 3.0):
+        assert rest_heading(Pose.from_xyz_yaw(0, 0, 0.1, yaw)) == pytest.approx(yaw)
+        for tip in ("x", "y"):  # lying on a side after turning to `yaw`: the heading survives
+            q = Rotation.from_euler("z" + tip, (yaw, 1.5)).as_quat()
+            assert rest_heading(Pose((0, 0, 0.1), tuple(q))) == pytest.approx(yaw, abs=1e-9)
