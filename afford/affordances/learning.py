@@ -42,9 +42,11 @@ trials that succeeded (drawn from the candidate models and judged by the held-ou
 are successes at what the planner asks, not at landing anywhere); "union": both."""
 DEFAULT_RANK = False  # the classifier ranking measured worse than density held out (docs/learning.md)
 DROP_FRAMES = ("hand", "object")
-DEFAULT_DROP_FRAME = "hand"
+DEFAULT_DROP_FRAME = "object"
 """The drop KDE's features: "hand" (the hand point in the target's frame) or "object" (where the
-held object is at release, through the perceived held offset; AffordanceModel.held_offset)."""
+held object is at release, through the perceived held offset; AffordanceModel.held_offset).
+"object" measured >= "hand" held out (n = 300, on-target rule): icebox 0.77 -> 0.85 (careful
+0.84), plank 0.89 / 0.88, slab 0.92 / 0.92, cube 0.73 / 0.73 (docs/learning.md, third pass)."""
 DEFAULT_REFINEMENT = "none"  # "elite" and "union" measured no better held out (docs/learning.md)
 SHARPEN_CANDIDATES = (32,)
 """Sharpening candidates (each sample the densest of k KDE draws). With more than one, the choice
