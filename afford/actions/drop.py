@@ -1,23 +1,38 @@
 """DropHandObject: release the held object from a hand height; physics decides where it lands.
 
 PDDL: ``(drop ?o ?p ?q ?h)``. Judged by its landing error (afford.geometry.landing): a drop that
-comes to rest farther than LANDING_TOLERANCE from its planned pose missed it. Learned affordance
-"drop": the agent pose in the planar frame of the pose the object came to rest at, and dz = hand
-height - resting centre z: the inverse question the planner asks.
+comes to rest farther than LANDING_TOLERANCE (x-y) from its planned pose missed it. Learned
+affordance "drop": the agent pose in the planar frame of the pose the object came to rest at, and
+dz = hand height - the centre height it would rest at upright on the floor: the inverse question
+the planner asks (its targets are upright poses on a support).
+
+The learning rule is the executor's verdict (``DropRule.ON_TARGET``, the default). A held-out trial
+succeeds iff the object comes to rest (settles, no longer held) within LANDING_TOLERANCE x-y of its
+target, whatever its orientation: exactly what :meth:`Drop.judge` checks when a plan's drop is
+executed, and what Tasks 1 and 4 accept (the footprint in the region). A collection attempt
+succeeds iff the object comes to rest, and records where (any orientation; the frame's yaw is the
+body's heading with its tilt taken out, :func:`rest_heading`): the affordance is then the density
+of the event a plan's execution is judged by. Why: the first two passes required the
+object to rest *upright* (``DropRule.UPRIGHT_ON_TARGET``), so learned refused the types that never
+land upright from the hand's lowest release (can, mug, teddy, jenga, domino: no success, an
+`impossible` model), while hand and careful place them in Task 1 a third to a half of the time and
+the executor counts those drops as landed. This rule was changed after seeing those results; the
+old one is kept to measure both (docs/learning.md, "Third pass"). Model files name their rule
+(``success_rule``) and a file learned under another is refused.
 
 Collection: the object is held by an agent at a random pose, with the hand at a height drawn
 uniformly from [min_hand_height, min(max_hand_height, object height + DROP_SPAN)] (a span relative
-to the object's perceivable size, never its grip) and dropped. Success = it rests upright on the
-floor. A drop the world refuses (the held object would hit the floor: hand too low for the grip)
-fails. Held-out trial: a target rest pose on the floor; the object is held (at the default hand
-height) and perceived in the hand; the sampler proposes one (agent pose, hand height) from that
-Observation; success = it came to rest upright and on target.
+to the object's perceivable size, never its grip) and dropped. A drop the world refuses (the held
+object would hit the floor: hand too low for the grip) fails. Held-out trial: a target rest pose on
+the floor; the object is held (at the default hand height) and perceived in the hand; the sampler
+proposes one (agent pose, hand height) from that Observation.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from enum import Enum
 
 import numpy as np
 
@@ -61,6 +76,23 @@ class Drop:
         return f"drop {self.obj}"
 
 
+def rest_heading(rest: Pose) -> float:
+    """The heading of a resting body with its tilt taken out: R = S @ Rz(heading), S the smallest
+    rotation taking the world's z axis to the body's. Upright, it is the yaw; for a body lying on
+    its side it is the heading it fell with (the x axis's yaw is arbitrary once that axis points
+    up: a cube tipped onto a face would put the collection's frame at a random turn). Upside down
+    (no unique S) it is the yaw."""
+    r = rest.rotation()
+    b = r[:, 2]
+    if b[2] < -0.999:
+        return rest.yaw
+    k = np.array((-b[1], b[0], 0.0))  # e_z x b, |k| = sin(tilt)
+    kx = np.array(((0.0, -k[2], k[1]), (k[2], 0.0, -k[0]), (-k[1], k[0], 0.0)))
+    swing = np.eye(3) + kx + kx @ kx / (1.0 + b[2])  # Rodrigues for the unit vectors e_z -> b
+    twist = swing.T @ r
+    return float(math.atan2(twist[1, 0], twist[0, 0]))
+
+
 def drop_height_range(height: float, world) -> tuple[float, float]:
     lo = world.min_hand_height
     return lo, max(lo, min(world.max_hand_height, height + DROP_SPAN))
@@ -90,6 +122,41 @@ def hand_params(f: np.ndarray) -> np.ndarray:
     return x
 
 
+def object_features(x: np.ndarray, offset) -> np.ndarray:
+    """(dx, dy, dyaw, dz) -> (ox, oy, oyaw, oz): where the held object's box centre is at release,
+    in the target's planar frame, its yaw relative to the target's, and its height above the
+    target's centre (= its bottom's clearance above the target's bottom), given `offset`, where
+    the object sits in the hand (afford.affordances.careful.HeldOffset: perceived, never the
+    grip). Unit Jacobian: a rigid shift of the hand point by R(dyaw) @ offset."""
+    f = hand_features(x)
+    cx, cy, cz = offset.centre
+    c, s = np.cos(f[..., 2]), np.sin(f[..., 2])
+    f[..., 0] += c * cx - s * cy
+    f[..., 1] += s * cx + c * cy
+    f[..., 2] = f[..., 2] + offset.yaw
+    f[..., 3] += cz
+    return f
+
+
+def object_params(f: np.ndarray, offset) -> np.ndarray:
+    """The inverse of :func:`object_features`: an agent pose (in the target's frame) and dz that
+    put the object held at `offset` where `f` says (careful's conversion, for a drawn pose)."""
+    x = np.array(f, dtype=float, copy=True)
+    cx, cy, cz = offset.centre
+    x[..., 2] = x[..., 2] - offset.yaw
+    c, s = np.cos(x[..., 2]), np.sin(x[..., 2])
+    x[..., 0] -= c * cx - s * cy
+    x[..., 1] -= s * cx + c * cy
+    x[..., 3] -= cz
+    return hand_params(x)
+
+
+OBJECT_FEATURES = ("ox", "oy", "oyaw", "oz")
+OBJECT_FEATURE_MAP = ("held object's box centre at release in the target's planar frame (ox, oy), its "
+                      "yaw relative to the target (oyaw) and its height above the target's centre (oz), "
+                      "through the perceived held offset (unit Jacobian)")
+
+
 SPACE = ActionSpace(
     "drop",
     ("dx", "dy", "dyaw", "dz"),
@@ -104,15 +171,42 @@ SPACE = ActionSpace(
 )
 
 
+class DropRule(Enum):
+    """What counts as a successful drop when learning (collection) and measuring (held out)."""
+
+    ON_TARGET = "on-target"
+    """Held out: it rests within LANDING_TOLERANCE x-y of the target, any orientation (the
+    executor's verdict). Collection: it rests (where, in any orientation, is the datum)."""
+    UPRIGHT_ON_TARGET = "upright-on-target"
+    """The first two passes' rule. Held out: upright and on target. Collection: upright on the
+    floor."""
+
+
+LEGACY_RULE = DropRule.UPRIGHT_ON_TARGET
+"""The rule of a model file that names none (learned before the field existed)."""
+
+
+@dataclass(frozen=True)
 class DropLearning:
-    affordance = "drop"
-    space = SPACE
+    rule: DropRule = DropRule.ON_TARGET
+    affordance: str = "drop"
+    space: ActionSpace = SPACE
+    legacy_rule: str = LEGACY_RULE.value
+
+    @property
+    def success_rule(self) -> str:
+        return self.rule.value
 
     def proposal(self, room: LearningRoom) -> dict:
         b = central_half_width(room.world, WALL_MARGIN - 1.0)
         lo, hi = drop_height_range(room.kind.size[2], room.world)
         return {"agent_xy": f"uniform in [-{b:g}, {b:g}]^2", "agent_yaw": "uniform",
                 "hand_height": f"uniform in [{lo:g}, {hi:g}] m"}
+
+    @staticmethod
+    def _rested(room: LearningRoom) -> bool:
+        """The drop's settle ended because everything was at rest, not at the step limit."""
+        return room.w.last_settle_steps < room.world.max_settle_steps
 
     def attempt(self, room: LearningRoom, *, rng: np.random.Generator) -> tuple[tuple | None, bool]:
         b = central_half_width(room.world, WALL_MARGIN - 1.0)
@@ -129,9 +223,12 @@ class DropLearning:
             room.w.set_object_pose(room.name, home)
             return None, False
         rest = room.w.object_pose(room.name)
-        rel = planar_to_local(agent, rest.xy, rest.yaw)
         floor = Pose((rest.x, rest.y, room.half_z))  # where it would rest upright on the floor
-        return (rel.x, rel.y, rel.yaw, height - rest.z), landing_error(rest, floor).on_floor
+        if self.rule is DropRule.UPRIGHT_ON_TARGET:
+            rel = planar_to_local(agent, rest.xy, rest.yaw)
+            return (rel.x, rel.y, rel.yaw, height - rest.z), landing_error(rest, floor).on_floor
+        rel = planar_to_local(agent, rest.xy, rest_heading(rest))
+        return (rel.x, rel.y, rel.yaw, height - floor.z), self._rested(room)
 
     def trial(self, room: LearningRoom, sampler, obj, pose, obs, *, rng: np.random.Generator) -> bool:
         # The object is put aside (it will be held); `pose` is where it should come to rest.
@@ -154,7 +251,9 @@ class DropLearning:
             room.w.set_object_pose(room.name, pose)
             return False
         landing = landing_error(room.w.object_pose(room.name), pose)
-        return landing.on_target and landing.upright
+        if self.rule is DropRule.UPRIGHT_ON_TARGET:
+            return landing.on_target and landing.upright
+        return self._rested(room) and landing.on_target
 
 
 ACTION = ActionType("drop", Drop.bind, DropLearning())

@@ -32,6 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
+from afford.actions.drop import OBJECT_FEATURE_MAP, OBJECT_FEATURES
+from afford.affordances.careful import HeldOffset
 from afford.affordances.classifier import SuccessClassifier
 from afford.affordances.kde import BandwidthSelection, min_points
 from afford.affordances.model import (
@@ -41,7 +43,7 @@ from afford.affordances.model import (
     type_digest,
     world_digest,
 )
-from afford.affordances.spaces import SPACES
+from afford.affordances.spaces import SPACES, legacy_rule, success_rule
 from afford.config import Catalogue, WorldConfig
 
 log = logging.getLogger(__name__)
@@ -77,8 +79,11 @@ def _metadata(model: AffordanceModel) -> dict:
         "parameters": list(space.params),
         "angular": list(space.angular),
         "frame": space.frame,
-        "kde_features": list(space.features),
-        "kde_feature_map": space.feature_map,
+        "kde_features": list(OBJECT_FEATURES if model.held_offset is not None else space.features),
+        "kde_feature_map": OBJECT_FEATURE_MAP if model.held_offset is not None else space.feature_map,
+        "held_offset": (None if model.held_offset is None else
+                        {"centre": [float(v) for v in model.held_offset.centre],
+                         "yaw": float(model.held_offset.yaw)}),
         "attempts": model.attempts,
         "successes": model.n_successes,
         "success_rate": round(model.success_rate, 6),
@@ -93,6 +98,7 @@ def _metadata(model: AffordanceModel) -> dict:
         "refinement": model.refinement,
         "collection_successes": model.collection_successes,
         "sharpen": model.sharpen,
+        "success_rule": model.success_rule,
         "ranker": model.ranker,
         "classifier": model.classifier.to_json() if model.classifier is not None else None,
         "afford_version": model.version,
@@ -130,10 +136,18 @@ def read_model(models_dir: Path, object_type: str, action: str) -> AffordanceMod
         if action not in SPACES or list(SPACES[action].params) != meta["parameters"]:
             raise ModelError(f"{meta_path}: unknown action or parameters {meta['parameters']}")
         feature_map = meta.get("kde_feature_map", SPACES[action].feature_map)
-        if feature_map != SPACES[action].feature_map:
+        offset = meta.get("held_offset")
+        expected = OBJECT_FEATURE_MAP if offset is not None else SPACES[action].feature_map
+        if feature_map != expected or (offset is not None and action != "drop"):
             raise ModelError(
                 f"{meta_path}: learned with the KDE over {feature_map!r}, not "
                 f"{SPACES[action].feature_map!r}; re-run `afford learn --out {models_dir}`"
+            )
+        rule = str(meta.get("success_rule", legacy_rule(action)))
+        if rule != success_rule(action):
+            raise ModelError(
+                f"{meta_path}: learned with success rule {rule!r}, not {success_rule(action)!r} "
+                f"(its data means something else now); re-run `afford learn --out {models_dir}`"
             )
         status = ModelStatus(meta["status"])
         bandwidth = (
@@ -153,6 +167,9 @@ def read_model(models_dir: Path, object_type: str, action: str) -> AffordanceMod
             ranker=str(meta.get("ranker", "density")),
             classifier=(None if meta.get("classifier") is None
                         else SuccessClassifier.from_json(meta["classifier"])),
+            success_rule=rule,
+            held_offset=(None if offset is None else
+                         HeldOffset(tuple(float(v) for v in offset["centre"]), float(offset["yaw"]))),
             collection_successes=(None if meta.get("collection_successes") is None
                                   else int(meta["collection_successes"])),
         )
