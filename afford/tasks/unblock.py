@@ -30,6 +30,7 @@ _ENCLOSURE_RADIUS = 2.0  # bounding disc of the whole enclosure
 _INTERIOR = ((0.1, 0.0), (0.68, 0.58))  # the free floor inside: centre and half sizes, in the frame
 _INTERIOR_REACH = 0.8  # farthest the inside reaches from the frame's origin along either axis
 _GAP_X = 1.0  # the gap (0.6 m wide, between the benches) is centred at (1.0, 0) in the frame
+_EXIT_OFFSET, _EXIT_RADIUS = 0.5, 0.45  # the disc kept clear beyond the gap (from its centre)
 _AGENT_START = ((-0.35, 0.3), (-0.35, 0.35))  # where the agent may start inside (x, y ranges)
 
 
@@ -60,6 +61,10 @@ class ReachPastBlocker(Task):
         ax, ay = float(rng.uniform(x0, x1)), float(rng.uniform(y0, y1))
         agent = AgentPose(ex + c * ax - s * ay, ey + s * ax + c * ay, float(rng.uniform(-math.pi, math.pi)))
         target = _place_target(b, config, catalogue, (ex, ey, yaw), rng=rng)
+        # the floor just beyond the gap stays clear: an extra object there leaves the agent a
+        # passage barely wider than itself even once the blocker has moved (seeds 4 and 23 of 20
+        # extra objects), so the only way out would be to move a second object too
+        b.layout.add(gx + _EXIT_OFFSET * c, gy + _EXIT_OFFSET * s, _EXIT_RADIUS)
         b.scatter_distractors()
         return TaskInstance(config, seed, b.scene(agent), target, interior=interior, blocker=blocker)
 
