@@ -9,9 +9,12 @@ mesh: a type no model saw gets the same treatment as any other.
 The model is a mixture of the training types' KDEs (their successes, each type's kernel a
 multiple of Scott's factor), weighted by how close each type's features are to the queried
 object's: w_t = exp(-|(f_t - f) / s|^2 / (2 h^2)), with s each feature's spread over the
-training types and h = FEATURE_BANDWIDTH. Sampling picks a type by weight, one of its successes
-at random and adds its kernel's noise; angles are wrapped. Files: ``generic/<action>.npz`` (the
-successes, their type index and the types' features) + ``.json``; no pickle.
+training types and h = `feature_bandwidth`. Sampling picks a type by weight, one of its successes
+at random and adds its kernel's noise; angles are wrapped. Like the per-type model, each draw is
+the densest of `sharpen` such draws under the mixture's own density (DEFAULT_SHARPEN), and the
+mixture lives in the action space's feature frame (`space.to_features`, the drop's hand point;
+`frame="params"` keeps the first pass's agent-position frame). Files: ``generic/<action>.npz``
+(the successes, their type index and the types' features) + ``.json``; no pickle.
 """
 
 from __future__ import annotations
@@ -36,7 +39,10 @@ FEATURES = ("half_x", "half_y", "half_z", "shape_box", "shape_cylinder", "shape_
 SHAPES = ("box", "cylinder", "mesh")
 FEATURE_BANDWIDTH = 0.5
 KERNEL_MULTIPLIER = 0.3  # of each type's Scott factor: the per-type models' usual choice
-GENERIC_FORMAT = "afford-generic-affordance-model/1"
+DEFAULT_SHARPEN = 32  # densest of 32 mixture draws (docs/generalization.md: the numbers that chose it)
+DEFAULT_FRAME = "features"
+FRAMES = ("features", "params")
+GENERIC_FORMAT = "afford-generic-affordance-model/2"
 GENERIC_DIR = "generic"
 PIVOT_RELATIVE = frozenset({"drop"})
 """Actions whose (dx, dy) are learned relative to the perceived pivot: the hand's canonical hold
@@ -76,10 +82,28 @@ class GenericModel:
     type_index: np.ndarray  # (N,) int: which type each row is
     seed: int = 0
     budget: Mapping[str, int] = field(default_factory=dict)
+    sharpen: int = DEFAULT_SHARPEN  # each draw the densest of this many mixture draws
+    frame: str = DEFAULT_FRAME  # "features": params mapped by space.to_features; "params": as stored
+    feature_bandwidth: float = FEATURE_BANDWIDTH
+    kernel_multiplier: float = KERNEL_MULTIPLIER
+
+    def __post_init__(self):
+        if self.frame not in FRAMES:
+            raise ValueError(f"unknown generic frame {self.frame!r} (choose from: {', '.join(FRAMES)})")
+        if int(self.sharpen) < 1 or self.feature_bandwidth <= 0 or self.kernel_multiplier <= 0:
+            raise ValueError("sharpen must be >= 1 and the bandwidths positive")
 
     @property
     def space(self):
         return SPACES[self.action]
+
+    def _fitted(self) -> np.ndarray:
+        """The rows the mixture is over: `params` in the model's frame (cached)."""
+        x = self.__dict__.get("_x")
+        if x is None:
+            x = self.space.to_features(self.params) if self.frame == "features" else np.array(self.params)
+            object.__setattr__(self, "_x", x)
+        return x
 
     @property
     def interactions(self) -> int:
@@ -92,47 +116,80 @@ class GenericModel:
     def weights(self, features: np.ndarray) -> np.ndarray:
         """The mixture weight of each training type for an object with `features`."""
         z = (self.type_features - np.asarray(features, dtype=float)) / self._scale()
-        logw = -0.5 * np.sum(z * z, axis=1) / FEATURE_BANDWIDTH**2
+        logw = -0.5 * np.sum(z * z, axis=1) / self.feature_bandwidth**2
         w = np.exp(logw - logw.max())
         return w / w.sum()
 
     def _kernels(self) -> list[np.ndarray]:
         """Per type: the Cholesky factor of its kernel covariance (angles about their mean)."""
+        chol = self.__dict__.get("_chol")
+        if chol is not None:
+            return chol
         angular = np.array(self.space.angular)
-        out = []
+        chol = []
         for t in range(len(self.types)):
-            x = np.array(self.params[self.type_index == t], dtype=float)
+            x = np.array(self._fitted()[self.type_index == t], dtype=float)
             n, d = x.shape
             for i in np.flatnonzero(angular):
                 x[:, i] = wrap_angle(x[:, i] - circular_mean(x[:, i]))
             cov = np.cov(x.T) + 1e-10 * np.eye(d)
-            cov *= (KERNEL_MULTIPLIER * scott_factor(n, d)) ** 2
-            out.append(np.linalg.cholesky(cov))
-        return out
+            cov *= (self.kernel_multiplier * scott_factor(n, d)) ** 2
+            chol.append(np.linalg.cholesky(cov))
+        object.__setattr__(self, "_chol", chol)
+        return chol
 
-    def sample(self, features: np.ndarray, n: int, *, rng: np.random.Generator) -> np.ndarray:
-        """n parameter vectors for an object with `features`, shape (n, d)."""
-        chol = self.__dict__.get("_chol")
-        if chol is None:
-            chol = self._kernels()
-            object.__setattr__(self, "_chol", chol)
-        types = rng.choice(len(self.types), size=n, p=self.weights(features))
-        out = np.empty((n, self.params.shape[1]))
+    def _mixture_draws(self, weights: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:
+        chol, x = self._kernels(), self._fitted()
+        types = rng.choice(len(self.types), size=n, p=weights)
+        out = np.empty((n, x.shape[1]))
         for k, t in enumerate(types):
             rows = np.flatnonzero(self.type_index == t)
-            row = self.params[rows[int(rng.integers(rows.size))]]
+            row = x[rows[int(rng.integers(rows.size))]]
             out[k] = row + chol[t] @ rng.standard_normal(row.size)
         angular = np.array(self.space.angular)
         out[:, angular] = wrap_angle(out[:, angular])
-        if self.action in PIVOT_RELATIVE:
-            out[:, :2] += pivot_shift(out, np.asarray(features, dtype=float)[PIVOT])
         return out
+
+    def log_density(self, features: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """The mixture's log density (up to a constant) at rows z of the model's frame, for an
+        object with `features`; angular differences are wrapped."""
+        w = self.weights(features)
+        chol, x = self._kernels(), self._fitted()
+        angular = np.array(self.space.angular)
+        z = np.atleast_2d(np.asarray(z, dtype=float))
+        terms = np.full((len(self.types), z.shape[0]), -np.inf)
+        for t in np.flatnonzero(w > 1e-12):
+            diff = z[:, None, :] - x[self.type_index == t][None, :, :]
+            diff[..., angular] = wrap_angle(diff[..., angular])
+            u = np.linalg.solve(chol[t], diff.reshape(-1, diff.shape[-1]).T).T.reshape(diff.shape)
+            logk = -0.5 * np.sum(u * u, axis=-1) - np.sum(np.log(np.diag(chol[t])))
+            top = logk.max(axis=1)
+            terms[t] = np.log(w[t]) + top + np.log(np.mean(np.exp(logk - top[:, None]), axis=1))
+        top = terms.max(axis=0)
+        return top + np.log(np.sum(np.exp(terms - top), axis=0))
+
+    def sample(self, features: np.ndarray, n: int, *, rng: np.random.Generator) -> np.ndarray:
+        """n parameter vectors for an object with `features`, shape (n, d) (each the densest of
+        `sharpen` mixture draws)."""
+        features = np.asarray(features, dtype=float)
+        k = int(self.sharpen)
+        out = self._mixture_draws(self.weights(features), n * k, rng)
+        if k > 1:
+            score = self.log_density(features, out).reshape(n, k)
+            out = out.reshape(n, k, -1)[np.arange(n), np.argmax(score, axis=1)]
+        if self.action in PIVOT_RELATIVE:
+            out[:, :2] += pivot_shift(out, features[PIVOT])
+        return self.space.from_features(out) if self.frame == "features" else out
 
 
 def fit_generic(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndarray]], *, seed: int,
-                budget: Mapping[str, int] | None = None) -> GenericModel:
-    """One generic model from `per_type`: type -> (its perceived features, its successes (n, d)).
-    Types with too few successes for a kernel are left out (they teach nothing to draw)."""
+                budget: Mapping[str, int] | None = None, sharpen: int = DEFAULT_SHARPEN,
+                frame: str = DEFAULT_FRAME, feature_bandwidth: float = FEATURE_BANDWIDTH,
+                kernel_multiplier: float = KERNEL_MULTIPLIER) -> GenericModel:
+    """One generic model from `per_type`: type -> (its perceived features, its successes (n, d),
+    in the action space's parameters, as Collection.successes() gives them). Types with too few
+    successes for a kernel are left out (they teach nothing to draw). The stored `params` are the
+    parameters with the pivot's part taken out (PIVOT_RELATIVE)."""
     d = SPACES[action].dimension
     kept = [(t, np.asarray(f, float), np.asarray(x, float).reshape(-1, d))
             for t, (f, x) in per_type.items()
@@ -149,6 +206,10 @@ def fit_generic(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndarray
         type_index=np.concatenate([np.full(len(x), i, dtype=np.int64) for i, (_, _, x) in enumerate(kept)]),
         seed=int(seed),
         budget=dict(budget or {}),
+        sharpen=int(sharpen),
+        frame=frame,
+        feature_bandwidth=float(feature_bandwidth),
+        kernel_multiplier=float(kernel_multiplier),
     )
 
 
@@ -176,7 +237,9 @@ def save_generic(model: GenericModel, models_dir: Path) -> tuple[Path, Path]:
     info = {
         "format": GENERIC_FORMAT, "action": model.action, "types": list(model.types),
         "features": list(FEATURES), "parameters": list(model.space.params),
-        "feature_bandwidth": FEATURE_BANDWIDTH, "pivot_relative": model.action in PIVOT_RELATIVE, "kernel_multiplier": KERNEL_MULTIPLIER,
+        "feature_bandwidth": model.feature_bandwidth, "kernel_multiplier": model.kernel_multiplier,
+        "pivot_relative": model.action in PIVOT_RELATIVE, "sharpen": int(model.sharpen),
+        "frame": model.frame,
         "points": int(model.params.shape[0]), "seed": model.seed,
         "budget": {k: int(v) for k, v in sorted(model.budget.items())},
         "interactions": model.interactions,
@@ -202,7 +265,10 @@ def read_generic(models_dir: Path, action: str) -> GenericModel:
         raise ModelError(f"{npz}: unexpected parameter array of shape {params.shape}")
     return GenericModel(action, tuple(meta["types"]), feats.astype(float), params.astype(float),
                         index.astype(np.int64), int(meta["seed"]),
-                        {str(k): int(v) for k, v in meta["budget"].items()})
+                        {str(k): int(v) for k, v in meta["budget"].items()},
+                        sharpen=int(meta["sharpen"]), frame=str(meta["frame"]),
+                        feature_bandwidth=float(meta["feature_bandwidth"]),
+                        kernel_multiplier=float(meta["kernel_multiplier"]))
 
 
 def load_generic(models_dir: Path, actions: Sequence[str] | None = None) -> dict[str, GenericModel]:

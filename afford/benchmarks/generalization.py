@@ -1,0 +1,332 @@
+"""Held-out success on object types a model never saw: the generic model against the per-type one.
+
+`python -m afford.benchmarks.generalization [--trials 300] [--jobs 2] [--types ...] [--out DIR]`
+
+1. **Training data.** Every catalogue object type's collection per action, as `afford learn`
+   makes it by default (DEFAULT_ATTEMPTS attempts, stopped at DEFAULT_ENOUGH successes), and its
+   perceived features (`perceive()` of the type resting alone).
+2. **Unseen split.** For each object of the unseen set (afford.sim.random_objects.UNSEEN_INDICES:
+   pybullet_data random_urdfs no model saw), on the same held-out trials (stream "evaluate"):
+   `hand`, `careful`, the per-type model learned on that type itself with the default budget
+   (`learned`), and the generic model fitted on the whole catalogue (`generic`, and each variant
+   named in `--variants`).
+3. **Leave-one-type-out split.** For each catalogue type: the same samplers, the generic model
+   fitted on every *other* catalogue type.
+
+Writes `OUT/generalization.csv` (one row per split, type, action and sampler, with the count of
+successes and trials), `OUT/summary.csv` (per split and action: pooled rates, the generic /
+per-type ratio, generic vs careful) and prints both as tables with 95% Wilson intervals.
+Every draw comes from streams seeded by (seed, type, action, purpose): the same command gives the
+same numbers, whatever `--jobs` is.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import logging
+import multiprocessing as mp
+import sys
+import time
+from collections.abc import Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from afford.affordances.generic import fit_generic, leave_one_out, perceived_features
+from afford.affordances.learning import DEFAULT_ATTEMPTS, DEFAULT_ENOUGH, perceived_type
+from afford.config import Catalogue, WorldConfig, load_catalogue
+from afford.experiments.stats import wilson_interval
+from afford.sim.random_objects import UNSEEN_INDICES, random_urdf_name, unseen_types, with_objects
+
+log = logging.getLogger(__name__)
+
+ACTIONS = ("drop", "pickup")
+SPLITS = ("unseen", "leave-one-out")
+BASELINES = ("hand", "careful", "learned")
+VARIANTS: dict[str, dict] = {
+    "generic": {},  # the shipped defaults (afford.affordances.generic)
+    "generic-plain": {"sharpen": 1, "frame": "params"},  # the first pass: no sharpening, agent frame
+    "generic-s1": {"sharpen": 1},  # hand-point frame, no sharpening
+    "generic-s8": {"sharpen": 8},
+    "generic-fb1": {"feature_bandwidth": 1.0},
+    "generic-fb025": {"feature_bandwidth": 0.25},
+}
+DEFAULT_VARIANTS = ("generic", "generic-plain")
+FIELDS = ("split", "object_type", "action", "sampler", "successes", "trials", "rate", "low", "high",
+          "collection_successes", "attempts", "interactions", "training_types")
+
+
+@dataclass(frozen=True)
+class Training:
+    """One catalogue type's training data for one action: its perceived features and the
+    parameters of its collection's successes (Collection.successes())."""
+
+    object_type: str
+    action: str
+    features: np.ndarray
+    successes: np.ndarray
+    attempts: int
+
+
+def unseen_catalogue(indices: Sequence[int] = UNSEEN_INDICES) -> Catalogue:
+    """The shipped catalogue plus the unseen objects (named random_NNN)."""
+    return with_objects(load_catalogue(), unseen_types(indices))
+
+
+def _collect_type(args) -> list[Training]:
+    object_type, actions, seed = args
+    from afford.affordances.collection import collect
+
+    catalogue, world = load_catalogue(), WorldConfig()
+    features = perceived_features(perceived_type(catalogue, object_type, world))
+    out = []
+    for action in actions:
+        data = collect(catalogue, object_type, action, DEFAULT_ATTEMPTS, seed=seed, world=world,
+                       enough=DEFAULT_ENOUGH)
+        out.append(Training(object_type, action, features, data.successes(), data.attempts))
+    return out
+
+
+def _cache_path(cache: Path, object_type: str, action: str, seed: int) -> Path:
+    return cache / f"{object_type}.{action}.seed{seed}.npz"
+
+
+def training_data(types: Sequence[str], actions: Sequence[str], *, seed: int, pool,
+                  cache: Path | None = None) -> list[Training]:
+    """Every catalogue type's training data, as `afford learn` collects it by default. `cache`
+    (a folder) keeps it between runs: delete it whenever the collection code changes."""
+    found: dict[tuple[str, str], Training] = {}
+    if cache is not None:
+        for t in types:
+            for a in actions:
+                p = _cache_path(cache, t, a, seed)
+                if p.is_file():
+                    with np.load(p, allow_pickle=False) as z:
+                        found[(t, a)] = Training(t, a, z["features"], z["successes"], int(z["attempts"]))
+    todo = [t for t in types if any((t, a) not in found for a in actions)]
+    for result in pool.map(_collect_type, [(t, tuple(actions), seed) for t in todo]):
+        for tr in result:
+            found[(tr.object_type, tr.action)] = tr
+            if cache is not None:
+                cache.mkdir(parents=True, exist_ok=True)
+                np.savez(_cache_path(cache, tr.object_type, tr.action, seed), features=tr.features,
+                         successes=tr.successes, attempts=tr.attempts)
+    return [found[(t, a)] for t in types for a in actions]
+
+
+def generic_models(training: Sequence[Training], action: str, *, seed: int,
+                   variants: Sequence[str], leave_out: str | None = None) -> dict:
+    """variant name -> the generic `action` model fitted on `training` (without `leave_out`)."""
+    per_type = {t.object_type: (t.features, t.successes) for t in training
+                if t.action == action and t.object_type != leave_out}
+    budget = {"collection": sum(t.attempts for t in training
+                                if t.action == action and t.object_type != leave_out)}
+    return {v: fit_generic(action, per_type, seed=seed, budget=budget, **VARIANTS[v]) for v in variants}
+
+
+def measure_cell(split: str, object_type: str, action: str, generic: Mapping[str, object], *,
+                 trials: int, seed: int, indices: Sequence[int] = UNSEEN_INDICES) -> list[dict]:
+    """One row per sampler: held-out success of `object_type` at `action` for hand, careful, the
+    per-type model learned on it (default budget) and each generic model in `generic`."""
+    from afford.affordances.careful import CarefulSampler
+    from afford.affordances.collection import collect
+    from afford.affordances.evaluation import held_out_success
+    from afford.affordances.hand import HandSampler
+    from afford.affordances.learned import GenericSampler, LearnedSampler
+    from afford.affordances.learning import learn_model
+
+    catalogue = unseen_catalogue(indices) if split == "unseen" else load_catalogue()
+    world = WorldConfig()
+    data = collect(catalogue, object_type, action, DEFAULT_ATTEMPTS, seed=seed, world=world,
+                   enough=DEFAULT_ENOUGH)
+    model = learn_model(catalogue, object_type, action, attempts=DEFAULT_ATTEMPTS, seed=seed,
+                        world=world, collection=data)
+    samplers = {"hand": HandSampler(world), "careful": CarefulSampler(world),
+                "learned": LearnedSampler({(object_type, action): model}, world)}
+    for name, g in generic.items():
+        samplers[name] = GenericSampler({}, world, generic={action: g})
+    rows = []
+    for name, sampler in samplers.items():
+        r = held_out_success(sampler, catalogue, object_type, action, trials=trials, seed=seed,
+                             world=world)
+        lo, hi = wilson_interval(r.successes, r.trials)
+        g = generic.get(name)
+        rows.append({"split": split, "object_type": object_type, "action": action, "sampler": name,
+                     "successes": r.successes, "trials": r.trials, "rate": f"{r.rate:.3f}",
+                     "low": f"{lo:.3f}", "high": f"{hi:.3f}",
+                     "collection_successes": int(data.success.sum()), "attempts": data.attempts,
+                     "interactions": g.interactions if g is not None else model.interactions,
+                     "training_types": len(g.types) if g is not None else ""})
+    return rows
+
+
+def _cell(args) -> list[dict]:
+    split, object_type, action, generic, kwargs = args
+    return measure_cell(split, object_type, action, generic, **kwargs)
+
+
+def _fmt(successes: int, trials: int) -> str:
+    lo, hi = wilson_interval(successes, trials)
+    return f"{successes / trials:.2f} [{lo:.2f}, {hi:.2f}]" if trials else "-"
+
+
+def samplers_of(rows: Sequence[dict]) -> list[str]:
+    names = list(dict.fromkeys(r["sampler"] for r in rows))
+    return [n for n in BASELINES if n in names] + [n for n in names if n not in BASELINES]
+
+
+def type_table(rows: Sequence[dict]) -> str:
+    """Markdown: one line per (split, type, action), every sampler's rate [95% Wilson], and
+    generic / learned."""
+    names = samplers_of(rows)
+    lines = ["| split | type | action | " + " | ".join(names) + " | generic / learned | learned: successes / attempts |",
+             "|" + "---|" * (len(names) + 5)]
+    for key in dict.fromkeys((r["split"], r["object_type"], r["action"]) for r in rows):
+        cell = {r["sampler"]: r for r in rows if (r["split"], r["object_type"], r["action"]) == key}
+        vals = [_fmt(int(cell[n]["successes"]), int(cell[n]["trials"])) if n in cell else "-"
+                for n in names]
+        ratio = "-"
+        if "generic" in cell and "learned" in cell and int(cell["learned"]["successes"]):
+            ratio = f"{int(cell['generic']['successes']) / int(cell['learned']['successes']):.2f}"
+        first = next(iter(cell.values()))
+        lines.append(f"| {key[0]} | {key[1]} | {key[2]} | " + " | ".join(vals) + f" | {ratio} | "
+                     f"{first['collection_successes']} / {first['attempts']} |")
+    return "\n".join(lines)
+
+
+SUMMARY_FIELDS = ("split", "action", "sampler", "types", "successes", "trials", "rate", "low", "high",
+                  "ratio_to_learned", "median_type_ratio", "types_above_careful", "types_below_careful")
+
+
+def summary(rows: Sequence[dict]) -> list[dict]:
+    """Per (split, action, sampler): pooled successes over the types (each type has the same
+    number of trials, so this is the mean rate), its ratio to the per-type model's pooled rate,
+    the median of the per-type ratios (types where learned > 0), and in how many types the sampler
+    is above / below careful beyond both 95% intervals."""
+    out = []
+    for split, action in dict.fromkeys((r["split"], r["action"]) for r in rows):
+        part = [r for r in rows if r["split"] == split and r["action"] == action]
+        by = {(r["object_type"], r["sampler"]): r for r in part}
+        types = list(dict.fromkeys(r["object_type"] for r in part))
+        for name in samplers_of(part):
+            mine = [by[(t, name)] for t in types if (t, name) in by]
+            s, n = sum(int(r["successes"]) for r in mine), sum(int(r["trials"]) for r in mine)
+            learned = [by[(t, "learned")] for t in types if (t, "learned") in by]
+            ls = sum(int(r["successes"]) for r in learned)
+            ratios = [int(by[(t, name)]["successes"]) / int(by[(t, "learned")]["successes"])
+                      for t in types if (t, name) in by and (t, "learned") in by
+                      and int(by[(t, "learned")]["successes"]) > 0]
+            above = below = 0
+            for t in types:
+                if (t, name) in by and (t, "careful") in by:
+                    a, c = by[(t, name)], by[(t, "careful")]
+                    above += float(a["low"]) > float(c["high"])
+                    below += float(a["high"]) < float(c["low"])
+            lo, hi = wilson_interval(s, n)
+            out.append({"split": split, "action": action, "sampler": name, "types": len(mine),
+                        "successes": s, "trials": n, "rate": f"{s / n:.3f}" if n else "",
+                        "low": f"{lo:.3f}", "high": f"{hi:.3f}",
+                        "ratio_to_learned": f"{s / ls:.3f}" if ls else "",
+                        "median_type_ratio": f"{np.median(ratios):.3f}" if ratios else "",
+                        "types_above_careful": above, "types_below_careful": below})
+    return out
+
+
+def summary_table(rows: Sequence[dict]) -> str:
+    lines = ["| split | action | sampler | types | pooled success [95%] | / learned (pooled) | "
+             "median per-type ratio | above / below careful |", "|" + "---|" * 8]
+    for r in summary(rows):
+        lines.append(f"| {r['split']} | {r['action']} | {r['sampler']} | {r['types']} | "
+                     f"{_fmt(int(r['successes']), int(r['trials']))} | {r['ratio_to_learned'] or '-'} | "
+                     f"{r['median_type_ratio'] or '-'} | {r['types_above_careful']} / "
+                     f"{r['types_below_careful']} |")
+    return "\n".join(lines)
+
+
+def _write(path: Path, fields: Sequence[str], rows: Sequence[dict]) -> None:
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fields, lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+
+
+def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: Sequence[str] = ACTIONS,
+        splits: Sequence[str] = SPLITS, types: Sequence[str] | None = None,
+        unseen: Sequence[int] = UNSEEN_INDICES, variants: Sequence[str] = DEFAULT_VARIANTS,
+        cache: Path | None = None, echo=None) -> list[dict]:
+    """Measure every cell (see the module's doc) and write the CSVs in `out`; returns the rows.
+    `types` restricts both splits to those names (unseen ones are random_NNN of `unseen`)."""
+    unknown = sorted(set(variants) - set(VARIANTS))
+    if unknown:
+        raise ValueError(f"unknown generic variants {unknown} (choose from: {', '.join(VARIANTS)})")
+    if "generic" not in variants:
+        variants = ("generic", *variants)
+    catalogue = load_catalogue()
+    train_types = list(catalogue.objects)
+    unseen_names = [random_urdf_name(i) for i in unseen]
+    wanted = set(types) if types is not None else None
+    out.mkdir(parents=True, exist_ok=True)
+    method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
+    rows: list[dict] = []
+    kwargs = dict(trials=trials, seed=seed, indices=tuple(unseen))
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context(method)) as pool:
+        training = training_data(train_types, actions, seed=seed, pool=pool, cache=cache)
+        tasks = []
+        if "unseen" in splits:
+            for action in actions:
+                models = generic_models(training, action, seed=seed, variants=variants)
+                tasks += [("unseen", t, action, models, kwargs) for t in unseen_names
+                          if wanted is None or t in wanted]
+        if "leave-one-out" in splits:
+            for held, _ in leave_one_out(train_types):
+                if wanted is not None and held not in wanted:
+                    continue
+                for action in actions:
+                    models = generic_models(training, action, seed=seed, variants=variants,
+                                            leave_out=held)
+                    tasks.append(("leave-one-out", held, action, models, kwargs))
+        for result in pool.map(_cell, tasks):
+            rows += result
+            _write(out / "generalization.csv", FIELDS, rows)
+            _write(out / "summary.csv", SUMMARY_FIELDS, summary(rows))
+            if echo is not None:
+                echo(type_table(result).splitlines()[-1])
+    return rows
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", type=Path, default=Path("generalization"), help="where the CSVs go")
+    ap.add_argument("--trials", type=int, default=300, help="held-out trials per cell")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--actions", default=",".join(ACTIONS))
+    ap.add_argument("--splits", default=",".join(SPLITS))
+    ap.add_argument("--types", default=None,
+                    help="comma-separated types to measure (random_NNN of the unseen set, catalogue "
+                         "types for leave-one-out; default: all)")
+    ap.add_argument("--unseen", type=int, default=len(UNSEEN_INDICES),
+                    help="use the first N objects of the unseen set")
+    ap.add_argument("--variants", default=",".join(DEFAULT_VARIANTS),
+                    help=f"generic variants to measure besides the default ({', '.join(VARIANTS)})")
+    ap.add_argument("--cache", type=Path, default=None,
+                    help="keep the catalogue's training collections here between runs")
+    a = ap.parse_args(argv)
+    logging.basicConfig(level=logging.ERROR)
+    start = time.perf_counter()
+    rows = run(out=a.out, trials=a.trials, seed=a.seed, jobs=a.jobs, actions=tuple(a.actions.split(",")),
+               splits=tuple(a.splits.split(",")), types=a.types.split(",") if a.types else None,
+               unseen=UNSEEN_INDICES[: a.unseen], variants=tuple(a.variants.split(",")), cache=a.cache,
+               echo=lambda line: print(line, flush=True))
+    print(type_table(rows))
+    print()
+    print(summary_table(rows))
+    print(f"{len(rows)} rows in {time.perf_counter() - start:.0f} s; CSVs in {a.out}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
