@@ -3,14 +3,16 @@
 For each type and action, one collection of max(sizes) attempts is made; the model for N attempts
 is fitted on its first N (the collection's draws are sequential, so this is exactly what learning
 with N attempts would collect). Every point is evaluated on the same held-out trials, and the
-hand-designed and careful samplers' rates on those trials are the horizontal reference lines.
+hand-designed and careful samplers' rates on those trials are the horizontal reference lines, and
+so is the generic model's when one is given for the type (trained on other types: it spends none
+of this type's interactions).
 """
 
 from __future__ import annotations
 
 import csv
 import math
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -35,6 +37,7 @@ class CurvePoint:
     hand: HeldOut
     interactions: int = 0  # the model's interaction budget (collection + selection trials)
     careful: HeldOut | None = None  # the careful sampler on the same trials (None: not measured)
+    generic: HeldOut | None = None  # the generic model (trained on other types) on the same trials
 
 
 def learning_curve(
@@ -49,12 +52,14 @@ def learning_curve(
     criterion: str = DEFAULT_CRITERION,
     select_trials: int = DEFAULT_SELECT_TRIALS,
     on_step: Callable[[], None] | None = None,
+    generic: Mapping[tuple[str, str], object] | None = None,
 ) -> list[CurvePoint]:
-    """One point per (type, action, size); `on_step` is called after each point."""
+    """One point per (type, action, size); `on_step` is called after each point. `generic`
+    ((type, action) -> GenericModel, e.g. fitted on the other types) adds its flat line."""
     from afford.affordances.careful import CarefulSampler
     from afford.affordances.collection import collect
     from afford.affordances.hand import HandSampler
-    from afford.affordances.learned import LearnedSampler
+    from afford.affordances.learned import GenericSampler, LearnedSampler
 
     world = world or WorldConfig()
     hand, careful = HandSampler(world), CarefulSampler(world)
@@ -68,6 +73,10 @@ def learning_curve(
                                          seed=seed, world=world)
             careful_rate = held_out_success(careful, catalogue, object_type, action,
                                             trials=eval_trials, seed=seed, world=world)
+            model_g = (generic or {}).get((object_type, action))
+            generic_rate = None if model_g is None else held_out_success(
+                GenericSampler({}, world, generic={action: model_g}), catalogue, object_type, action,
+                trials=eval_trials, seed=seed, world=world)
             for n in sorted(sizes):
                 model = learn_model(catalogue, object_type, action, attempts=n, seed=seed, world=world,
                                     criterion=criterion, select_trials=select_trials,
@@ -78,7 +87,7 @@ def learning_curve(
                 points.append(CurvePoint(
                     object_type, action, n, model.n_successes, model.possible,
                     model.bandwidth.multiplier if model.bandwidth is not None else None,
-                    learned, hand_rate, model.interactions, careful_rate,
+                    learned, hand_rate, model.interactions, careful_rate, generic_rate,
                 ))
                 if on_step is not None:
                     on_step()
@@ -87,7 +96,7 @@ def learning_curve(
 
 CSV_FIELDS = ("object_type", "action", "attempts", "train_successes", "possible",
               "bandwidth_multiplier", "learned_success", "hand_success", "eval_trials",
-              "interactions", "careful_success")
+              "interactions", "careful_success", "generic_success")
 
 
 def write_curve_csv(points: Sequence[CurvePoint], path: Path) -> Path:
@@ -99,7 +108,8 @@ def write_curve_csv(points: Sequence[CurvePoint], path: Path) -> Path:
                         "" if pt.bandwidth_multiplier is None else pt.bandwidth_multiplier,
                         f"{pt.learned.rate:.3f}", f"{pt.hand.rate:.3f}", pt.learned.trials,
                         pt.interactions,
-                        "" if pt.careful is None else f"{pt.careful.rate:.3f}"])
+                        "" if pt.careful is None else f"{pt.careful.rate:.3f}",
+                        "" if pt.generic is None else f"{pt.generic.rate:.3f}"])
     return path
 
 
@@ -119,7 +129,9 @@ def read_curve_csv(path: Path) -> list[CurvePoint]:
                                      held("learned", r["learned_success"]), held("hand", r["hand_success"]),
                                      int(r.get("interactions") or r["attempts"]),
                                      held("careful", r["careful_success"])
-                                     if r.get("careful_success") else None))
+                                     if r.get("careful_success") else None,
+                                     held("learned-generic", r["generic_success"])
+                                     if r.get("generic_success") else None))
     return points
 
 
@@ -141,7 +153,8 @@ def _wilson(h: HeldOut) -> tuple[float, float]:
 def plot_curve(points: Sequence[CurvePoint], path: Path) -> Path:
     """One panel per object type: learned success vs the interaction budget per action (solid,
     with its 95% Wilson band), the hand sampler's rate (dashed, same colour, its band dotted) and
-    the careful sampler's (dash-dot, its band shaded): neither learns, so both are flat."""
+    the careful sampler's (dash-dot, its band shaded) and the generic model's, if measured (dotted,
+    its band sparsely dotted): none of them learns from this type, so all three are flat."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -180,6 +193,12 @@ def plot_curve(points: Sequence[CurvePoint], path: Path) -> Path:
                            label=f"{action} careful")
                 lo, hi = _wilson(pts[0].careful)
                 ax.axhspan(lo, hi, color=c, alpha=0.07, lw=0)
+            if pts[0].generic is not None:
+                ax.axhline(pts[0].generic.rate, color=c, ls=(0, (1, 1)), lw=2.0,
+                           label=f"{action} generic (other types)")
+                lo, hi = _wilson(pts[0].generic)
+                for edge in (lo, hi):
+                    ax.axhline(edge, color=c, ls=(0, (1, 3)), lw=0.7)
         ax.set_title(object_type)
         ax.set_xscale("log")
         sizes = sorted({_budget(p) for p in points})

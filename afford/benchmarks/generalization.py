@@ -36,7 +36,12 @@ from pathlib import Path
 import numpy as np
 
 from afford.affordances.generic import fit_generic, leave_one_out, perceived_features
-from afford.affordances.learning import DEFAULT_ATTEMPTS, DEFAULT_ENOUGH, perceived_type
+from afford.affordances.learning import (
+    DEFAULT_ATTEMPTS,
+    DEFAULT_ENOUGH,
+    DEFAULT_SELECT_TRIALS,
+    perceived_type,
+)
 from afford.config import Catalogue, WorldConfig, load_catalogue
 from afford.experiments.stats import wilson_interval
 from afford.sim.random_objects import UNSEEN_INDICES, random_urdf_name, unseen_types, with_objects
@@ -128,9 +133,11 @@ def generic_models(training: Sequence[Training], action: str, *, seed: int,
 
 
 def measure_cell(split: str, object_type: str, action: str, generic: Mapping[str, object], *,
-                 trials: int, seed: int, indices: Sequence[int] = UNSEEN_INDICES) -> list[dict]:
+                 trials: int, seed: int, indices: Sequence[int] = UNSEEN_INDICES,
+                 attempts: int = DEFAULT_ATTEMPTS, select_trials: int = DEFAULT_SELECT_TRIALS) -> list[dict]:
     """One row per sampler: held-out success of `object_type` at `action` for hand, careful, the
-    per-type model learned on it (default budget) and each generic model in `generic`."""
+    per-type model learned on it (the default budget unless `attempts` / `select_trials` say) and
+    each generic model in `generic`."""
     from afford.affordances.careful import CarefulSampler
     from afford.affordances.collection import collect
     from afford.affordances.evaluation import held_out_success
@@ -140,10 +147,10 @@ def measure_cell(split: str, object_type: str, action: str, generic: Mapping[str
 
     catalogue = unseen_catalogue(indices) if split == "unseen" else load_catalogue()
     world = WorldConfig()
-    data = collect(catalogue, object_type, action, DEFAULT_ATTEMPTS, seed=seed, world=world,
+    data = collect(catalogue, object_type, action, attempts, seed=seed, world=world,
                    enough=DEFAULT_ENOUGH)
-    model = learn_model(catalogue, object_type, action, attempts=DEFAULT_ATTEMPTS, seed=seed,
-                        world=world, collection=data)
+    model = learn_model(catalogue, object_type, action, attempts=attempts, seed=seed, world=world,
+                        select_trials=select_trials, collection=data)
     samplers = {"hand": HandSampler(world), "careful": CarefulSampler(world),
                 "learned": LearnedSampler({(object_type, action): model}, world)}
     for name, g in generic.items():

@@ -145,7 +145,8 @@ def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials,
     console.print(f"models and summary.csv written to {out} in {elapsed:.1f} s "
                   f"(seed {seed}, bandwidth by {criterion})", highlight=False)
     if sizes:
-        _curve(cat, types, sizes, out, seed, eval_trials or 200, criterion, select_trials)
+        loo = _leave_one_out_generic(cat, types, collections, attempts, seed) if generic else None
+        _curve(cat, types, sizes, out, seed, eval_trials or 200, criterion, select_trials, loo)
 
 
 def _evaluate_generic(cat, models, rows, eval_trials: int, seed: int) -> None:
@@ -240,7 +241,21 @@ def _table(rows, attempts, trials) -> Table:
     return t
 
 
-def _curve(cat, types, sizes, out, seed, trials, criterion, select_trials) -> None:
+def _leave_one_out_generic(cat, types, collections, attempts, seed) -> dict:
+    """(type, action) -> the generic model fitted on the other learned object types (the curve's
+    generic line: a model that never saw the type)."""
+    from afford.affordances.generic import leave_one_out
+    from afford.affordances.learning import learn_generic
+
+    objects = [t for t in types if t in cat.objects]
+    if len(objects) < 2:
+        return {}
+    return {(held, action): model for held, others in leave_one_out(objects)
+            for action, model in learn_generic(cat, None, types=others, attempts=attempts, seed=seed,
+                                               collections=collections).items()}
+
+
+def _curve(cat, types, sizes, out, seed, trials, criterion, select_trials, generic=None) -> None:
     from afford.affordances.curve import learning_curve, plot_curve, write_curve_csv
 
     start = time.perf_counter()
@@ -250,7 +265,7 @@ def _curve(cat, types, sizes, out, seed, trials, criterion, select_trials) -> No
         task = progress.add_task("curve", total=pairs * len(sizes))
         points = learning_curve(cat, types, sizes=sizes, seed=seed, eval_trials=trials,
                                 criterion=criterion, select_trials=select_trials,
-                                on_step=lambda: progress.advance(task))
+                                on_step=lambda: progress.advance(task), generic=generic)
     csv_path = write_curve_csv(points, out / "learning_curve.csv")
     png = plot_curve(points, out / "learning_curve.png")
     console.print(f"learning curve written to {png} and {csv_path.name} "

@@ -113,3 +113,62 @@ def test_drop_draws_move_with_the_queried_objects_pivot():
     behind = perceived_features(_obj(pivot=(-0.1, 0.0, 0.0)))
     draws = model.sample(behind, 200, rng=np.random.default_rng(1))
     assert np.median(draws[:, 0]) == pytest.approx(-0.7, abs=0.02)
+
+
+def test_sharpened_draws_gather_at_the_mixtures_densest_region():
+    # one type whose successes are a tight cluster plus a broad scatter: the densest of 32 draws
+    # lands in the cluster far more often than a plain mixture draw
+    rng = np.random.default_rng(0)
+    f = perceived_features(_obj(pivot=(0.0, 0.0, 0.0)))
+    tight = rng.normal(size=(60, 4)) * 0.005 + [-0.5, 0.0, 0.0, 0.8]
+    broad = rng.normal(size=(60, 4)) * [0.2, 0.2, 0.5, 0.1] + [-0.5, 0.0, 0.0, 0.8]
+    data = {"a": (f, np.r_[tight, broad])}
+    plain = fit_generic("drop", data, seed=0, sharpen=1).sample(f, 300, rng=np.random.default_rng(1))
+    sharp = fit_generic("drop", data, seed=0, sharpen=32).sample(f, 300, rng=np.random.default_rng(1))
+
+    def near(x):
+        return np.mean(np.hypot(x[:, 0] + 0.5, x[:, 1]) < 0.03)
+
+    assert near(sharp) > 0.9 and near(plain) < 0.8
+
+
+def test_the_mixture_density_is_highest_at_the_training_successes():
+    model = _model()
+    f = perceived_features(_obj(pivot=(-0.17, 0, 0)))
+    z = model.space.to_features(model.params[model.type_index == 0][:5])
+    far = z + [0.5, 0.5, 0.0, 0.3]
+    assert np.all(model.log_density(f, z) > model.log_density(f, far))
+
+
+def test_frame_and_sharpening_are_kept_in_the_file_and_checked(tmp_path):
+    rng = np.random.default_rng(0)
+    f = perceived_features(_obj())
+    m = fit_generic("drop", {"a": (f, rng.normal(size=(30, 4)) * 0.01 + [-0.4, 0, 0, 0.8])}, seed=0,
+                    sharpen=8, frame="params", feature_bandwidth=1.0)
+    save_generic(m, tmp_path)
+    back = load_generic(tmp_path, ["drop"])["drop"]
+    assert (back.sharpen, back.frame, back.feature_bandwidth) == (8, "params", 1.0)
+    with pytest.raises(ValueError):
+        fit_generic("drop", {"a": (f, rng.normal(size=(30, 4)))}, seed=0, frame="world")
+    with pytest.raises(ValueError):
+        fit_generic("drop", {"a": (f, rng.normal(size=(30, 4)))}, seed=0, sharpen=0)
+
+
+def test_hidden_physics_does_not_reach_the_features_of_an_object_perceived_in_the_world(catalogue):
+    # the cube perceived in a real world, then the same box with a hidden mass, friction and
+    # restitution changed: perception (and so the generic model) sees no difference
+    from afford.affordances.learning import perceived_type
+    from afford.config import Catalogue, WorldConfig
+
+    world = WorldConfig()
+    cube = catalogue.objects["cube"]
+    heavy = cube.model_copy(update={"mass": cube.mass * 20, "friction": 1.2, "restitution": 0.7})
+    other = Catalogue(objects={**catalogue.objects, "cube": heavy}, furniture=catalogue.furniture)
+    a = perceived_features(perceived_type(catalogue, "cube", world))
+    b = perceived_features(perceived_type(other, "cube", world))
+    assert np.allclose(a, b, atol=1e-6)
+    # the grip, which perception reports as the pivot (AI2-Thor's `position`), does show
+    gripped = cube.model_copy(update={"grip": (0.03, 0.0, 0.0)})
+    moved = Catalogue(objects={**catalogue.objects, "cube": gripped}, furniture=catalogue.furniture)
+    c = dict(zip(FEATURES, perceived_features(perceived_type(moved, "cube", world)), strict=True))
+    assert c["pivot_x"] == pytest.approx(0.03, abs=1e-3)

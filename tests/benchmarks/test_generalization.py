@@ -1,0 +1,60 @@
+import numpy as np
+import pytest
+
+from afford.benchmarks import generalization as gen
+from afford.benchmarks.generalization import Training, generic_models, measure_cell, summary
+
+
+def _training():
+    rng = np.random.default_rng(0)
+    out = []
+    for k, t in enumerate(("cube", "plank", "brick")):
+        f = np.r_[[0.05 * (k + 1)] * 3, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+        out.append(Training(t, "drop", f, rng.normal(size=(20, 4)) * 0.01 + [-0.4, 0, 0, 0.8], 100 + k))
+    return out
+
+
+def test_leave_one_out_generic_never_trains_on_the_held_out_type():
+    models = generic_models(_training(), "drop", seed=0, variants=("generic", "generic-plain"),
+                            leave_out="plank")
+    for m in models.values():
+        assert m.types == ("cube", "brick") and m.interactions == 100 + 102
+    assert models["generic-plain"].sharpen == 1 and models["generic-plain"].frame == "params"
+    every = generic_models(_training(), "drop", seed=0, variants=("generic",))["generic"]
+    assert every.types == ("cube", "plank", "brick") and every.interactions == 303
+
+
+def _row(t, sampler, s, n=100):
+    from afford.experiments.stats import wilson_interval
+
+    lo, hi = wilson_interval(s, n)
+    return {"split": "unseen", "object_type": t, "action": "drop", "sampler": sampler,
+            "successes": s, "trials": n, "low": f"{lo:.3f}", "high": f"{hi:.3f}",
+            "collection_successes": 150, "attempts": 160}
+
+
+def test_summary_pools_types_and_counts_clear_wins_over_careful():
+    rows = [_row("a", "careful", 50), _row("a", "learned", 80), _row("a", "generic", 80),
+            _row("b", "careful", 90), _row("b", "learned", 40), _row("b", "generic", 20)]
+    got = {r["sampler"]: r for r in summary(rows)}
+    assert got["generic"]["successes"] == 100 and got["generic"]["trials"] == 200
+    assert got["generic"]["ratio_to_learned"] == f"{100 / 120:.3f}"
+    assert got["generic"]["median_type_ratio"] == f"{(1.0 + 0.5) / 2:.3f}"
+    assert (got["generic"]["types_above_careful"], got["generic"]["types_below_careful"]) == (1, 1)
+    assert "generic / learned" in gen.type_table(rows)
+
+
+def test_unknown_variant_is_refused(tmp_path):
+    with pytest.raises(ValueError, match="unknown generic variants"):
+        gen.run(out=tmp_path, variants=("generic-bogus",))
+
+
+def test_an_unseen_cell_measures_every_sampler_on_paired_trials_reproducibly():
+    name = gen.random_urdf_name(gen.UNSEEN_INDICES[0])
+    model = generic_models(_training(), "drop", seed=0, variants=("generic",))
+    kwargs = dict(trials=6, seed=0, indices=gen.UNSEEN_INDICES[:1], attempts=30, select_trials=3)
+    rows = measure_cell("unseen", name, "drop", model, **kwargs)
+    assert [r["sampler"] for r in rows] == ["hand", "careful", "learned", "generic"]
+    assert all(r["trials"] == 6 and r["object_type"] == name for r in rows)
+    assert rows[-1]["training_types"] == 3
+    assert measure_cell("unseen", name, "drop", model, **kwargs) == rows
