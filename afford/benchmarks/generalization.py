@@ -253,6 +253,27 @@ def summary_table(rows: Sequence[dict]) -> str:
     return "\n".join(lines)
 
 
+def render_unseen(path: Path, indices: Sequence[int] = UNSEEN_INDICES) -> Path:
+    """A PNG of the unseen objects resting in rows of ten, in their URDF orientation."""
+    from afford.geometry.poses import AgentPose, Pose
+    from afford.scene import ObjectSpec, SceneSpec
+    from afford.sim import World
+    from afford.sim.render import Camera, render_frame, save_png
+
+    catalogue = unseen_catalogue(indices)
+    names = [random_urdf_name(i) for i in indices]
+    rows = -(-len(names) // 10)
+    objects = tuple(
+        ObjectSpec(f"o{k}", name, Pose.from_xyz_yaw((k % 10) * 0.2 - 0.9, (k // 10) * 0.22 - 0.11 * (rows - 1),
+                                                     catalogue.objects[name].half_extents[2] + 0.001))
+        for k, name in enumerate(names))
+    spec = SceneSpec(furniture=(), objects=objects, agent=AgentPose(-2.5, -2.5, 0.0), room_size=6.0)
+    with World(spec, catalogue, WorldConfig(), rng=np.random.default_rng(0)) as w:
+        image = render_frame(w, width=1000, height=560,
+                             camera=Camera.framing((0.0, 0.0, 0.0), 1.9, yaw_deg=0.0, pitch_deg=-50.0))
+    return save_png(image, path)
+
+
 def _write(path: Path, fields: Sequence[str], rows: Sequence[dict]) -> None:
     with open(path, "w", newline="") as fh:
         w = csv.DictWriter(fh, fields, lineterminator="\n")
@@ -321,8 +342,13 @@ def main(argv=None) -> int:
                     help=f"generic variants to measure besides the default ({', '.join(VARIANTS)})")
     ap.add_argument("--cache", type=Path, default=None,
                     help="keep the catalogue's training collections here between runs")
+    ap.add_argument("--render", type=Path, default=None,
+                    help="only write a PNG of the unseen set to this path, and exit")
     a = ap.parse_args(argv)
     logging.basicConfig(level=logging.ERROR)
+    if a.render is not None:
+        print(render_unseen(a.render, UNSEEN_INDICES[: a.unseen]))
+        return 0
     start = time.perf_counter()
     rows = run(out=a.out, trials=a.trials, seed=a.seed, jobs=a.jobs, actions=tuple(a.actions.split(",")),
                splits=tuple(a.splits.split(",")), types=a.types.split(",") if a.types else None,
