@@ -56,6 +56,9 @@ VARIANTS: dict[str, dict] = {
     "generic-plain": {"sharpen": 1, "frame": "params"},  # the first pass: no sharpening, agent frame
     "generic-s1": {"sharpen": 1},  # hand-point frame, no sharpening
     "generic-s8": {"sharpen": 8},
+    "generic-s128": {"sharpen": 128},
+    "generic-k01": {"kernel_multiplier": 0.1},
+    "generic-k01-s128": {"kernel_multiplier": 0.1, "sharpen": 128},
     "generic-fb1": {"feature_bandwidth": 1.0},
     "generic-fb025": {"feature_bandwidth": 0.25},
 }
@@ -134,10 +137,11 @@ def generic_models(training: Sequence[Training], action: str, *, seed: int,
 
 def measure_cell(split: str, object_type: str, action: str, generic: Mapping[str, object], *,
                  trials: int, seed: int, indices: Sequence[int] = UNSEEN_INDICES,
-                 attempts: int = DEFAULT_ATTEMPTS, select_trials: int = DEFAULT_SELECT_TRIALS) -> list[dict]:
+                 attempts: int = DEFAULT_ATTEMPTS, select_trials: int = DEFAULT_SELECT_TRIALS,
+                 baselines: bool = True) -> list[dict]:
     """One row per sampler: held-out success of `object_type` at `action` for hand, careful, the
     per-type model learned on it (the default budget unless `attempts` / `select_trials` say) and
-    each generic model in `generic`."""
+    each generic model in `generic` (`baselines` False: the generic models only, no learning)."""
     from afford.affordances.careful import CarefulSampler
     from afford.affordances.collection import collect
     from afford.affordances.evaluation import held_out_success
@@ -147,12 +151,14 @@ def measure_cell(split: str, object_type: str, action: str, generic: Mapping[str
 
     catalogue = unseen_catalogue(indices) if split == "unseen" else load_catalogue()
     world = WorldConfig()
-    data = collect(catalogue, object_type, action, attempts, seed=seed, world=world,
-                   enough=DEFAULT_ENOUGH)
-    model = learn_model(catalogue, object_type, action, attempts=attempts, seed=seed, world=world,
-                        select_trials=select_trials, collection=data)
-    samplers = {"hand": HandSampler(world), "careful": CarefulSampler(world),
-                "learned": LearnedSampler({(object_type, action): model}, world)}
+    samplers, data, model = {}, None, None
+    if baselines:
+        data = collect(catalogue, object_type, action, attempts, seed=seed, world=world,
+                       enough=DEFAULT_ENOUGH)
+        model = learn_model(catalogue, object_type, action, attempts=attempts, seed=seed, world=world,
+                            select_trials=select_trials, collection=data)
+        samplers = {"hand": HandSampler(world), "careful": CarefulSampler(world),
+                    "learned": LearnedSampler({(object_type, action): model}, world)}
     for name, g in generic.items():
         samplers[name] = GenericSampler({}, world, generic={action: g})
     rows = []
@@ -164,7 +170,8 @@ def measure_cell(split: str, object_type: str, action: str, generic: Mapping[str
         rows.append({"split": split, "object_type": object_type, "action": action, "sampler": name,
                      "successes": r.successes, "trials": r.trials, "rate": f"{r.rate:.3f}",
                      "low": f"{lo:.3f}", "high": f"{hi:.3f}",
-                     "collection_successes": int(data.success.sum()), "attempts": data.attempts,
+                     "collection_successes": int(data.success.sum()) if data is not None else "",
+                     "attempts": data.attempts if data is not None else "",
                      "interactions": g.interactions if g is not None else model.interactions,
                      "training_types": len(g.types) if g is not None else ""})
     return rows
@@ -284,13 +291,13 @@ def _write(path: Path, fields: Sequence[str], rows: Sequence[dict]) -> None:
 def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: Sequence[str] = ACTIONS,
         splits: Sequence[str] = SPLITS, types: Sequence[str] | None = None,
         unseen: Sequence[int] = UNSEEN_INDICES, variants: Sequence[str] = DEFAULT_VARIANTS,
-        cache: Path | None = None, echo=None) -> list[dict]:
+        cache: Path | None = None, baselines: bool = True, echo=None) -> list[dict]:
     """Measure every cell (see the module's doc) and write the CSVs in `out`; returns the rows.
     `types` restricts both splits to those names (unseen ones are random_NNN of `unseen`)."""
     unknown = sorted(set(variants) - set(VARIANTS))
     if unknown:
         raise ValueError(f"unknown generic variants {unknown} (choose from: {', '.join(VARIANTS)})")
-    if "generic" not in variants:
+    if "generic" not in variants and baselines:
         variants = ("generic", *variants)
     catalogue = load_catalogue()
     train_types = list(catalogue.objects)
@@ -299,7 +306,7 @@ def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: 
     out.mkdir(parents=True, exist_ok=True)
     method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
     rows: list[dict] = []
-    kwargs = dict(trials=trials, seed=seed, indices=tuple(unseen))
+    kwargs = dict(trials=trials, seed=seed, indices=tuple(unseen), baselines=baselines)
     with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context(method)) as pool:
         training = training_data(train_types, actions, seed=seed, pool=pool, cache=cache)
         tasks = []
@@ -342,6 +349,8 @@ def main(argv=None) -> int:
                     help=f"generic variants to measure besides the default ({', '.join(VARIANTS)})")
     ap.add_argument("--cache", type=Path, default=None,
                     help="keep the catalogue's training collections here between runs")
+    ap.add_argument("--generic-only", action="store_true",
+                    help="measure only the generic variants (no per-type learning, hand or careful)")
     ap.add_argument("--render", type=Path, default=None,
                     help="only write a PNG of the unseen set to this path, and exit")
     a = ap.parse_args(argv)
@@ -353,6 +362,7 @@ def main(argv=None) -> int:
     rows = run(out=a.out, trials=a.trials, seed=a.seed, jobs=a.jobs, actions=tuple(a.actions.split(",")),
                splits=tuple(a.splits.split(",")), types=a.types.split(",") if a.types else None,
                unseen=UNSEEN_INDICES[: a.unseen], variants=tuple(a.variants.split(",")), cache=a.cache,
+               baselines=not a.generic_only,
                echo=lambda line: print(line, flush=True))
     print(type_table(rows))
     print()

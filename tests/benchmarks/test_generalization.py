@@ -58,3 +58,16 @@ def test_an_unseen_cell_measures_every_sampler_on_paired_trials_reproducibly():
     assert all(r["trials"] == 6 and r["object_type"] == name for r in rows)
     assert rows[-1]["training_types"] == 3
     assert measure_cell("unseen", name, "drop", model, **kwargs) == rows
+
+
+def test_generic_only_cells_learn_nothing_and_match_the_full_cells_generic_rows():
+    name = gen.random_urdf_name(gen.UNSEEN_INDICES[0])
+    models = generic_models(_training(), "drop", seed=0, variants=("generic", "generic-s8"))
+    kwargs = dict(trials=5, seed=0, indices=gen.UNSEEN_INDICES[:1])
+    rows = measure_cell("unseen", name, "drop", models, baselines=False, **kwargs)
+    assert [r["sampler"] for r in rows] == ["generic", "generic-s8"]
+    assert all(r["attempts"] == "" for r in rows)
+    # the same trials whether or not the baselines ran: the generic row is the same
+    full = measure_cell("unseen", name, "drop", {"generic": models["generic"]}, attempts=30,
+                        select_trials=3, **kwargs)
+    assert full[-1]["successes"] == rows[0]["successes"]
