@@ -189,7 +189,8 @@ def _fmt(successes: int, trials: int) -> str:
 
 def samplers_of(rows: Sequence[dict]) -> list[str]:
     names = list(dict.fromkeys(r["sampler"] for r in rows))
-    return [n for n in BASELINES if n in names] + [n for n in names if n not in BASELINES]
+    first = [n for n in (*BASELINES, "generic") if n in names]
+    return first + [n for n in names if n not in first]
 
 
 def type_table(rows: Sequence[dict]) -> str:
@@ -205,7 +206,8 @@ def type_table(rows: Sequence[dict]) -> str:
         ratio = "-"
         if "generic" in cell and "learned" in cell and int(cell["learned"]["successes"]):
             ratio = f"{int(cell['generic']['successes']) / int(cell['learned']['successes']):.2f}"
-        first = next(iter(cell.values()))
+        first = next((r for r in cell.values() if r["collection_successes"] != ""),
+                     next(iter(cell.values())))
         lines.append(f"| {key[0]} | {key[1]} | {key[2]} | " + " | ".join(vals) + f" | {ratio} | "
                      f"{first['collection_successes']} / {first['attempts']} |")
     return "\n".join(lines)
@@ -351,10 +353,18 @@ def main(argv=None) -> int:
                     help="keep the catalogue's training collections here between runs")
     ap.add_argument("--generic-only", action="store_true",
                     help="measure only the generic variants (no per-type learning, hand or careful)")
+    ap.add_argument("--tables", type=Path, nargs="+", default=None,
+                    help="only print the tables of these generalization.csv files (runs in parts), and exit")
     ap.add_argument("--render", type=Path, default=None,
                     help="only write a PNG of the unseen set to this path, and exit")
     a = ap.parse_args(argv)
     logging.basicConfig(level=logging.ERROR)
+    if a.tables is not None:
+        rows = [r for path in a.tables for r in csv.DictReader(open(path, newline=""))]
+        print(type_table(rows))
+        print()
+        print(summary_table(rows))
+        return 0
     if a.render is not None:
         print(render_unseen(a.render, UNSEEN_INDICES[: a.unseen]))
         return 0
