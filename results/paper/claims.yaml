@@ -15,13 +15,12 @@ claims:
   # careful beats learned
   - {task: 1, distractors: 20, better: careful, worse: learned, significant: true}
   - {task: 2, distractors: 0, better: careful, worse: learned, significant: true}
-  - {task: 2, distractors: 20, better: careful, worse: learned, significant: true}
   - {task: 3, distractors: 0, better: careful, worse: learned, significant: true}
   - {task: 3, distractors: 20, better: careful, worse: learned, significant: true}
   - {task: 4, distractors: 20, better: careful, worse: learned, significant: true}
   - {task: 5, distractors: 0, better: careful, worse: learned, significant: true}
   - {task: 5, distractors: 20, better: careful, worse: learned, significant: true}
-  # learned against the paper's hand design: worse on Task 2, better on Task 4 with 20 extra objects
-  - {task: 2, distractors: 0, better: hand, worse: learned, significant: true}
-  - {task: 2, distractors: 20, better: hand, worse: learned, significant: true}
+  # learned beats the paper's hand design: Task 1 with no extra objects, Task 4 with 0 and 20
+  - {task: 1, distractors: 0, better: learned, worse: hand, significant: true}
+  - {task: 4, distractors: 0, better: learned, worse: hand, significant: true}
   - {task: 4, distractors: 20, better: learned, worse: hand, significant: true}
