@@ -41,7 +41,7 @@ def test_same_seed_gives_the_same_scene_and_other_seeds_differ(task):
     assert generate(config, CATALOGUE, seed=4).scene != a.scene
 
 
-@pytest.mark.parametrize("task,distractors", itertools.product([1, 2, 3], [0, 20]))
+@pytest.mark.parametrize("task,distractors", list(itertools.product([1, 2, 3], [0, 20])))
 def test_scenes_start_without_overlaps_inside_the_room(task, distractors):
     config = task_config(task, distractors)
     for seed in range(8):
