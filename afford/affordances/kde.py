@@ -116,6 +116,27 @@ class AffordanceKDE:
         return logsumexp(logs, axis=0)
 
 
+def dense_core(data: np.ndarray, angular: Sequence[bool], drop: float) -> np.ndarray:
+    """A boolean mask of the rows of `data` kept when the fraction `drop` whose density is lowest
+    is left out: the density is a KDE at Scott's factor fitted on all of `data` (each point's own
+    kernel adds the same constant to every density, so the order is the leave-one-out order).
+
+    Scott's factor scales the data's covariance, which a few far points (a drop's tipped
+    landings) inflate; fitting on the dense core keeps the kernels the size of the core's spread.
+    drop = 0 keeps every row. Fewer than ``min_points(d)`` rows would be kept: all are kept."""
+    data = np.asarray(data, dtype=float)
+    n, d = data.shape
+    if not 0.0 <= drop < 1.0:
+        raise ValueError(f"the fraction left out must be in [0, 1), got {drop}")
+    keep = np.ones(n, dtype=bool)
+    n_out = int(math.floor(drop * n))
+    if n_out == 0 or n - n_out < min_points(d):
+        return keep
+    density = AffordanceKDE(data, angular, scott_factor(n, d)).logpdf(data)
+    keep[np.argsort(density, kind="stable")[:n_out]] = False
+    return keep
+
+
 @dataclass(frozen=True)
 class BandwidthSelection:
     """The chosen kernel factor, with the scores every candidate got."""

@@ -47,6 +47,10 @@ DEFAULT_DROP_FRAME = "object"
 held object is at release, through the perceived held offset; AffordanceModel.held_offset).
 "object" measured >= "hand" held out (n = 300, on-target rule): icebox 0.77 -> 0.85 (careful
 0.84), plank 0.89 / 0.88, slab 0.92 / 0.92, cube 0.73 / 0.73 (docs/learning.md, third pass)."""
+DEFAULT_CORE = 0.0
+"""Fraction of the collection's successes, the lowest in density, left out before fitting
+(fit_model's `core`); 0 keeps them all. 0.1 and 0.2 measured (docs/learning.md, "Option measured:
+robust core")."""
 DEFAULT_REFINEMENT = "none"  # "elite" and "union" measured no better held out (docs/learning.md)
 SHARPEN_CANDIDATES = (32,)
 """Sharpening candidates (each sample the densest of k KDE draws). With more than one, the choice
@@ -204,6 +208,7 @@ def learn_model(
     refine: str = DEFAULT_REFINEMENT,
     rank: bool = DEFAULT_RANK,
     drop_frame: str = DEFAULT_DROP_FRAME,
+    core: float = DEFAULT_CORE,
 ) -> AffordanceModel:
     """Collect (unless `collection` is given) and fit one model, without saving it.
 
@@ -230,7 +235,7 @@ def learn_model(
         world=world, proposal=data.proposal, scorer=scorer,
         scorer_name=f"validation success rate ({select_trials} simulated trials per candidate)",
         multipliers=SUCCESS_MULTIPLIERS if scorer is not None else None,
-        held_offset=data.held_offset if drop_frame == "object" else None,
+        held_offset=data.held_offset if drop_frame == "object" else None, core=core,
     )
     if scorer is None:
         return model

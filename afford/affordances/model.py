@@ -20,7 +20,13 @@ from afford import __version__
 from afford.actions.drop import object_features, object_params
 from afford.affordances.careful import HeldOffset
 from afford.affordances.classifier import SuccessClassifier
-from afford.affordances.kde import AffordanceKDE, BandwidthSelection, min_points, select_bandwidth
+from afford.affordances.kde import (
+    AffordanceKDE,
+    BandwidthSelection,
+    dense_core,
+    min_points,
+    select_bandwidth,
+)
 from afford.affordances.spaces import SPACES, ActionSpace, success_rule
 from afford.config import Catalogue, ConfigError, WorldConfig
 
@@ -65,7 +71,9 @@ class AffordanceModel:
     budget: Mapping[str, int] = field(default_factory=dict)
     """Simulated trials spent learning this model, by purpose ("collection", "selection", ...).
     Every trial that ran physics to fit, choose or refine the model is counted here."""
-    refinement: str = "none"  # how the successes were chosen after selection (see learning.py)
+    refinement: str = "none"
+    """How the successes were chosen: after selection (see learning.py), or "core <q>" (the
+    lowest-density fraction q of the collection's successes left out before fitting; fit_model)."""
     collection_successes: int | None = None  # successes among the attempts (None: = the points)
     sharpen: int = 1
     """Each sample is the densest of `sharpen` KDE draws (1: plain KDE sampling). The draws of a
@@ -168,6 +176,7 @@ def fit_model(
     multipliers: Sequence[float] | None = None,
     rule: str | None = None,
     held_offset: HeldOffset | None = None,
+    core: float = 0.0,
 ) -> AffordanceModel:
     """Fit the KDE of one (type, action) on its successful parameter vectors.
 
@@ -175,9 +184,18 @@ def fit_model(
     model -> its measured success rate), by that rate; see ``kde.select_bandwidth``. `rule`
     names the success rule the successes were collected under (default: the action's current);
     `held_offset` (drop) fits the KDE in the held object's frame (see AffordanceModel.held_offset).
+    `core` > 0 leaves out that fraction of the successes whose density (in the KDE's features, at
+    Scott's factor) is lowest before the bandwidth is chosen and the KDE fitted (kde.dense_core):
+    chosen from the collection alone, so it costs no trial.
     """
     space = SPACES[action]
     successes = np.asarray(successes, dtype=float).reshape(-1, space.dimension)
+    collected = successes.shape[0]
+    if core > 0.0 and collected >= min_points(space.dimension):
+        frame = held_offset if action == "drop" else None
+        features = (object_features(successes, frame) if frame is not None
+                    else space.to_features(successes))
+        successes = successes[dense_core(features, space.angular, core)]
     possible = successes.shape[0] >= min_points(space.dimension)
     model = AffordanceModel(
         object_type=object_type,
@@ -194,6 +212,8 @@ def fit_model(
         budget={"collection": int(attempts)},
         success_rule=rule or "",
         held_offset=held_offset if action == "drop" else None,
+        refinement=f"core {core:g}" if core > 0.0 else "none",
+        collection_successes=collected if successes.shape[0] != collected else None,
     )
     if not possible:
         return model

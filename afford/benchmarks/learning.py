@@ -39,7 +39,11 @@ from afford.affordances.spaces import ACTIONS
 from afford.config import WorldConfig, load_catalogue
 from afford.experiments.stats import wilson_interval
 
-OPTIONS = ("plain", "densest8", "densest32", "classifier8", "classifier32", "chosen")
+OPTIONS = ("plain", "densest8", "densest32", "classifier8", "classifier32", "chosen", "core10",
+           "core20")
+CORES = {"core10": 0.1, "core20": 0.2}
+"""Options fitted on the dense core of the collection (fit_model's `core`), each with its own
+bandwidth selection (its trials counted in its budget) and the default sharpening."""
 FIELDS = ("rule", "drop_frame", "object_type", "action", "sampler", "successes", "trials", "rate", "low", "high",
           "collection_successes", "attempts", "interactions", "chosen")
 
@@ -94,6 +98,11 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
             for name, variant in {**_variants(model, classifier), "chosen": final}.items():
                 if name in options:
                     samplers[name] = LearnedSampler({(object_type, action): variant}, world)
+            for name, q in CORES.items():
+                if name in options:
+                    samplers[name] = LearnedSampler({(object_type, action): _core_model(
+                        catalogue, data, object_type, action, q, seed=seed, world=world,
+                        part=part, select_trials=select_trials, drop_frame=drop_frame)}, world)
         else:
             final = model
         for name, sampler in samplers.items():
@@ -108,6 +117,26 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
                          "attempts": data.attempts, "interactions": final.interactions,
                          "chosen": chosen})
     return rows
+
+
+def _core_model(catalogue, data, object_type, action, core, *, seed, world, part, select_trials,
+                drop_frame):
+    """The learned model as `afford learn` fits it, on the dense core of `data`'s successes."""
+    from afford.affordances.evaluation import success_scorer
+    from afford.affordances.model import fit_model
+
+    scorer = success_scorer(catalogue, object_type, action, trials=select_trials, seed=seed,
+                            world=world, part=part)
+    model = fit_model(object_type, action, data.successes(), data.attempts, seed=seed,
+                      catalogue=catalogue, world=world, proposal=data.proposal, scorer=scorer,
+                      multipliers=SUCCESS_MULTIPLIERS,
+                      rule=part.success_rule if part is not None else None,
+                      held_offset=data.held_offset if drop_frame == "object" else None, core=core)
+    if not model.possible:
+        return model
+    model = model.with_budget(selection=scorer.simulated)
+    return sharpened(model, catalogue, select_trials=select_trials, seed=seed, world=world,
+                     candidates=SHARPEN_CANDIDATES)
 
 
 def _measure(args) -> list[dict]:
