@@ -67,10 +67,9 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
     from afford.affordances.careful import CarefulSampler
     from afford.affordances.classifier import fit_classifier
     from afford.affordances.collection import collect
-    from afford.affordances.evaluation import held_out_success, success_scorer
+    from afford.affordances.evaluation import held_out_success
     from afford.affordances.hand import HandSampler
     from afford.affordances.learned import LearnedSampler
-    from afford.affordances.model import fit_model
 
     catalogue, world = load_catalogue(), WorldConfig()
     rows = []
@@ -78,13 +77,8 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
         part = DropLearning(DropRule(rule)) if action == "drop" else None
         data = collect(catalogue, object_type, action, attempts, seed=seed, world=world, enough=enough,
                        part=part)
-        scorer = success_scorer(catalogue, object_type, action, trials=select_trials, seed=seed,
-                                world=world, part=part)
-        model = fit_model(object_type, action, data.successes(), data.attempts, seed=seed,
-                          catalogue=catalogue, world=world, proposal=data.proposal, scorer=scorer,
-                          multipliers=SUCCESS_MULTIPLIERS,
-                          rule=part.success_rule if part is not None else None,
-                          held_offset=data.held_offset if drop_frame == "object" else None)
+        model, scorer = _fit(catalogue, data, object_type, action, seed=seed, world=world, part=part,
+                             select_trials=select_trials, drop_frame=drop_frame)
         samplers = {"hand": HandSampler(world), "careful": CarefulSampler(world)}
         chosen = ""
         if model.possible:
@@ -119,9 +113,10 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
     return rows
 
 
-def _core_model(catalogue, data, object_type, action, core, *, seed, world, part, select_trials,
-                drop_frame):
-    """The learned model as `afford learn` fits it, on the dense core of `data`'s successes."""
+def _fit(catalogue, data, object_type, action, *, seed, world, part, select_trials, drop_frame,
+         core: float = 0.0):
+    """The model `afford learn` fits on `data`'s successes (their dense core if `core` > 0),
+    bandwidth chosen by success on its own validation trials, and the scorer that chose it."""
     from afford.affordances.evaluation import success_scorer
     from afford.affordances.model import fit_model
 
@@ -132,6 +127,14 @@ def _core_model(catalogue, data, object_type, action, core, *, seed, world, part
                       multipliers=SUCCESS_MULTIPLIERS,
                       rule=part.success_rule if part is not None else None,
                       held_offset=data.held_offset if drop_frame == "object" else None, core=core)
+    return model, scorer
+
+
+def _core_model(catalogue, data, object_type, action, core, *, seed, world, part, select_trials,
+                drop_frame):
+    """The learned model as `afford learn` fits it, on the dense core of `data`'s successes."""
+    model, scorer = _fit(catalogue, data, object_type, action, seed=seed, world=world, part=part,
+                         select_trials=select_trials, drop_frame=drop_frame, core=core)
     if not model.possible:
         return model
     model = model.with_budget(selection=scorer.simulated)
