@@ -141,7 +141,7 @@ def read_model(models_dir: Path, object_type: str, action: str) -> AffordanceMod
         if feature_map != expected or (offset is not None and action != "drop"):
             raise ModelError(
                 f"{meta_path}: learned with the KDE over {feature_map!r}, not "
-                f"{SPACES[action].feature_map!r}; re-run `afford learn --out {models_dir}`"
+                f"{expected!r}; re-run `afford learn --out {models_dir}`"
             )
         rule = str(meta.get("success_rule", legacy_rule(action)))
         if rule != success_rule(action):

@@ -54,6 +54,14 @@ def world_digest(world: WorldConfig) -> str:
     return _digest(world.model_dump(mode="json"))
 
 
+def kde_features(space: ActionSpace, params: np.ndarray, held_offset: HeldOffset | None) -> np.ndarray:
+    """A model's parameters -> its KDE's features: the held object's frame through `held_offset`
+    (drop, afford.actions.drop.object_features), else the action space's own map."""
+    if held_offset is not None:
+        return object_features(params, held_offset)
+    return space.to_features(params)
+
+
 @dataclass(frozen=True, eq=False)
 class AffordanceModel:
     object_type: str
@@ -123,9 +131,7 @@ class AffordanceModel:
 
     def features(self, params: np.ndarray) -> np.ndarray:
         """Parameters -> the KDE's features (the object frame if `held_offset` is set)."""
-        if self.held_offset is not None:
-            return object_features(params, self.held_offset)
-        return self.space.to_features(params)
+        return kde_features(self.space, params, self.held_offset)
 
     def params(self, features: np.ndarray, offset: HeldOffset | None = None) -> np.ndarray:
         """The KDE's features -> parameters, through `offset` (default: the collection's) when
@@ -189,12 +195,11 @@ def fit_model(
     chosen from the collection alone, so it costs no trial.
     """
     space = SPACES[action]
+    held_offset = held_offset if action == "drop" else None
     successes = np.asarray(successes, dtype=float).reshape(-1, space.dimension)
     collected = successes.shape[0]
     if core > 0.0 and collected >= min_points(space.dimension):
-        frame = held_offset if action == "drop" else None
-        features = (object_features(successes, frame) if frame is not None
-                    else space.to_features(successes))
+        features = kde_features(space, successes, held_offset)
         successes = successes[dense_core(features, space.angular, core)]
     possible = successes.shape[0] >= min_points(space.dimension)
     model = AffordanceModel(
@@ -211,7 +216,7 @@ def fit_model(
         proposal=dict(proposal or {}),
         budget={"collection": int(attempts)},
         success_rule=rule or "",
-        held_offset=held_offset if action == "drop" else None,
+        held_offset=held_offset,
         refinement=f"core {core:g}" if core > 0.0 else "none",
         collection_successes=collected if successes.shape[0] != collected else None,
     )

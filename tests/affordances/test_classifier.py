@@ -69,16 +69,21 @@ def test_a_ranked_model_keeps_the_draw_the_classifier_likes_and_survives_its_fil
     assert info["classifier"]["trials"] == len(y)
 
 
-def test_an_unknown_ranker_in_a_file_is_a_model_error(tmp_path, catalogue, world):
-    from afford.affordances.model import ModelError
-
+def _saved_with(tmp_path, catalogue, world, **fields):
+    """A plank drop model saved to tmp_path, its JSON then edited to hold `fields`."""
     x, y = _trials()
     save_model(fit_model("plank", "drop", x[y], len(y), seed=0, catalogue=catalogue, world=world),
                tmp_path)
     path = tmp_path / "plank.drop.json"
     info = json.loads(path.read_text())
-    info["ranker"] = "oracle"
+    info.update(fields)
     path.write_text(json.dumps(info))
+
+
+def test_an_unknown_ranker_in_a_file_is_a_model_error(tmp_path, catalogue, world):
+    from afford.affordances.model import ModelError
+
+    _saved_with(tmp_path, catalogue, world, ranker="oracle")
     with pytest.raises(ModelError, match="ranker"):
         read_model(tmp_path, "plank", "drop")
 
@@ -92,12 +97,6 @@ def test_the_classifier_is_a_function_of_parameters_alone():
 def test_a_model_learned_over_another_feature_map_is_a_model_error(tmp_path, catalogue, world):
     from afford.affordances.model import ModelError
 
-    x, y = _trials()
-    save_model(fit_model("plank", "drop", x[y], len(y), seed=0, catalogue=catalogue, world=world),
-               tmp_path)
-    path = tmp_path / "plank.drop.json"
-    info = json.loads(path.read_text())
-    info["kde_feature_map"] = "identity"  # the first pass's drop models
-    path.write_text(json.dumps(info))
+    _saved_with(tmp_path, catalogue, world, kde_feature_map="identity")  # the first pass's drop models
     with pytest.raises(ModelError, match="re-run"):
         read_model(tmp_path, "plank", "drop")
