@@ -4,8 +4,16 @@ The optimistic algorithms search greedily (their optimistic plans are many and a
 away); once one of them is verified on real values, the test streams are called on the
 sampled values not tested yet, and one optimal A* search over the real facts alone, bounded
 by the plan's cost, either proves it optimal over the values sampled so far or returns a
-cheaper plan (checked on the real facts like every plan). So a plan never holds two
-moves back to back when one would do, at the price of one more search per solve.
+cheaper plan (checked on the real facts like every plan).
+
+That search also sees one optimistic layer (:func:`optimistic_layer`): the next result of every
+stream instance on the sampled values that can still give one, as placeholders. A greedy plan
+may reach a configuration through another (two moves back to back) where the direct motion was
+never sampled, and over the sampled values alone that plan is optimal; with the layer, the
+shorter plan is found, its new streams are called as the focused algorithm calls them, and it is
+kept if it passes on the real facts. After :data:`MAX_SHORTCUTS` such plans whose streams fail,
+the search sees the real facts alone. So a plan never holds two moves back to back when one
+would do, at the price of one more search per solve (more only where a shorter plan is tried).
 
 The algorithm's own step removal (:func:`afford.planner.algorithms.shorten`) is then skipped
 (``run_algorithm(..., shorten_plan=False)``): the optimal search finds any plan it would.
@@ -18,16 +26,18 @@ from __future__ import annotations
 import logging
 import math
 
-from afford.planner.algorithms import Outcome, seed_focus, shorten
+from afford.planner.algorithms import Closure, Focused, OptNode, Outcome, seed_focus, shorten
 from afford.planner.backend import OPTIMAL, FastDownward, SearchStatus
 from afford.planner.costs import COST_SCALE, CostModel
 from afford.planner.engine import BudgetSpent, Engine, TimeUp
 from afford.planner.evaluate import FactIndex
+from afford.planner.logic import Fact
 
 log = logging.getLogger("afford.planner")
 
 
 MAX_TEST_CALLS = 5000  # tests called on the sampled values before the optimal search, at most
+MAX_SHORTCUTS = 3  # shorter optimistic plans whose streams failed, at most, before real facts alone
 
 
 def plan_view(engine: Engine, plan) -> FactIndex:
@@ -60,45 +70,90 @@ def evaluate_tests(engine: Engine, view: FactIndex | None = None) -> tuple[int, 
     return called, True
 
 
+def optimistic_layer(focused: Focused, facts: FactIndex, source: FactIndex) -> Closure:
+    """``facts`` and, for each stream instance on the real values of ``source`` that can still
+    give a result (not exhausted, not disabled by ``focused``), its next result as placeholders
+    (fed to no further stream): what one more call of a stream could add to a plan over the
+    sampled values. A ``:fluents`` instance is called in the state of the step that uses it."""
+    engine = focused.engine
+    table = engine.task.table
+    db = FactIndex(facts)
+    producer: dict[Fact, OptNode] = {}
+    seen: set[tuple[str, tuple[str, ...]]] = set()
+    placeholders = 0
+    for fact in list(source):
+        for spec, inputs in engine.triggered(source, fact, tests=False):
+            key = (spec.name, inputs)
+            if key in seen or key in focused.disabled:
+                continue
+            seen.add(key)
+            call_index = None
+            if not spec.fluents:
+                inst = engine.instance(spec, inputs)
+                if inst.exhausted:
+                    continue
+                call_index = inst.calls
+            binding = dict(zip(spec.inputs, inputs, strict=True))
+            dom = tuple(Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)) for a in spec.domain)
+            outputs = tuple(table.placeholder(spec.name) for _ in spec.outputs)
+            in_roots = frozenset().union(*(engine.roots.get(n, frozenset()) for n in inputs))
+            for o in outputs:
+                engine.roots[o] = in_roots
+            placeholders += len(outputs)
+            node = OptNode(spec, inputs, outputs, dom, call_index)
+            binding.update(zip(spec.outputs, outputs, strict=True))
+            for atom in spec.certified:
+                new = engine.task.add_fact(atom.predicate, tuple(binding.get(x, x) for x in atom.args),
+                                           f"stream {spec.name}")  # fmt: skip
+                if db.add(new):
+                    producer[new] = node
+    return Closure(db, producer, False, placeholders)
+
+
 def optimize(engine: Engine, outcome: Outcome, costs: CostModel, *, memory_limit: str = "4G") -> Outcome:
-    """A cheaper plan over the real facts than ``outcome``'s, if one exists (else ``outcome``,
-    shortened by :func:`shorten` unless the optimal search proved it optimal)."""
+    """A cheaper plan over the real facts and one optimistic layer than ``outcome``'s, if one
+    exists and its streams work out (else ``outcome``, shortened by :func:`shorten` unless the
+    optimal search proved it optimal)."""
     if outcome.plan is None or not outcome.plan:
         return outcome
-    cost = costs.plan_cost(outcome.plan)
-    if not math.isfinite(cost):
+    if not math.isfinite(costs.plan_cost(outcome.plan)):
         return shorten(engine, outcome)
-    bound = round(cost * COST_SCALE) if costs.active else len(outcome.plan)
-    # with costs, every real fact (a cheaper plan may use values no plan needed so far); by
-    # length, the values in view (a shorter plan rarely needs a distractor, and searching every
-    # real fact tripled Task 1's median with 20 extra objects: 0.23 s -> 0.71 s over 10 seeds)
-    try:
-        view = None if costs.active else plan_view(engine, outcome.plan)
-        _, complete = evaluate_tests(engine, view)
-        if view is not None:
-            view = plan_view(engine, outcome.plan)
-    except (TimeUp, BudgetSpent):
-        return shorten(engine, outcome)
+    focused = Focused(engine)
+    focused.focus = None  # the view below decides which values the search sees
+    best, failures = outcome, 0
     saved = engine.backend
-    engine.backend = FastDownward(planner=OPTIMAL, memory_limit=memory_limit, cost_bound=bound)
     try:
-        result = engine.search(engine.real if view is None else view)
+        while True:
+            cost = costs.plan_cost(best.plan)
+            # with costs, every real fact (a cheaper plan may use values no plan needed so far);
+            # by length, the values in view (a shorter plan rarely needs a distractor, and
+            # searching every real fact tripled Task 1's median with 20 extra objects: 0.23 s ->
+            # 0.71 s over 10 seeds)
+            view = None if costs.active else plan_view(engine, best.plan)
+            _, complete = evaluate_tests(engine, view)
+            facts = engine.real if costs.active else plan_view(engine, best.plan)
+            closure = (optimistic_layer(focused, facts, plan_view(engine, best.plan)) if failures < MAX_SHORTCUTS
+                       else Closure(FactIndex(facts), {}, False, 0))  # fmt: skip
+            bound = round(cost * COST_SCALE) if costs.active else len(best.plan)
+            engine.backend = FastDownward(planner=OPTIMAL, memory_limit=memory_limit, cost_bound=bound)
+            result = engine.search(closure.facts)
+            engine.backend = saved
+            if result.status is not SearchStatus.SOLVED or result.plan is None:
+                if result.status is SearchStatus.UNSOLVABLE and complete:
+                    log.debug("the plan (cost %g) is optimal over the sampled values", cost)
+                    return best
+                return shorten(engine, best)
+            found = focused.refine(list(result.plan), closure)
+            if found is None:
+                failures += 1
+                log.debug("a cheaper optimistic plan failed (%d of %d)", failures, MAX_SHORTCUTS)
+                continue
+            if costs.plan_cost(found.plan) >= cost:
+                return shorten(engine, best)
+            log.debug("optimal search over the sampled values: cost %g instead of %g", costs.plan_cost(found.plan), cost)
+            best = Outcome(outcome.status, found.plan, found.check, outcome.message)
     except (TimeUp, BudgetSpent) as stop:
         log.debug("no optimal search after the plan was found (%s)", type(stop).__name__)
-        return shorten(engine, outcome)
+        return shorten(engine, best)
     finally:
         engine.backend = saved
-    if result.status is not SearchStatus.SOLVED or result.plan is None:
-        if result.status is SearchStatus.UNSOLVABLE and complete:
-            log.debug("the plan (cost %g) is optimal over the sampled values", cost)
-            return outcome
-        return shorten(engine, outcome)
-    plan = list(result.plan)
-    try:
-        check = engine.check_plan(plan, engine.real, lazy_tests=True)
-    except (TimeUp, BudgetSpent):
-        return shorten(engine, outcome)
-    if not check.ok or costs.plan_cost(plan) >= cost:
-        return shorten(engine, outcome)
-    log.debug("optimal search over the sampled values: cost %g instead of %g", costs.plan_cost(plan), cost)
-    return Outcome(outcome.status, plan, check, outcome.message)

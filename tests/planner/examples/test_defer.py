@@ -50,21 +50,25 @@ def test_incremental_finds_the_four_step_plan():
 
 
 @pytest.mark.parametrize("algorithm", OPTIMISTIC)
-@pytest.mark.xfail(strict=True, reason=(
-    "known bug (focused algorithms, afford/planner/algorithms.py + optimize.py): the plan has two moves "
-    "back to back (start -> above the shelf -> above the crate), 5 steps where 4 do: the polishing A* "
-    "only sees the motions already sampled, and the motion start -> above the crate never was"))
 def test_optimistic_algorithms_find_the_four_step_plan(algorithm):
+    """The greedy search goes start -> above the shelf -> above the crate (two moves back to back);
+    the optimal search over the sampled values and one optimistic layer finds the direct move."""
     problem, solution = main(["-a", algorithm, "-t", "120"])
     assert [a.name for a in solution.plan] == ["move", "pick", "move", "place"]
+    replay(problem, solution.plan)
 
 
 @pytest.mark.parametrize("algorithm", OPTIMISTIC)
-def test_optimistic_algorithms_call_the_motion_stream_only_for_the_plans_moves(algorithm):
+def test_optimistic_algorithms_call_the_motion_stream_only_for_moves_their_plans_make(algorithm):
+    """Each pair at most once, the final plan's moves among them, and at most the greedy plan's
+    three moves and the direct one: fewer than incremental, which calls every pair it grounds."""
     motions: list = []
     problem, solution = main(["-a", algorithm, "-t", "120"], motions=motions)
     moves = {(key(tuple(a.args[0])), key(tuple(a.args[2]))) for a in solution.plan if a.name == "move"}
-    assert {(key(q1), key(q2)) for q1, q2 in motions} == moves
+    called = [(key(q1), key(q2)) for q1, q2 in motions]
+    assert len(set(called)) == len(called)
+    assert moves <= set(called)
+    assert len(called) <= 4
 
 
 def test_incremental_calls_the_motion_stream_on_every_pair_it_grounds():
