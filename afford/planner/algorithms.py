@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from afford.planner.backend import SearchStatus
 from afford.planner.engine import BudgetSpent, Check, Engine, GroundPlan, TimeUp
 from afford.planner.evaluate import Evaluator, FactIndex, _typed
-from afford.planner.logic import Fact
+from afford.planner.logic import And, Atom, Exists, Fact, Forall, Formula, Not, Or
 from afford.planner.solution import Status
 from afford.planner.streams import StreamInstance, StreamSpec
 
@@ -192,7 +192,11 @@ class Focused:
         if not opt_check.ok:
             log.warning("focused: search plan fails our own check at step %s", opt_check.failed_step)
             return None
-        order = self.stream_plan(opt_check.support, closure.producer)
+        # with the facts that make the plan's placeholders: one a test alone mentions (counting's
+        # achieve ?x, whose optimistic Large ?x has no support) is still made
+        made = {o: f for f, node in closure.producer.items() for o in node.outputs}
+        wanted = [made[a] for _, args in plan for a in args if a in made]
+        order = self.stream_plan((*opt_check.support, *wanted), closure.producer)
         states = self.fluent_states(plan, order)
         order = _fluent_last(order, states)
         mapping: dict[str, str] = {}
@@ -445,7 +449,7 @@ class Focused:
                 return True
             added = 0
             for schema in domain.actions.values():
-                pre = _typed(schema.parameters, schema.precondition)
+                pre = _typed(schema.parameters, assume_tests(schema.precondition, engine.test_predicates))
                 for b, _ in ev.solutions(pre):
                     for a in schema.add:
                         f = Fact(a.predicate, tuple(b.get(x, x) for x in a.args))
@@ -453,6 +457,22 @@ class Focused:
                             added += 1
             if not added:
                 return False
+
+
+def assume_tests(formula: Formula, tests: frozenset[str]) -> Formula:
+    """``formula`` with every atom of a test predicate replaced by true: the relaxed check
+    assumes a test passes on any values, and an assumed atom must not keep its variables from
+    being bound by the others (the evaluator joins atoms before the parameters' type atoms, so
+    PDDLStream counting's ``achieve ?x``, which only ``(Large ?x)`` mentions, had no binding)."""
+    if isinstance(formula, Atom):
+        return And(()) if formula.predicate in tests else formula
+    if isinstance(formula, Not):
+        return Not(assume_tests(formula.body, tests))
+    if isinstance(formula, And | Or):
+        return type(formula)(tuple(assume_tests(p, tests) for p in formula.parts))
+    if isinstance(formula, Exists | Forall):
+        return type(formula)(formula.variables, assume_tests(formula.body, tests))
+    return formula
 
 
 def _fluent_last(order: list[OptNode], states: dict[int, tuple[Fact, ...]]) -> list[OptNode]:
