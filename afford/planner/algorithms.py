@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import logging
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from afford.planner.backend import SearchStatus
 from afford.planner.engine import BudgetSpent, Check, Engine, GroundPlan, TimeUp
@@ -22,6 +22,9 @@ class Outcome:
     plan: GroundPlan | None = None
     check: Check | None = None
     message: str = ""
+    # stream instances (name, inputs) that failed a plan during the search, for the optimal
+    # search that follows (afford.planner.optimize), which need not offer them again
+    failed: frozenset[tuple[str, tuple[str, ...]]] = frozenset()
 
 
 class IterationLimit(Exception):
@@ -51,7 +54,7 @@ def incremental(engine: Engine, *, max_iterations: int | None = None) -> Outcome
         if result.status is SearchStatus.SOLVED:
             plan = list(result.plan or ())
             check = engine.check_plan(plan, engine.real, lazy_tests=True)
-            if check.ok:
+            if check.ok and fluent_tests_hold(engine, plan):
                 return Outcome(Status.SOLVED, plan, check)
             log.warning("search returned a plan that fails on the real facts at step %s", check.failed_step)
         elif not more:
@@ -107,6 +110,7 @@ class Focused:
         self.max_iterations = max_iterations
         self.max_level = max_level
         self.disabled: set[tuple[str, tuple[str, ...]]] = set()
+        self.failed: set[tuple[str, tuple[str, ...]]] = set()  # disabled once, re-enabled since
         self._ph: dict[tuple, tuple[str, ...]] = {}
         self.focus: set[str] | None = seed_focus(engine)  # None: every value
         self.focus_failures = 0
@@ -169,6 +173,7 @@ class Focused:
                     level += 1
                 elif self.disabled:
                     log.debug("focused: no optimistic plan; re-enabling %d instance(s)", len(self.disabled))
+                    self.failed |= self.disabled
                     self.disabled.clear()
                     raised_with_disabled = 0
                 elif self.focus is not None and self.focus_failures >= 1:
@@ -209,8 +214,10 @@ class Focused:
                 return None
         bound = [(name, tuple(mapping.get(a, a) for a in args)) for name, args in plan]
         check = engine.check_plan(bound, engine.real, lazy_tests=True)
-        if check.ok:
+        if check.ok and fluent_tests_hold(engine, bound):
             return Outcome(Status.SOLVED, bound, check)
+        if check.ok:
+            return None
         log.debug("focused: bound plan fails at step %s (%s); culprits %s", check.failed_step,
                   bound[check.failed_step][0] if check.failed_step < len(bound) else "goal",
                   [f.pddl() for f in check.culprits])  # fmt: skip
@@ -262,23 +269,26 @@ class Focused:
         nodes = [n for n in order if n.spec.fluents]
         if not nodes:
             return {}
-        domain = self.engine.task.domain
-        state: dict[Fact, None] = {f: None for f in self.engine.task.init if f.predicate in domain.fluents}
-        before: list[tuple[Fact, ...]] = []
-        for name, args in plan:
-            before.append(tuple(state))
-            schema = domain.actions[name]
-            binding = {p: a for (p, _), a in zip(schema.parameters, args, strict=True)}
-            for a in schema.delete:
-                state.pop(Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)), None)
-            for a in schema.add:
-                state[Fact(a.predicate, tuple(binding.get(x, x) for x in a.args))] = None
+        before = states_before(self.engine.task, plan)
         out: dict[int, tuple[Fact, ...]] = {}
         for node in nodes:
-            step = next((i for i, (_, args) in enumerate(plan) if set(args) & set(node.outputs)), None)
-            facts = before[step] if step is not None else (before[0] if before else tuple(state))
+            step = next((i for i, step in enumerate(plan) if self._uses(step, node)), None)
+            facts = before[step if step is not None else 0]
             out[id(node)] = tuple(f for f in facts if f.predicate in node.spec.fluents)
         return out
+
+    def _uses(self, step: tuple[str, tuple[str, ...]], node: OptNode) -> bool:
+        """Whether a plan step takes one of ``node``'s outputs, or (a test, which has none)
+        names one of its certified facts in its precondition."""
+        name, args = step
+        if node.outputs:
+            return bool(set(args) & set(node.outputs))
+        schema = self.engine.task.domain.actions[name]
+        binding = {p: a for (p, _), a in zip(schema.parameters, args, strict=True)}
+        inputs = dict(zip(node.spec.inputs, node.inputs, strict=True))
+        certified = {Fact(a.predicate, tuple(inputs.get(x, x) for x in a.args)) for a in node.spec.certified}
+        return any(Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)) in certified
+                   for a in atoms_of(schema.precondition))  # fmt: skip
 
     def evaluate(
         self, order: list[OptNode], mapping: dict[str, str], states: dict[int, tuple[Fact, ...]] | None = None
@@ -459,6 +469,64 @@ class Focused:
                 return False
 
 
+def atoms_of(formula: Formula) -> list[Atom]:
+    """The atoms ``formula`` needs true (not those under a negation)."""
+    if isinstance(formula, Atom):
+        return [formula]
+    if isinstance(formula, Exists | Forall):
+        return atoms_of(formula.body)
+    if isinstance(formula, And | Or):
+        return [a for p in formula.parts for a in atoms_of(p)]
+    return []
+
+
+def states_before(task, plan: GroundPlan) -> list[tuple[Fact, ...]]:
+    """The fluent facts before each step of ``plan`` from the initial state, and after its last."""
+    domain = task.domain
+    state: dict[Fact, None] = {f: None for f in task.init if f.predicate in domain.fluents}
+    out: list[tuple[Fact, ...]] = []
+    for name, args in plan:
+        out.append(tuple(state))
+        schema = domain.actions[name]
+        binding = {p: a for (p, _), a in zip(schema.parameters, args, strict=True)}
+        for a in schema.delete:
+            state.pop(Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)), None)
+        for a in schema.add:
+            state[Fact(a.predicate, tuple(binding.get(x, x) for x in a.args))] = None
+    out.append(tuple(state))
+    return out
+
+
+def fluent_tests_hold(engine: Engine, plan: GroundPlan) -> bool:
+    """Whether every precondition fact that a ``:fluents`` test certifies passes that test in
+    the state of each step that needs it (the test called once per state). The real facts hold
+    no state: a fluent test that passed in one state is a real fact in all of them, so a plan
+    checked on the real facts alone could use it where it fails."""
+    domain = engine.task.domain
+    tests = {a.predicate: (spec, a) for spec in engine.task.streams.values() if spec.is_test and spec.fluents
+             for a in spec.certified}  # fmt: skip
+    if not tests:
+        return True
+    for i, ((name, args), state) in enumerate(zip(plan, states_before(engine.task, plan), strict=False)):
+        schema = domain.actions[name]
+        binding = {p: a for (p, _), a in zip(schema.parameters, args, strict=True)}
+        for atom in atoms_of(schema.precondition):
+            if atom.predicate not in tests:
+                continue
+            spec, certified = tests[atom.predicate]
+            ground = tuple(binding.get(x, x) for x in atom.args)
+            inputs = dict(zip(certified.args, ground, strict=True))
+            if any(i not in inputs or inputs[i].startswith("?") for i in spec.inputs):
+                continue  # quantified: not tested per state
+            inst = engine.instance(spec, tuple(inputs[i] for i in spec.inputs), state)
+            if inst.calls == 0:
+                engine.call(inst)
+            if not inst.results:
+                log.debug("step %d (%s): test %s fails in its state", i, name, spec.name)
+                return False
+    return True
+
+
 def assume_tests(formula: Formula, tests: frozenset[str]) -> Formula:
     """``formula`` with every atom of a test predicate replaced by true: the relaxed check
     assumes a test passes on any values, and an assumed atom must not keep its variables from
@@ -540,7 +608,7 @@ def shorten(engine: Engine, outcome: Outcome) -> Outcome:
         while i >= 0:
             candidate = plan[:i] + plan[i + 1 :]
             c = engine.check_plan(candidate, engine.real, lazy_tests=True)
-            if c.ok:
+            if c.ok and fluent_tests_hold(engine, candidate):
                 plan, check = candidate, c
             i -= 1
     except TimeUp:
@@ -565,7 +633,9 @@ def run_algorithm(
         )
 
         focused = FOCUSED_VARIANTS.get(name, Focused)
-        return finish(focused(engine, max_iterations=max_iterations).run())
+        algorithm = focused(engine, max_iterations=max_iterations)
+        outcome = algorithm.run()
+        return finish(replace(outcome, failed=frozenset(algorithm.failed | algorithm.disabled)))
     except TimeUp:
         return Outcome(Status.TIMEOUT, message="max_time reached (the wall-clock safety limit)")
     except BudgetSpent as spent:

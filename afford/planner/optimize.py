@@ -37,7 +37,7 @@ log = logging.getLogger("afford.planner")
 
 
 MAX_TEST_CALLS = 5000  # tests called on the sampled values before the optimal search, at most
-MAX_SHORTCUTS = 3  # shorter optimistic plans whose streams failed, at most, before real facts alone
+MAX_SHORTCUTS = 1  # shorter optimistic plans whose streams failed, at most, before real facts alone (0: none)
 
 
 def plan_view(engine: Engine, plan) -> FactIndex:
@@ -60,6 +60,8 @@ def evaluate_tests(engine: Engine, view: FactIndex | None = None) -> tuple[int, 
     view = engine.real if view is None else view
     for fact in list(view):
         for spec, inputs in engine.triggered(view, fact, tests=True):
+            if spec.fluents:
+                continue  # its answer depends on the state: called only for a plan's step
             inst = engine.instance(spec, inputs)
             if inst.calls == 0:
                 if called >= MAX_TEST_CALLS:
@@ -68,6 +70,13 @@ def evaluate_tests(engine: Engine, view: FactIndex | None = None) -> tuple[int, 
                 engine.call(inst)
                 called += 1
     return called, True
+
+
+def plan_facts(engine: Engine, plan) -> FactIndex:
+    """The real facts over the values ``plan`` names (and constants): where a shortcut between
+    them, such as the direct motion between two of its configurations, would start."""
+    values = {a for _, args in plan for a in args} | set(engine.task.table.constants)
+    return FactIndex(f for f in engine.real if all(a in values for a in f.args))
 
 
 def optimistic_layer(focused: Focused, facts: FactIndex, source: FactIndex) -> Closure:
@@ -110,16 +119,20 @@ def optimistic_layer(focused: Focused, facts: FactIndex, source: FactIndex) -> C
     return Closure(db, producer, False, placeholders)
 
 
-def optimize(engine: Engine, outcome: Outcome, costs: CostModel, *, memory_limit: str = "4G") -> Outcome:
+def optimize(
+    engine: Engine, outcome: Outcome, costs: CostModel, *, memory_limit: str = "4G", max_shortcuts: int = MAX_SHORTCUTS
+) -> Outcome:
     """A cheaper plan over the real facts and one optimistic layer than ``outcome``'s, if one
     exists and its streams work out (else ``outcome``, shortened by :func:`shorten` unless the
-    optimal search proved it optimal)."""
+    optimal search proved it optimal). ``max_shortcuts=0`` searches the real facts alone (the
+    behaviour before the layer, kept as an option)."""
     if outcome.plan is None or not outcome.plan:
         return outcome
     if not math.isfinite(costs.plan_cost(outcome.plan)):
         return shorten(engine, outcome)
     focused = Focused(engine)
     focused.focus = None  # the view below decides which values the search sees
+    focused.disabled |= outcome.failed  # what failed the algorithm's plans is not offered again
     best, failures = outcome, 0
     saved = engine.backend
     try:
@@ -132,7 +145,7 @@ def optimize(engine: Engine, outcome: Outcome, costs: CostModel, *, memory_limit
             view = None if costs.active else plan_view(engine, best.plan)
             _, complete = evaluate_tests(engine, view)
             facts = engine.real if costs.active else plan_view(engine, best.plan)
-            closure = (optimistic_layer(focused, facts, plan_view(engine, best.plan)) if failures < MAX_SHORTCUTS
+            closure = (optimistic_layer(focused, facts, plan_facts(engine, best.plan)) if failures < max_shortcuts
                        else Closure(FactIndex(facts), {}, False, 0))  # fmt: skip
             bound = round(cost * COST_SCALE) if costs.active else len(best.plan)
             engine.backend = FastDownward(planner=OPTIMAL, memory_limit=memory_limit, cost_bound=bound)

@@ -292,8 +292,6 @@ def parse_streams(text: str, source: str, domain: Domain) -> dict[str, StreamSpe
                     shown = domain.predicates[pred].display
                     raise err(f"stream {name!r}: :fluents names {shown}, which no action changes", decl)
                 fluent_preds.append(pred)
-            if not out_names:
-                raise err(f"stream {name!r}: tests with :fluents are not supported", decl)
         for atom in cert_atoms:
             if atom.predicate in derived:
                 raise err(f"stream {name!r} certifies derived predicate {atom.predicate}", decl)

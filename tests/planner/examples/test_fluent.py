@@ -1,14 +1,55 @@
-"""PDDLStream's fluent shape: afford supports streams with :fluents, and names the fluent tests it does not."""
+"""PDDLStream's fluent shape: a stream and a test that see the state's facts (``:fluents``),
+called in the state of the plan step that needs them; plans replayed by the independent checker."""
 
 import pytest
 
-from afford.planner import StreamDefinitionError
-from tests.planner.examples.fluent.run import WITHOUT_FLUENT_TEST, main
+from afford.planner import Status, from_test, solve
+from tests.planner.examples.fluent.run import DOMAIN_PDDL, WITHOUT_FLUENT_TEST, main, problem
+from tests.planner.replay import Replayer
+
+ALGORITHMS = ["incremental", "focused", "adaptive", "binding"]
 
 
-def test_a_test_with_fluents_is_refused_by_name():
-    with pytest.raises(StreamDefinitionError, match="tests with :fluents are not supported"):
-        main()
+def replay(p, plan, cleanable=lambda o: True) -> None:
+    def oracle(pred, args):
+        if pred == "feasible":
+            return list(args[1]) == [0, 1]
+        return cleanable(args[0])
+
+    Replayer(DOMAIN_PDDL, oracle=oracle, oracle_predicates=("feasible", "cleanable")).replay(p.init, plan, p.goal)
+
+
+def test_pddlstreams_fluent_example_cleans_cooks_and_cleans_again():
+    solution = main()
+    assert [(a.name, a.args) for a in solution.plan] == [("clean", ("b1",)), ("cook", ("b1",)), ("clean", ("b1",))]
+    replay(problem(), solution.plan)
+
+
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_a_fluent_test_is_called_with_the_state_of_each_step_that_needs_it(algorithm):
+    p = problem()
+    seen = []
+
+    def cleanable(o, fluents=()):
+        seen.append(frozenset(fluents))
+        return True
+
+    p.stream_map["test-cleanable"] = from_test(cleanable)
+    solution = solve(p, algorithm, max_time=60)
+    assert solution.stats.status is Status.SOLVED
+    replay(p, solution.plan)
+    assert frozenset({("Cooked", "b1")}) in seen  # the second clean, after the cook
+
+
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_no_plan_uses_a_fluent_test_in_a_state_where_it_fails(algorithm):
+    """Cleanable only while nothing is cooked: clean, cook, clean is not a plan (the test passed
+    in the initial state, so its fact is real, but the second clean's state fails it)."""
+    p = problem()
+    p.stream_map["test-cleanable"] = from_test(lambda o, fluents=(): not fluents)
+    solution = solve(p, algorithm, max_time=60, max_search_calls=12)
+    assert solution.plan is None
+    assert solution.stats.status is Status.BUDGET_EXHAUSTED
 
 
 def test_a_fluent_stream_is_called_in_the_state_of_its_step():
@@ -21,8 +62,5 @@ def test_a_fluent_stream_is_called_in_the_state_of_its_step():
     "known bug: focused disables the failed fluent instance by (stream, inputs), not by state, "
     "so it re-plans the one-step pick of b1 forever instead of picking b2 first"))
 def test_a_fluent_stream_that_fails_in_the_initial_state_succeeds_after_the_state_changes():
-    from afford.planner import solve
-    from tests.planner.examples.fluent.run import problem
-
     solution = solve(problem(WITHOUT_FLUENT_TEST, ("Holding", "b1")), "focused", max_time=5)
     assert [(a.name, a.args[0]) for a in solution.plan] == [("pick", "b2"), ("pick", "b1")]
