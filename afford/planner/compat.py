@@ -93,12 +93,13 @@ def from_constant(constant: Sequence[Any]) -> StreamFn:
     return from_list_fn(lambda *args: [outputs])
 
 
-def universe_test(*args: Any) -> bool:
-    """A test that always holds (wrap it: ``from_test(universe_test)``, as in PDDLStream)."""
+def universe_test(*args: Any, **kwargs: Any) -> bool:
+    """A test that always holds (wrap it: ``from_test(universe_test)``, as in PDDLStream; a
+    ``:fluents`` test is also passed ``fluents=``)."""
     return True
 
 
-def empty_test(*args: Any) -> bool:
+def empty_test(*args: Any, **kwargs: Any) -> bool:
     """A test that never holds (wrap it: ``from_test(empty_test)``)."""
     return False
 

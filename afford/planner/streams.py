@@ -32,7 +32,8 @@ class StreamFn:
         """Yield one batch (a list of raw output tuples) per call; stop when exhausted.
 
         ``fluents`` (for a stream declared with ``:fluents``) is passed as the keyword
-        ``fluents``: the state's facts of those predicates, as PDDLStream passes them."""
+        ``fluents``: the state's facts of those predicates, as PDDLStream passes them (its
+        examples compare ``fact[0] == 'ontable'``)."""
         if fluents is not None:
             fn = self.fn
 
@@ -134,7 +135,8 @@ class StreamInstance:
         if self.exhausted:
             return []
         if self._iterator is None:
-            fluents = None if self.fluent_values is None else list(self.fluent_values)
+            # as PDDLStream passes them: the predicate's name in lower case, then the values
+            fluents = None if self.fluent_values is None else [(str(f[0]).lower(), *f[1:]) for f in self.fluent_values]
             self._iterator = self.fn.calls(self.values, fluents)
         self.calls += 1
         try:

@@ -38,7 +38,7 @@ def test_a_fluent_test_is_called_with_the_state_of_each_step_that_needs_it(algor
     solution = solve(p, algorithm, max_time=60)
     assert solution.stats.status is Status.SOLVED
     replay(p, solution.plan)
-    assert frozenset({("Cooked", "b1")}) in seen  # the second clean, after the cook
+    assert frozenset({("cooked", "b1")}) in seen  # the second clean, after the cook (as PDDLStream: lower case)
 
 
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
