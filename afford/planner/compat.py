@@ -18,6 +18,15 @@ afford does not implement is named, not silently dropped:
   ``visualize``, ``bind``, ``use_unique``, ``max_failures``, ``debug``, ``hierarchy``;
 - refused with a :class:`PlannerError`: ``PlanConstraints(groups=...)`` and ``hint=True``, and
   any keyword PDDLStream does not have either.
+
+The stream language: streams and tests with ``:fluents`` are called with ``fluents=`` the
+state's facts of those predicates, as PDDLStream passes them (``('ontable', 'b2')``: the
+predicate in lower case, then the values), in the state of the plan step that needs them; a
+fluent test is called in every such state. Two limits remain (docs/pddlstream.md): a fluent
+stream that fails in one state is not offered again in another, so a plan that must first change
+the state (PDDLStream's fluent example at HEAD: pick b2 before b1) is not found; and a fluent
+result that passed in one state is a real fact in all, so the search may propose it where the
+plan check then refuses it (no wrong plan is returned; the solve may spend its budget).
 """
 
 from __future__ import annotations

@@ -120,12 +120,13 @@ def optimistic_layer(focused: Focused, facts: FactIndex, source: FactIndex) -> C
 
 
 def optimize(
-    engine: Engine, outcome: Outcome, costs: CostModel, *, memory_limit: str = "4G", max_shortcuts: int = MAX_SHORTCUTS
+    engine: Engine, outcome: Outcome, costs: CostModel, *, memory_limit: str = "4G", max_shortcuts: int | None = None
 ) -> Outcome:
     """A cheaper plan over the real facts and one optimistic layer than ``outcome``'s, if one
     exists and its streams work out (else ``outcome``, shortened by :func:`shorten` unless the
-    optimal search proved it optimal). ``max_shortcuts=0`` searches the real facts alone (the
-    behaviour before the layer, kept as an option)."""
+    optimal search proved it optimal). ``max_shortcuts`` (default :data:`MAX_SHORTCUTS`) of 0
+    searches the real facts alone (the behaviour before the layer, kept as an option)."""
+    max_shortcuts = MAX_SHORTCUTS if max_shortcuts is None else max_shortcuts
     if outcome.plan is None or not outcome.plan:
         return outcome
     if not math.isfinite(costs.plan_cost(outcome.plan)):
