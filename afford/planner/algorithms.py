@@ -409,14 +409,7 @@ class Focused:
                 if c > level:
                     capped = True
                     continue
-                ph_key = (key, call_index)
-                outputs = self._ph.get(ph_key)
-                if outputs is None:
-                    outputs = tuple(table.placeholder(spec.name) for _ in spec.outputs)
-                    self._ph[ph_key] = outputs
-                    in_roots = frozenset().union(*(engine.roots.get(n, frozenset()) for n in inputs))
-                    for o in outputs:
-                        engine.roots[o] = in_roots
+                outputs = self.placeholders_for(spec, inputs, call_index)
                 placeholders += len(outputs)
                 node = OptNode(spec, inputs, outputs, dom, call_index)
                 binding.update(zip(spec.outputs, outputs, strict=True))
@@ -428,6 +421,20 @@ class Focused:
                         producer[new] = node
                         queue.append(new)
         return Closure(db, producer, capped, placeholders)
+
+    def placeholders_for(self, spec: StreamSpec, inputs: tuple[str, ...], call_index: int | None) -> tuple[str, ...]:
+        """The placeholder outputs standing for call ``call_index`` of ``spec`` on ``inputs``
+        (made once), each with the roots of the inputs."""
+        ph_key = ((spec.name, inputs), call_index)
+        outputs = self._ph.get(ph_key)
+        if outputs is None:
+            engine = self.engine
+            outputs = tuple(engine.task.table.placeholder(spec.name) for _ in spec.outputs)
+            self._ph[ph_key] = outputs
+            in_roots = frozenset().union(*(engine.roots.get(n, frozenset()) for n in inputs))
+            for o in outputs:
+                engine.roots[o] = in_roots
+        return outputs
 
     def _add_real(self, db: FactIndex, spec: StreamSpec, inputs, outputs) -> list[Fact]:
         binding = dict(zip(spec.inputs, inputs, strict=True))

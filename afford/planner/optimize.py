@@ -85,7 +85,6 @@ def optimistic_layer(focused: Focused, facts: FactIndex, source: FactIndex) -> C
     (fed to no further stream): what one more call of a stream could add to a plan over the
     sampled values. A ``:fluents`` instance is called in the state of the step that uses it."""
     engine = focused.engine
-    table = engine.task.table
     db = FactIndex(facts)
     producer: dict[Fact, OptNode] = {}
     seen: set[tuple[str, tuple[str, ...]]] = set()
@@ -104,10 +103,7 @@ def optimistic_layer(focused: Focused, facts: FactIndex, source: FactIndex) -> C
                 call_index = inst.calls
             binding = dict(zip(spec.inputs, inputs, strict=True))
             dom = tuple(Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)) for a in spec.domain)
-            outputs = tuple(table.placeholder(spec.name) for _ in spec.outputs)
-            in_roots = frozenset().union(*(engine.roots.get(n, frozenset()) for n in inputs))
-            for o in outputs:
-                engine.roots[o] = in_roots
+            outputs = focused.placeholders_for(spec, inputs, call_index)
             placeholders += len(outputs)
             node = OptNode(spec, inputs, outputs, dom, call_index)
             binding.update(zip(spec.outputs, outputs, strict=True))
