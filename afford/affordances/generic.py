@@ -41,6 +41,8 @@ FEATURE_BANDWIDTH = 0.5
 KERNEL_MULTIPLIER = 0.3  # of each type's Scott factor: the per-type models' usual choice
 DEFAULT_SHARPEN = 32  # densest of 32 mixture draws (docs/generalization.md: the numbers that chose it)
 DEFAULT_FRAME = "features"
+DEFAULT_CONCENTRATION = 0.0
+DEFAULT_LOW_RELEASE = 1.0
 FRAMES = ("features", "params")
 GENERIC_FORMAT = "afford-generic-affordance-model/2"
 GENERIC_DIR = "generic"
@@ -86,12 +88,17 @@ class GenericModel:
     frame: str = DEFAULT_FRAME  # "features": params mapped by space.to_features; "params": as stored
     feature_bandwidth: float = FEATURE_BANDWIDTH
     kernel_multiplier: float = KERNEL_MULTIPLIER
+    concentration: float = DEFAULT_CONCENTRATION  # weight x spread**-concentration (see `spreads`)
+    low_release: float = DEFAULT_LOW_RELEASE  # the fraction of each type's lowest releases fitted
+    selection: Mapping[str, object] | None = None  # how the options were chosen (select_options)
 
     def __post_init__(self):
         if self.frame not in FRAMES:
             raise ValueError(f"unknown generic frame {self.frame!r} (choose from: {', '.join(FRAMES)})")
         if int(self.sharpen) < 1 or self.feature_bandwidth <= 0 or self.kernel_multiplier <= 0:
             raise ValueError("sharpen must be >= 1 and the bandwidths positive")
+        if self.concentration < 0 or not 0 < self.low_release <= 1:
+            raise ValueError("concentration must be >= 0 and low_release in (0, 1]")
 
     @property
     def space(self):
@@ -113,10 +120,25 @@ class GenericModel:
         s = self.type_features.std(axis=0)
         return np.where(s > 1e-9, s, 1.0)
 
+    def spreads(self) -> np.ndarray:
+        """Per type: the RMS scatter (m) of its successes' first two coordinates in the model's
+        frame (for the drop, the hand point relative to where the object came to rest). A type
+        whose landings scatter little is one whose fall is predictable from the hand alone."""
+        x = self._fitted()[:, :2]
+        out = np.empty(len(self.types))
+        for t in range(len(self.types)):
+            xt = x[self.type_index == t]
+            out[t] = math.sqrt(float(np.sum(xt.var(axis=0))))
+        return np.maximum(out, 1e-3)
+
     def weights(self, features: np.ndarray) -> np.ndarray:
-        """The mixture weight of each training type for an object with `features`."""
+        """The mixture weight of each training type for an object with `features`: closeness in
+        features, times spread**-concentration (concentration > 0 leans on the types whose
+        landings are predictable when the features do not single one out)."""
         z = (self.type_features - np.asarray(features, dtype=float)) / self._scale()
         logw = -0.5 * np.sum(z * z, axis=1) / self.feature_bandwidth**2
+        if self.concentration:
+            logw = logw - self.concentration * np.log(self.spreads())
         w = np.exp(logw - logw.max())
         return w / w.sum()
 
@@ -138,12 +160,28 @@ class GenericModel:
         object.__setattr__(self, "_chol", chol)
         return chol
 
+    def _rows(self) -> list[np.ndarray]:
+        """Per type: the indices of its rows (cached)."""
+        rows = self.__dict__.get("_type_rows")
+        if rows is None:
+            rows = [np.flatnonzero(self.type_index == t) for t in range(len(self.types))]
+            object.__setattr__(self, "_type_rows", rows)
+        return rows
+
+    def _inverse_kernels(self) -> list[np.ndarray]:
+        """Per type: the inverse of its kernel's Cholesky factor (cached)."""
+        inv = self.__dict__.get("_chol_inv")
+        if inv is None:
+            inv = [np.linalg.inv(c) for c in self._kernels()]
+            object.__setattr__(self, "_chol_inv", inv)
+        return inv
+
     def _mixture_draws(self, weights: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:
-        chol, x = self._kernels(), self._fitted()
+        chol, x, by_type = self._kernels(), self._fitted(), self._rows()
         types = rng.choice(len(self.types), size=n, p=weights)
         out = np.empty((n, x.shape[1]))
         for k, t in enumerate(types):
-            rows = np.flatnonzero(self.type_index == t)
+            rows = by_type[t]
             row = x[rows[int(rng.integers(rows.size))]]
             out[k] = row + chol[t] @ rng.standard_normal(row.size)
         angular = np.array(self.space.angular)
@@ -158,10 +196,13 @@ class GenericModel:
         angular = np.array(self.space.angular)
         z = np.atleast_2d(np.asarray(z, dtype=float))
         terms = np.full((len(self.types), z.shape[0]), -np.inf)
+        rows = self._rows()
         for t in np.flatnonzero(w > 1e-12):
-            diff = z[:, None, :] - x[self.type_index == t][None, :, :]
+            diff = z[:, None, :] - x[rows[t]][None, :, :]
             diff[..., angular] = wrap_angle(diff[..., angular])
-            u = np.linalg.solve(chol[t], diff.reshape(-1, diff.shape[-1]).T).T.reshape(diff.shape)
+            # L^-1 diff as a product with the triangular inverse: np.linalg.solve on the whole
+            # (draws x points) block was 85% of a generic held-out trial's time
+            u = diff @ self._inverse_kernels()[t].T
             logk = -0.5 * np.sum(u * u, axis=-1) - np.sum(np.log(np.diag(chol[t])))
             top = logk.max(axis=1)
             terms[t] = np.log(w[t]) + top + np.log(np.mean(np.exp(logk - top[:, None]), axis=1))
@@ -185,15 +226,22 @@ class GenericModel:
 def fit_generic(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndarray]], *, seed: int,
                 budget: Mapping[str, int] | None = None, sharpen: int = DEFAULT_SHARPEN,
                 frame: str = DEFAULT_FRAME, feature_bandwidth: float = FEATURE_BANDWIDTH,
-                kernel_multiplier: float = KERNEL_MULTIPLIER) -> GenericModel:
+                kernel_multiplier: float = KERNEL_MULTIPLIER,
+                concentration: float = DEFAULT_CONCENTRATION, low_release: float = DEFAULT_LOW_RELEASE,
+                selection: Mapping[str, object] | None = None) -> GenericModel:
     """One generic model from `per_type`: type -> (its perceived features, its successes (n, d),
     in the action space's parameters, as Collection.successes() gives them). Types with too few
     successes for a kernel are left out (they teach nothing to draw). The stored `params` are the
-    parameters with the pivot's part taken out (PIVOT_RELATIVE)."""
+    parameters with the pivot's part taken out (PIVOT_RELATIVE). `low_release` < 1 keeps only that
+    fraction of each type's successes with the lowest release (dz; actions with no dz keep all):
+    the mixture is then conditioned on low releases, where a fall has least time to scatter."""
     d = SPACES[action].dimension
+    dz = SPACES[action].params.index("dz") if "dz" in SPACES[action].params else None
     kept = [(t, np.asarray(f, float), np.asarray(x, float).reshape(-1, d))
             for t, (f, x) in per_type.items()
             if np.asarray(x).reshape(-1, d).shape[0] >= min_points(d)]
+    if dz is not None and low_release < 1:
+        kept = [(t, f, _lowest(x, dz, low_release, min_points(d))) for t, f, x in kept]
     if not kept:
         raise ModelError(f"generic {action} model: no training type has {min_points(d)} successes")
     if action in PIVOT_RELATIVE:
@@ -210,7 +258,18 @@ def fit_generic(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndarray
         frame=frame,
         feature_bandwidth=float(feature_bandwidth),
         kernel_multiplier=float(kernel_multiplier),
+        concentration=float(concentration),
+        low_release=float(low_release),
+        selection=selection,
     )
+
+
+def _lowest(x: np.ndarray, column: int, fraction: float, least: int) -> np.ndarray:
+    """The rows of `x` with the lowest `column`: ceil(fraction n) of them, at least `least`, in
+    their original order (a stable choice: ties keep the earlier rows)."""
+    k = min(len(x), max(least, math.ceil(fraction * len(x))))
+    keep = np.sort(np.argsort(x[:, column], kind="stable")[:k])
+    return x[keep]
 
 
 def leave_one_out(types: Sequence[str]) -> list[tuple[str, tuple[str, ...]]]:
@@ -239,7 +298,9 @@ def save_generic(model: GenericModel, models_dir: Path) -> tuple[Path, Path]:
         "features": list(FEATURES), "parameters": list(model.space.params),
         "feature_bandwidth": model.feature_bandwidth, "kernel_multiplier": model.kernel_multiplier,
         "pivot_relative": model.action in PIVOT_RELATIVE, "sharpen": int(model.sharpen),
-        "frame": model.frame,
+        "frame": model.frame, "concentration": model.concentration,
+        "low_release": model.low_release,
+        **({"selection": model.selection} if model.selection is not None else {}),
         "points": int(model.params.shape[0]), "seed": model.seed,
         "budget": {k: int(v) for k, v in sorted(model.budget.items())},
         "interactions": model.interactions,
@@ -268,7 +329,10 @@ def read_generic(models_dir: Path, action: str) -> GenericModel:
                         {str(k): int(v) for k, v in meta["budget"].items()},
                         sharpen=int(meta["sharpen"]), frame=str(meta["frame"]),
                         feature_bandwidth=float(meta["feature_bandwidth"]),
-                        kernel_multiplier=float(meta["kernel_multiplier"]))
+                        kernel_multiplier=float(meta["kernel_multiplier"]),
+                        concentration=float(meta.get("concentration", 0.0)),
+                        low_release=float(meta.get("low_release", 1.0)),
+                        selection=meta.get("selection"))
 
 
 def load_generic(models_dir: Path, actions: Sequence[str] | None = None) -> dict[str, GenericModel]:
@@ -283,3 +347,55 @@ def weight_entropy(model: GenericModel, features: np.ndarray) -> float:
     w = model.weights(features)
     w = w[w > 0]
     return float(math.exp(-np.sum(w * np.log(w))))
+
+
+SELECTION_CANDIDATES: tuple[dict, ...] = tuple(
+    {"feature_bandwidth": fb, "concentration": c, "low_release": q}
+    for q in (1.0, 0.25) for c in (0.0, 2.0) for fb in (0.5, 2.0, 16.0))
+"""The options :func:`select_options` chooses among by leave-one-type-out validation: the feature
+bandwidth (0.5 copies the nearest type; 16 weighs them nearly alike), the concentration weight
+(0: closeness only; 2: also lean on the types whose landings scatter least) and the fraction of
+each type's lowest releases fitted (1: all; 0.25: the lowest quarter). The first is the
+model before selection (FEATURE_BANDWIDTH, no concentration): it wins ties."""
+
+
+def selection_fits(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndarray]],
+                   candidates: Sequence[Mapping[str, object]] = SELECTION_CANDIDATES, *, seed: int,
+                   ) -> list[tuple[int, str, GenericModel]]:
+    """The validation models of :func:`select_options`: (candidate index, held-out type, the model
+    with that candidate's options fitted on every *other* type of `per_type`), for each candidate
+    and each type. Whoever runs them measures each on its held-out type (counted trials)."""
+    out = []
+    for c, options in enumerate(candidates):
+        for held, train in leave_one_out(list(per_type)):
+            others = {t: per_type[t] for t in train}
+            try:
+                out.append((c, held, fit_generic(action, others, seed=seed, **options)))
+            except ModelError:  # no other type has enough successes: nothing to validate
+                continue
+    return out
+
+
+def select_options(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndarray]],
+                   results: Mapping[tuple[int, str], tuple[int, int]],
+                   candidates: Sequence[Mapping[str, object]] = SELECTION_CANDIDATES, *, seed: int,
+                   budget: Mapping[str, int] | None = None) -> GenericModel:
+    """The generic model over all of `per_type` with the candidate options whose validation models
+    (:func:`selection_fits`) succeeded most often on their held-out types, pooled over the types:
+    `results` maps (candidate index, held type) -> (successes, trials). Why leave-one-type-out:
+    the model is for types it never saw, so its options are chosen by how it does on a type left
+    out of its training, never on the objects it is reported on. Ties go to the earlier candidate.
+    Every validation trial is added to the budget ("selection") and the table to the file."""
+    wins = np.zeros(len(candidates), dtype=int)
+    tried = np.zeros(len(candidates), dtype=int)
+    for (c, _), (s, n) in sorted(results.items()):
+        wins[c] += int(s)
+        tried[c] += int(n)
+    rate = np.where(tried > 0, wins / np.maximum(tried, 1), -1.0)
+    chosen = int(np.argmax(rate))
+    record = {"rule": "leave-one-type-out held-out success, pooled over the training types",
+              "candidates": [dict(sorted((k, float(v)) for k, v in o.items())) for o in candidates],
+              "successes": wins.tolist(), "trials": tried.tolist(), "chosen": chosen}
+    spent = {**dict(budget or {}), "selection": int(tried.sum())}
+    return fit_generic(action, per_type, seed=seed, budget=spent, selection=record,
+                       **candidates[chosen])

@@ -35,7 +35,14 @@ from pathlib import Path
 
 import numpy as np
 
-from afford.affordances.generic import fit_generic, leave_one_out, perceived_features
+from afford.affordances.generic import (
+    SELECTION_CANDIDATES,
+    fit_generic,
+    leave_one_out,
+    perceived_features,
+    select_options,
+    selection_fits,
+)
 from afford.affordances.learning import (
     DEFAULT_ATTEMPTS,
     DEFAULT_ENOUGH,
@@ -61,7 +68,13 @@ VARIANTS: dict[str, dict] = {
     "generic-k01-s128": {"kernel_multiplier": 0.1, "sharpen": 128},
     "generic-fb1": {"feature_bandwidth": 1.0},
     "generic-fb025": {"feature_bandwidth": 0.25},
+    "generic-fb1000": {"feature_bandwidth": 1000.0},  # every type weighted alike
+    **{f"generic-fb{o['feature_bandwidth']:g}-c{o['concentration']:g}-q{o['low_release']:g}": dict(o)
+       for o in SELECTION_CANDIDATES},  # each candidate of the leave-one-type-out selection
 }
+SELECTED = "generic-selected"
+"""The sampler row of the model whose options leave-one-type-out validation on its own training
+types chose (--select-trials): what `afford learn --generic` would ship with selection on."""
 DEFAULT_VARIANTS = ("generic", "generic-plain")
 FIELDS = ("split", "object_type", "action", "sampler", "successes", "trials", "rate", "low", "high",
           "collection_successes", "attempts", "interactions", "training_types")
@@ -135,10 +148,59 @@ def generic_models(training: Sequence[Training], action: str, *, seed: int,
     return {v: fit_generic(action, per_type, seed=seed, budget=budget, **VARIANTS[v]) for v in variants}
 
 
+SELECT_PURPOSE = "select-generic"  # the stream of the generic options' validation trials
+GENERIC_BATCH = 1
+"""Draws per generic resample call in this benchmark's trials. A held-out trial uses the first
+draw only, and each draw is the densest of 32 scored under every training type: with the
+sampler's default 16 a trial spent 15 of 16 draws' scoring for nothing (0.15 s against the
+simulation's 0.01 s). 16 keeps the numbers of the runs before 2026-12-20 (same distribution,
+other draws)."""
+
+
+def _select_trial(args) -> tuple[tuple[int, str], tuple[int, int]]:
+    from afford.affordances.evaluation import held_out_success
+    from afford.affordances.learned import GenericSampler
+
+    c, held, action, model, trials, seed, batch = args
+    world = WorldConfig()
+    sampler = GenericSampler({}, world, generic={action: model}, batch=batch)
+    r = held_out_success(sampler, load_catalogue(), held, action, trials=trials, seed=seed,
+                         world=world, purpose=SELECT_PURPOSE)
+    return (c, held), (r.successes, r.trials)
+
+
+def selected_model(training: Sequence[Training], action: str, *, seed: int, pool, trials: int,
+                   batch: int = GENERIC_BATCH, leave_out: str | None = None):
+    """The generic `action` model over `training` (without `leave_out`) whose options were chosen
+    by leave-one-type-out validation on those training types only (`trials` counted trials per
+    candidate and type, stream SELECT_PURPOSE): `leave_out` is never trained on nor validated on."""
+    per_type = {t.object_type: (t.features, t.successes) for t in training
+                if t.action == action and t.object_type != leave_out}
+    budget = {"collection": sum(t.attempts for t in training
+                                if t.action == action and t.object_type != leave_out)}
+    fits = selection_fits(action, per_type, seed=seed)
+    results = dict(pool.map(_select_trial, [(c, h, action, m, trials, seed, batch) for c, h, m in fits]))
+    return select_options(action, per_type, results, seed=seed, budget=budget)
+
+
+def selection_rows(split: str, held: str, model) -> list[dict]:
+    """One row per candidate of a selected model's choice (what the validation measured)."""
+    sel = model.selection
+    return [{"split": split, "held_out": held, "action": model.action,
+             "candidate": ",".join(f"{k}={v:g}" for k, v in o.items()),
+             "successes": s, "trials": n, "rate": f"{s / n:.3f}" if n else "",
+             "chosen": int(k == sel["chosen"])}
+            for k, (o, s, n) in enumerate(zip(sel["candidates"], sel["successes"], sel["trials"],
+                                              strict=True))]
+
+
+SELECTION_FIELDS = ("split", "held_out", "action", "candidate", "successes", "trials", "rate", "chosen")
+
+
 def measure_cell(split: str, object_type: str, action: str, generic: Mapping[str, object], *,
                  trials: int, seed: int, indices: Sequence[int] = UNSEEN_INDICES,
                  attempts: int = DEFAULT_ATTEMPTS, select_trials: int = DEFAULT_SELECT_TRIALS,
-                 baselines: bool = True) -> list[dict]:
+                 baselines: bool = True, batch: int = GENERIC_BATCH) -> list[dict]:
     """One row per sampler: held-out success of `object_type` at `action` for hand, careful, the
     per-type model learned on it (the default budget unless `attempts` / `select_trials` say) and
     each generic model in `generic` (`baselines` False: the generic models only, no learning)."""
@@ -160,7 +222,7 @@ def measure_cell(split: str, object_type: str, action: str, generic: Mapping[str
         samplers = {"hand": HandSampler(world), "careful": CarefulSampler(world),
                     "learned": LearnedSampler({(object_type, action): model}, world)}
     for name, g in generic.items():
-        samplers[name] = GenericSampler({}, world, generic={action: g})
+        samplers[name] = GenericSampler({}, world, generic={action: g}, batch=batch)
     rows = []
     for name, sampler in samplers.items():
         r = held_out_success(sampler, catalogue, object_type, action, trials=trials, seed=seed,
@@ -293,9 +355,12 @@ def _write(path: Path, fields: Sequence[str], rows: Sequence[dict]) -> None:
 def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: Sequence[str] = ACTIONS,
         splits: Sequence[str] = SPLITS, types: Sequence[str] | None = None,
         unseen: Sequence[int] = UNSEEN_INDICES, variants: Sequence[str] = DEFAULT_VARIANTS,
-        cache: Path | None = None, baselines: bool = True, echo=None) -> list[dict]:
+        cache: Path | None = None, baselines: bool = True, select_trials: int = 0,
+        batch: int = GENERIC_BATCH, echo=None) -> list[dict]:
     """Measure every cell (see the module's doc) and write the CSVs in `out`; returns the rows.
-    `types` restricts both splits to those names (unseen ones are random_NNN of `unseen`)."""
+    `types` restricts both splits to those names (unseen ones are random_NNN of `unseen`).
+    `select_trials` > 0 adds the SELECTED model (its options chosen by leave-one-type-out on its
+    own training types, that many trials per candidate and type; OUT/selection.csv)."""
     unknown = sorted(set(variants) - set(VARIANTS))
     if unknown:
         raise ValueError(f"unknown generic variants {unknown} (choose from: {', '.join(VARIANTS)})")
@@ -308,13 +373,25 @@ def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: 
     out.mkdir(parents=True, exist_ok=True)
     method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
     rows: list[dict] = []
-    kwargs = dict(trials=trials, seed=seed, indices=tuple(unseen), baselines=baselines)
+    kwargs = dict(trials=trials, seed=seed, indices=tuple(unseen), baselines=baselines, batch=batch)
+    chosen: list[dict] = []
+
+    def with_selected(models: dict, split: str, action: str, leave_out: str | None) -> dict:
+        if select_trials <= 0:
+            return models
+        m = selected_model(training, action, seed=seed, pool=pool, trials=select_trials, batch=batch,
+                           leave_out=leave_out)
+        chosen.extend(selection_rows(split, leave_out or "-", m))
+        _write(out / "selection.csv", SELECTION_FIELDS, chosen)
+        return {**models, SELECTED: m}
+
     with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context(method)) as pool:
         training = training_data(train_types, actions, seed=seed, pool=pool, cache=cache)
         tasks = []
         if "unseen" in splits:
             for action in actions:
-                models = generic_models(training, action, seed=seed, variants=variants)
+                models = with_selected(generic_models(training, action, seed=seed, variants=variants),
+                                       "unseen", action, None)
                 tasks += [("unseen", t, action, models, kwargs) for t in unseen_names
                           if wanted is None or t in wanted]
         if "leave-one-out" in splits:
@@ -322,8 +399,9 @@ def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: 
                 if wanted is not None and held not in wanted:
                     continue
                 for action in actions:
-                    models = generic_models(training, action, seed=seed, variants=variants,
-                                            leave_out=held)
+                    models = with_selected(generic_models(training, action, seed=seed,
+                                                          variants=variants, leave_out=held),
+                                           "leave-one-out", action, held)
                     tasks.append(("leave-one-out", held, action, models, kwargs))
         for result in pool.map(_cell, tasks):
             rows += result
@@ -351,6 +429,11 @@ def main(argv=None) -> int:
                     help=f"generic variants to measure besides the default ({', '.join(VARIANTS)})")
     ap.add_argument("--cache", type=Path, default=None,
                     help="keep the catalogue's training collections here between runs")
+    ap.add_argument("--select-trials", type=int, default=0,
+                    help=f"also measure {SELECTED}: options chosen by leave-one-type-out on the "
+                         "training types, this many counted trials per candidate and type (0: off)")
+    ap.add_argument("--generic-batch", type=int, default=GENERIC_BATCH,
+                    help="draws per generic resample call (16: the runs before 2026-12-20)")
     ap.add_argument("--generic-only", action="store_true",
                     help="measure only the generic variants (no per-type learning, hand or careful)")
     ap.add_argument("--tables", type=Path, nargs="+", default=None,
@@ -372,7 +455,7 @@ def main(argv=None) -> int:
     rows = run(out=a.out, trials=a.trials, seed=a.seed, jobs=a.jobs, actions=tuple(a.actions.split(",")),
                splits=tuple(a.splits.split(",")), types=a.types.split(",") if a.types else None,
                unseen=UNSEEN_INDICES[: a.unseen], variants=tuple(a.variants.split(",")), cache=a.cache,
-               baselines=not a.generic_only,
+               baselines=not a.generic_only, select_trials=a.select_trials, batch=a.generic_batch,
                echo=lambda line: print(line, flush=True))
     print(type_table(rows))
     print()

@@ -172,3 +172,71 @@ def test_hidden_physics_does_not_reach_the_features_of_an_object_perceived_in_th
     moved = Catalogue(objects={**catalogue.objects, "cube": gripped}, furniture=catalogue.furniture)
     c = dict(zip(FEATURES, perceived_features(perceived_type(moved, "cube", world)), strict=True))
     assert c["pivot_x"] == pytest.approx(0.03, abs=1e-3)
+
+
+def _two_landings():
+    """Two types perceived alike: one lands where it is released (tight), one scatters widely."""
+    rng = np.random.default_rng(0)
+    f = perceived_features(_obj(pivot=(0.0, 0.0, 0.0)))
+    tight = rng.normal(size=(60, 4)) * [0.005, 0.005, 0.01, 0.05] + [-0.5, 0.0, 0.0, 0.8]
+    wide = rng.normal(size=(60, 4)) * [0.15, 0.15, 0.01, 0.05] + [-0.5, 0.0, 0.0, 0.8]
+    return f, {"tight": (f, tight), "wide": (f, wide)}
+
+
+def test_concentration_leans_on_the_type_whose_landings_scatter_least():
+    f, data = _two_landings()
+    plain = fit_generic("drop", data, seed=0)
+    leaning = fit_generic("drop", data, seed=0, concentration=1.0)
+    assert plain.weights(f) == pytest.approx([0.5, 0.5])
+    spread = leaning.spreads()
+    assert spread[0] < spread[1] / 10
+    w = leaning.weights(f)
+    assert w[0] == pytest.approx(spread[1] / (spread[0] + spread[1]))
+    with pytest.raises(ValueError):
+        fit_generic("drop", data, seed=0, concentration=-1.0)
+
+
+def test_selection_validates_each_candidate_on_types_left_out_of_its_training():
+    f, data = _two_landings()
+    data["third"] = (f + 0.1, data["tight"][1])
+    fits = generic.selection_fits("drop", data, generic.SELECTION_CANDIDATES[:2], seed=0)
+    assert [(c, held) for c, held, _ in fits] == [(c, t) for c in (0, 1) for t in data]
+    for c, held, model in fits:
+        assert held not in model.types and len(model.types) == 2
+        assert model.feature_bandwidth == generic.SELECTION_CANDIDATES[c]["feature_bandwidth"]
+
+
+def test_selection_keeps_the_best_pooled_candidate_counts_its_trials_and_writes_why(tmp_path):
+    f, data = _two_landings()
+    cands = ({"feature_bandwidth": 0.5, "concentration": 0.0}, {"feature_bandwidth": 4.0, "concentration": 1.0},
+             {"feature_bandwidth": 2.0, "concentration": 0.0})
+    results = {(0, "tight"): (3, 10), (0, "wide"): (4, 10), (1, "tight"): (9, 10), (1, "wide"): (2, 10),
+               (2, "tight"): (5, 10), (2, "wide"): (6, 10)}
+    model = generic.select_options("drop", data, results, cands, seed=0, budget={"collection": 300})
+    # 7, 11 and 11 of 20: the tie between the last two goes to the earlier one
+    assert model.selection["successes"] == [7, 11, 11] and model.selection["trials"] == [20, 20, 20]
+    assert model.selection["chosen"] == 1 and (model.feature_bandwidth, model.concentration) == (4.0, 1.0)
+    assert model.budget == {"collection": 300, "selection": 60} and model.interactions == 360
+    assert model.types == ("tight", "wide")  # the chosen options fitted on every type
+    for sub in ("a", "b"):
+        save_generic(generic.select_options("drop", data, results, cands, seed=0,
+                                            budget={"collection": 300}), tmp_path / sub)
+    assert (tmp_path / "a/generic/drop.json").read_bytes() == (tmp_path / "b/generic/drop.json").read_bytes()
+    back = load_generic(tmp_path / "a", ["drop"])["drop"]
+    assert back.selection == model.selection and back.concentration == model.concentration
+
+
+def test_low_release_fits_only_each_types_lowest_releases():
+    rng = np.random.default_rng(0)
+    f = perceived_features(_obj(pivot=(0.0, 0.0, 0.0)))
+    x = np.c_[rng.normal(size=(80, 3)) * 0.01 + [-0.5, 0.0, 0.0], rng.uniform(0.6, 1.2, 80)]
+    full = fit_generic("drop", {"a": (f, x)}, seed=0)
+    low = fit_generic("drop", {"a": (f, x)}, seed=0, low_release=0.25)
+    assert full.params.shape[0] == 80 and low.params.shape[0] == 20
+    assert low.params[:, 3].max() <= np.sort(x[:, 3])[19] + 1e-12
+    assert np.all(low.sample(f, 50, rng=np.random.default_rng(1))[:, 3] < 0.85)
+    # a type with few successes keeps enough for a kernel
+    few = fit_generic("drop", {"a": (f, x[:12])}, seed=0, low_release=0.25)
+    assert few.params.shape[0] >= generic.min_points(4)
+    with pytest.raises(ValueError):
+        fit_generic("drop", {"a": (f, x)}, seed=0, low_release=0.0)

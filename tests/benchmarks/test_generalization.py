@@ -71,3 +71,21 @@ def test_generic_only_cells_learn_nothing_and_match_the_full_cells_generic_rows(
     full = measure_cell("unseen", name, "drop", {"generic": models["generic"]}, attempts=30,
                         select_trials=3, **kwargs)
     assert full[-1]["successes"] == rows[0]["successes"]
+
+
+class _Serial:
+    map = staticmethod(lambda fn, items: list(map(fn, items)))
+
+
+def test_the_selected_model_never_trains_or_validates_on_the_held_out_type():
+    from afford.affordances.generic import SELECTION_CANDIDATES
+
+    model = gen.selected_model(_training(), "drop", seed=0, pool=_Serial(), trials=1, leave_out="plank")
+    assert model.types == ("cube", "brick")
+    # every candidate validated once on each of the two other types, and those trials counted
+    assert model.budget == {"collection": 100 + 102, "selection": 2 * len(SELECTION_CANDIDATES)}
+    assert model.selection["trials"] == [2] * len(SELECTION_CANDIDATES)
+    rows = gen.selection_rows("leave-one-out", "plank", model)
+    assert len(rows) == len(SELECTION_CANDIDATES) and sum(r["chosen"] for r in rows) == 1
+    again = gen.selected_model(_training(), "drop", seed=0, pool=_Serial(), trials=1, leave_out="plank")
+    assert again.selection == model.selection
