@@ -8,8 +8,9 @@ mesh: a type no model saw gets the same treatment as any other.
 
 The model is a mixture of the training types' KDEs (their successes, each type's kernel a
 multiple of Scott's factor), weighted by how close each type's features are to the queried
-object's: w_t = exp(-|(f_t - f) / s|^2 / (2 h^2)), with s each feature's spread over the
-training types and h = `feature_bandwidth`. Sampling picks a type by weight, one of its successes
+object's and by how little its landings scatter: w_t = exp(-|(f_t - f) / s|^2 / (2 h^2)) *
+spread_t^-c, with s each feature's spread over the training types, h = `feature_bandwidth` and
+c = `concentration` (both chosen by leave-one-type-out validation, :func:`select_options`). Sampling picks a type by weight, one of its successes
 at random and adds its kernel's noise; angles are wrapped. Like the per-type model, each draw is
 the densest of `sharpen` such draws under the mixture's own density (DEFAULT_SHARPEN), and the
 mixture lives in the action space's feature frame (`space.to_features`, the drop's hand point;
@@ -37,11 +38,16 @@ from afford.scene import ObjectState
 FEATURES = ("half_x", "half_y", "half_z", "shape_box", "shape_cylinder", "shape_mesh",
             "pivot_x", "pivot_y", "pivot_z")
 SHAPES = ("box", "cylinder", "mesh")
-FEATURE_BANDWIDTH = 0.5
+FEATURE_BANDWIDTH = 16.0
+"""Chosen, with DEFAULT_CONCENTRATION, by leave-one-type-out validation on the 18 catalogue types
+(:func:`select_options`, 30 trials a candidate and type, seed 0: 0.459 of 540 validation drops
+against 0.341 for the first passes' 0.5; docs/generalization.md, 2026-12-20). At 16 the types are
+weighted nearly alike: pooling beat copying the nearest type in perceived features."""
+OLD_OPTIONS = {"feature_bandwidth": 0.5, "concentration": 0.0}  # the defaults before 2026-12-20
 KERNEL_MULTIPLIER = 0.3  # of each type's Scott factor: the per-type models' usual choice
 DEFAULT_SHARPEN = 32  # densest of 32 mixture draws (docs/generalization.md: the numbers that chose it)
 DEFAULT_FRAME = "features"
-DEFAULT_CONCENTRATION = 0.0
+DEFAULT_CONCENTRATION = 2.0
 DEFAULT_LOW_RELEASE = 1.0
 FRAMES = ("features", "params")
 GENERIC_FORMAT = "afford-generic-affordance-model/2"
@@ -356,7 +362,7 @@ SELECTION_CANDIDATES: tuple[dict, ...] = tuple(
 bandwidth (0.5 copies the nearest type; 16 weighs them nearly alike), the concentration weight
 (0: closeness only; 2: also lean on the types whose landings scatter least) and the fraction of
 each type's lowest releases fitted (1: all; 0.25: the lowest quarter). The first is the
-model before selection (FEATURE_BANDWIDTH, no concentration): it wins ties."""
+model before selection (OLD_OPTIONS): it wins ties."""
 
 
 def selection_fits(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndarray]],

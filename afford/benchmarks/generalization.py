@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from afford.affordances.generic import (
+    OLD_OPTIONS,
     SELECTION_CANDIDATES,
     fit_generic,
     leave_one_out,
@@ -60,15 +61,16 @@ SPLITS = ("unseen", "leave-one-out")
 BASELINES = ("hand", "careful", "learned")
 VARIANTS: dict[str, dict] = {
     "generic": {},  # the shipped defaults (afford.affordances.generic)
-    "generic-plain": {"sharpen": 1, "frame": "params"},  # the first pass: no sharpening, agent frame
+    "generic-plain": {**OLD_OPTIONS, "sharpen": 1, "frame": "params"},  # the first pass: no sharpening, agent frame
     "generic-s1": {"sharpen": 1},  # hand-point frame, no sharpening
     "generic-s8": {"sharpen": 8},
     "generic-s128": {"sharpen": 128},
     "generic-k01": {"kernel_multiplier": 0.1},
     "generic-k01-s128": {"kernel_multiplier": 0.1, "sharpen": 128},
-    "generic-fb1": {"feature_bandwidth": 1.0},
-    "generic-fb025": {"feature_bandwidth": 0.25},
-    "generic-fb1000": {"feature_bandwidth": 1000.0},  # every type weighted alike
+    "generic-fb1": {"feature_bandwidth": 1.0, "concentration": 0.0},
+    "generic-fb025": {"feature_bandwidth": 0.25, "concentration": 0.0},
+    "generic-fb1000": {"feature_bandwidth": 1000.0, "concentration": 0.0},  # every type weighted alike
+    "generic-old": dict(OLD_OPTIONS),  # the defaults before 2026-12-20 (fb 0.5, no concentration)
     **{f"generic-fb{o['feature_bandwidth']:g}-c{o['concentration']:g}-q{o['low_release']:g}": dict(o)
        for o in SELECTION_CANDIDATES},  # each candidate of the leave-one-type-out selection
 }

@@ -47,7 +47,7 @@ def test_features_are_invariant_to_the_objects_pose_and_see_its_pivot_and_shape(
     assert named["shape_box"] == 0.0
 
 
-def _model():
+def _model(**options):
     rng = np.random.default_rng(0)
     near = perceived_features(_obj(pivot=(-0.17, 0, 0)))
     far = perceived_features(_obj(half=(0.05, 0.05, 0.05), pivot=(0, 0, 0)))
@@ -55,17 +55,27 @@ def _model():
         "plank": (near, rng.normal(size=(40, 4)) * 0.01 + [-0.4, 0, 0, 0.8]),
         "cube": (far, rng.normal(size=(40, 4)) * 0.01 + [-0.6, 0, 0, 0.8]),
         "rare": (far, np.zeros((2, 4))),  # too few successes: left out
-    }, seed=0, budget={"collection": 600})
+    }, seed=0, budget={"collection": 600}, **options)
 
 
 def test_draws_follow_the_nearest_training_types_features():
-    model = _model()
+    model = _model(**generic.OLD_OPTIONS)  # a narrow feature bandwidth: the nearest type
     assert model.types == ("plank", "cube") and model.interactions == 600
     rng = np.random.default_rng(1)
     plank_like = model.sample(perceived_features(_obj(pivot=(-0.16, 0, 0))), 200, rng=rng)
     cube_like = model.sample(perceived_features(_obj(half=(0.05, 0.05, 0.05), pivot=(0, 0, 0))), 200, rng=rng)
     assert np.median(plank_like[:, 0]) == pytest.approx(-0.4, abs=0.02)
     assert np.median(cube_like[:, 0]) == pytest.approx(-0.6, abs=0.02)
+
+
+def test_the_default_feature_bandwidth_pools_the_training_types():
+    # the leave-one-type-out choice (16): features a plank's or a cube's apart weigh nearly alike
+    near, far = perceived_features(_obj(pivot=(-0.17, 0, 0))), perceived_features(_obj(half=(0.05,) * 3))
+    plain = _model(concentration=0.0)
+    assert plain.feature_bandwidth == generic.FEATURE_BANDWIDTH == 16.0
+    for f in (near, far):
+        assert plain.weights(f) == pytest.approx([0.5, 0.5], abs=0.01)
+    assert _model(**generic.OLD_OPTIONS).weights(far)[1] > 0.99
 
 
 def test_the_generic_sampler_serves_a_type_no_model_saw():
@@ -185,7 +195,7 @@ def _two_landings():
 
 def test_concentration_leans_on_the_type_whose_landings_scatter_least():
     f, data = _two_landings()
-    plain = fit_generic("drop", data, seed=0)
+    plain = fit_generic("drop", data, seed=0, concentration=0.0)
     leaning = fit_generic("drop", data, seed=0, concentration=1.0)
     assert plain.weights(f) == pytest.approx([0.5, 0.5])
     spread = leaning.spreads()
