@@ -12,6 +12,10 @@
    named in `--variants`).
 3. **Leave-one-type-out split.** For each catalogue type: the same samplers, the generic model
    fitted on every *other* catalogue type.
+4. **`--select-trials M`** adds `generic-selected`: the generic model whose options
+   (afford.affordances.generic.SELECTION_CANDIDATES) leave-one-type-out validation on its own
+   training types chose, M counted trials per candidate and type (nested in the leave-one-out
+   split: the held-out type is neither trained nor validated on); OUT/selection.csv.
 
 Writes `OUT/generalization.csv` (one row per split, type, action and sampler, with the count of
 successes and trials), `OUT/summary.csv` (per split and action: pooled rates, the generic /
