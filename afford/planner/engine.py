@@ -15,7 +15,7 @@ from afford.planner.logic import And, Atom, Fact, Formula, to_pddl
 from afford.planner.problem import Task
 from afford.planner.solution import Stats, StreamStats
 from afford.planner.streams import StreamInstance, StreamSpec
-from afford.planner.writer import PLACEHOLDER, domain_text
+from afford.planner.writer import PLACEHOLDER, REAL, domain_text
 
 log = logging.getLogger("afford.planner")
 
@@ -292,9 +292,10 @@ class Engine:
         if limit is not None and self.stats.search_calls >= limit:
             raise BudgetSpent(f"max_search_calls={limit} searches made")
         facts = list(facts)
-        text = self.problem_text(facts)
+        domain = self.domain_text(facts)
+        text = self.problem_text(facts, real=f"(not ({REAL} " in domain)
         self.stats.search_calls += 1
-        result = self.backend.search(self.domain_text(facts), text, time_limit=self.remaining())
+        result = self.backend.search(domain, text, time_limit=self.remaining())
         if self.compiler is not None:
             result = self.compiler.map_result(result)
         self.stats.search_time += result.time
@@ -306,19 +307,26 @@ class Engine:
     def domain_text(self, facts: list[Fact]) -> str:
         """The search domain for a problem over ``facts``: only the actions and axioms that can
         apply to them (``analysis.relevant_domain``), printed once per set of predicates."""
-        if self.compiler is not None:  # a compiled skeleton: its whole domain, printed once
+        compiler = self.compiler
+        if compiler is not None and compiler.skeletons is not None:  # its whole domain, printed once
             if self._domain_text is None:
-                self._domain_text = self.compiler.domain_text(self.task.domain, self.test_predicates)
+                self._domain_text = compiler.domain_text(self.task.domain, self.test_predicates)
             return self._domain_text
+        # solve() always sets a compiler; without skeletons it only adds costs, which the pruned
+        # domain keeps (taking its whole domain here lost the pruning: Task 3's translator
+        # grounded the cabinet actions in rooms without cabinets)
         present = frozenset(f.predicate for f in facts)
         text = self._domain_texts.get(present)
         if text is None:
             domain = relevant_domain(self.task.domain, present, self.test_predicates)
-            text = domain_text(domain, self.test_predicates)
+            costs = compiler is not None and compiler.uses_costs
+            text = domain_text(domain, self.test_predicates, costs=costs)
             self._domain_texts[present] = text
         return text
 
-    def problem_text(self, facts: Iterable[Fact]) -> str:
+    def problem_text(self, facts: Iterable[Fact], *, real: bool = False) -> str:
+        """The problem over ``facts``; with ``real``, the ``real-value`` fact of every value that
+        is not a placeholder (a domain with tests under a negation needs them: see the writer)."""
         domain = self.task.domain
         init = [f for f in facts if f.predicate in domain.predicates]
         objects: dict[str, None] = {}
@@ -335,6 +343,9 @@ class Engine:
             typ = self.task.object_types.get(o, "object")
             decls.append(o if not domain.typed else f"{o} - {typ}")
         init += [Fact(PLACEHOLDER, (o,)) for o in objects if table.is_placeholder(o)]
+        if real:
+            init += [Fact(REAL, (o,)) for o in {**objects, **dict.fromkeys(domain.constants)}
+                     if not table.is_placeholder(o)]  # fmt: skip
         goal = to_pddl(self.task.goal) if not _empty(self.task.goal) else "(and)"
         extra = self.compiler.init_lines(init, set(objects)) if self.compiler else []
         goal = self.compiler.goal(goal) if self.compiler else goal

@@ -3,6 +3,14 @@
 Test predicates are rewritten so that a test over a placeholder holds without listing the
 optimistic facts: ``(P a b)`` becomes ``(or (P a b) (placeholder-value a) (placeholder-value b))``.
 This keeps the search problem linear, not quadratic, in the number of placeholders.
+
+Under a negation (``(not (P a b))``, as in ``(UnsafeTraj ?t)``'s body) the same test is written
+``(or (P a b) (not (real-value a)) (not (real-value b)))``, which the problem makes equivalent
+(``real-value`` holds of exactly the values that are not placeholders): negated, it becomes
+``(and (not (P a b)) (real-value a) (real-value b))``. Fast Downward's grounding explores only
+positive conditions, so with ``(not (placeholder-value a))`` it grounded that axiom for every
+placeholder trajectory and pose before throwing each instance away (Task 3, first search:
+1029 relevant atoms, 622 with ``real-value``; the translated task is the same).
 """
 
 from __future__ import annotations
@@ -11,21 +19,25 @@ from afford.planner.domain import Domain, Param
 from afford.planner.logic import And, Atom, Equals, Exists, Forall, Formula, Not, Or, to_pddl
 
 PLACEHOLDER = "placeholder-value"
+REAL = "real-value"  # the values that are not placeholders (printed only if the domain needs it)
 
 
-def optimistic_tests(formula: Formula, tests: frozenset[str]) -> Formula:
+def optimistic_tests(formula: Formula, tests: frozenset[str], *, positive: bool = True) -> Formula:
+    """``formula`` with each test atom true of placeholders (``positive``: not under a negation)."""
     if isinstance(formula, Atom):
         if formula.predicate in tests and formula.args:
-            return Or((formula, *(Atom(PLACEHOLDER, (a,)) for a in formula.args)))
+            if positive:
+                return Or((formula, *(Atom(PLACEHOLDER, (a,)) for a in formula.args)))
+            return Or((formula, *(Not(Atom(REAL, (a,))) for a in formula.args)))
         return formula
     if isinstance(formula, Equals):
         return formula
     if isinstance(formula, Not):
-        return Not(optimistic_tests(formula.body, tests))
+        return Not(optimistic_tests(formula.body, tests, positive=not positive))
     if isinstance(formula, And | Or):
-        return type(formula)(tuple(optimistic_tests(p, tests) for p in formula.parts))
+        return type(formula)(tuple(optimistic_tests(p, tests, positive=positive) for p in formula.parts))
     assert isinstance(formula, Exists | Forall)
-    return type(formula)(formula.variables, optimistic_tests(formula.body, tests))
+    return type(formula)(formula.variables, optimistic_tests(formula.body, tests, positive=positive))
 
 
 def _params(params: tuple[Param, ...], typed: bool) -> str:
@@ -74,7 +86,7 @@ def domain_text(domain: Domain, tests: frozenset[str], *, costs: bool = False) -
         consts = " ".join(c if not typed else f"{c} - {t}" for c, t in domain.constants.items())
         out.append(f"  (:constants {consts})")
     preds = [f"({p.name} {_params(p.params, typed)})".replace(" )", ")") for p in domain.predicates.values()]
-    preds.append(f"({PLACEHOLDER} ?x)")
+    preds += [f"({PLACEHOLDER} ?x)", f"({REAL} ?x)"]
     functions: dict[str, int] = {}
     if costs:
         for act in domain.actions.values():

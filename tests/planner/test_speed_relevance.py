@@ -83,3 +83,24 @@ def test_a_fact_view_hides_the_fluents_without_copying_and_sees_later_facts():
     index.add(Fact("link", ("b", "c")))  # a fact added later (a test result) is seen at once
     assert list(view.match("link", ("b", None))) == [("b", "c")]
     assert set(view) == {Fact("link", ("a", "b")), Fact("link", ("b", "c"))}
+
+
+def test_solve_hands_the_search_only_the_actions_its_facts_can_use():
+    """solve() always sets a search compiler (costs, skeletons); without skeletons the domain
+    each search gets is still the pruned one (it was the whole domain once a compiler was set)."""
+    from afford.planner.backend import FastDownward
+
+    seen: list[str] = []
+
+    class Recording:
+        def search(self, domain_pddl, problem_pddl, *, time_limit):
+            seen.append(domain_pddl)
+            return FastDownward().search(domain_pddl, problem_pddl, time_limit=time_limit)
+
+    init = {("at", "a"), ("link", "a", "b"), ("link", "b", "c")}
+    problem = PDDLProblem(DOMAIN, {}, None, {}, sorted(init), ("visited", "c"))
+    solution = solve(problem, "incremental", max_time=60, backend=Recording())
+    assert solution.stats.status is Status.SOLVED
+    assert _replay(solution.plan, init, ("visited", "c"))
+    assert seen and all("(:action walk" in d and "(:action take-key" not in d and "(:action unlock" not in d
+                    for d in seen)
