@@ -23,13 +23,18 @@ and count over 5 s and the ratio of the medians (now / baseline, below 1 is fast
 Measure the baseline and the change back to back, in the same conditions.
 
 Unsolved runs count as their full time. The machine's load shows in every number: run it on a
-quiet machine, and compare medians and ratios, not single runs.
+quiet machine, and compare medians and ratios, not single runs. Each solve's CPU time (this
+process and its Fast Downward children) is recorded too (the CSV's ``cpu_s``, the tables' "cpu"
+column): other jobs on the machine stretch wall-clock time far more than CPU time, so on a
+loaded machine before/after ratios of CPU time are the steadier comparison.
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import math
+import resource
 import statistics
 import time
 from dataclasses import asdict, dataclass
@@ -50,6 +55,7 @@ class Row:
     time_s: float
     solved: bool
     searches: int
+    cpu_s: float | None = None  # CPU seconds of this process and its children (None: not recorded)
 
 
 OVER_S = 5.0  # the Task 2 tail criterion: no solve over this many seconds
@@ -61,6 +67,17 @@ class Summary:
     max: float
     over: int  # solves over OVER_S seconds
     n: int
+
+
+def cpu_time() -> float:
+    """CPU seconds used so far by this process and its finished children (Fast Downward)."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
+def median_cpu(rows: list[Row]) -> float:
+    values = [r.cpu_s for r in rows if r.cpu_s is not None]
+    return statistics.median(values) if values else math.nan
 
 
 def summarize(times: list[float]) -> Summary:
@@ -78,24 +95,35 @@ def write_rows(path: Path, rows: list[Row]) -> None:
 def read_rows(path: Path) -> list[Row]:
     with open(path, newline="") as f:
         return [Row(r["part"], r["problem"], r["method"], int(r["extra"]), int(r["seed"]), float(r["time_s"]),
-                    r["solved"] == "True", int(r["searches"])) for r in csv.DictReader(f)]  # fmt: skip
+                    r["solved"] == "True", int(r["searches"]), float(r["cpu_s"]) if r.get("cpu_s") else None)
+                for r in csv.DictReader(f)]  # fmt: skip
 
 
-def baseline_times(rows: list[Row]) -> dict[tuple[str, str, str, int], list[float]]:
-    out: dict[tuple[str, str, str, int], list[float]] = {}
+def baseline_times(rows: list[Row]) -> dict[tuple, list[float]]:
+    """Wall times per cell ``(part, problem, method, extra)``, and CPU times under the key
+    ``("cpu", part, problem, method, extra)`` (where recorded)."""
+    out: dict[tuple, list[float]] = {}
     for r in rows:
         out.setdefault((r.part, r.problem, r.method, r.extra), []).append(r.time_s)
+        if r.cpu_s is not None:
+            out.setdefault(("cpu", r.part, r.problem, r.method, r.extra), []).append(r.cpu_s)
     return out
 
 
-def baseline_line(now: Summary, before: list[float] | None) -> str | None:
-    """The baseline's figures for a row and the ratio of the medians (now / baseline)."""
+def baseline_line(now: Summary, before: list[float] | None, cpu: float = math.nan,
+                  cpu_before: list[float] | None = None) -> str | None:  # fmt: skip
+    """The baseline's figures for a row and the ratio of the medians (now / baseline), of the
+    CPU times too where both runs recorded them."""
     if not before:
         return None
     b = summarize(before)
     ratio = now.median / b.median if b.median > 0 else float("nan")
-    return (f"  baseline: median {b.median:.3f}s, max {b.max:.2f}s, {b.over} over {OVER_S:g} s in {b.n}; "
+    line = (f"  baseline: median {b.median:.3f}s, max {b.max:.2f}s, {b.over} over {OVER_S:g} s in {b.n}; "
             f"median now / baseline = {ratio:.2f}")  # fmt: skip
+    if cpu_before and not math.isnan(cpu):
+        cb = statistics.median(cpu_before)
+        line += f"; cpu {cb:.3f}s, now / baseline = {cpu / cb if cb > 0 else float('nan'):.2f}"
+    return line
 
 
 # -- part 1: the project's tasks -------------------------------------------------------------
@@ -147,19 +175,19 @@ def bench_tasks(
     print(f"Part 1: focused planning time, {distractors} extra objects, seeds 0..{seeds - 1} "
           f"(tasks with a tail target: 0..{tail - 1}); max_time {max_time:g} s")  # fmt: skip
     print(f"{'task':>4} {'method':<8} {'median':>8} {'max':>8} {'solved':>8} {'>5 s':>5} "
-          f"{'searches (median)':>18}")  # fmt: skip
+          f"{'searches (median)':>18} {'cpu (median)':>13}")  # fmt: skip
     for task in tasks:
         for method in methods:
             n = tail if TASK_TARGETS.get(task, (None, None))[1] is not None else seeds
             cell: list[Row] = []
             for seed in range(n):
                 problem = task_problem(task, distractors, seed, method, models_dir)
-                t0 = time.perf_counter()
+                c0, t0 = cpu_time(), time.perf_counter()
                 solution = solve(problem, "focused", max_time=max_time)
-                elapsed = time.perf_counter() - t0
+                elapsed, cpu = time.perf_counter() - t0, cpu_time() - c0
                 ok = solution.stats.status is Status.SOLVED
                 cell.append(Row("task", f"task {task}", method, distractors, seed, elapsed, ok,
-                                solution.stats.search_calls))  # fmt: skip
+                                solution.stats.search_calls, cpu))  # fmt: skip
             rows.extend(cell)
             print_task_row(task, method, cell, baseline)
 
@@ -171,9 +199,11 @@ def print_task_row(task: int, method: str, cell: list[Row], baseline: dict) -> N
     summary = summarize(times)
     solved = sum(r.solved for r in cell)
     searches = statistics.median(r.searches for r in cell)
+    cpu = median_cpu(cell)
     print(f"{task:>4} {method:<8} {summary.median:7.3f}s {summary.max:7.2f}s "
-          f"{solved:>4}/{len(cell):<3} {summary.over:>5} {searches:>18g}", flush=True)  # fmt: skip
-    line = baseline_line(summary, baseline.get(("task", f"task {task}", method, cell[0].extra)))
+          f"{solved:>4}/{len(cell):<3} {summary.over:>5} {searches:>18g} {cpu:12.3f}s", flush=True)  # fmt: skip
+    key = ("task", f"task {task}", method, cell[0].extra)
+    line = baseline_line(summary, baseline.get(key), cpu, baseline.get(("cpu", *key)))
     if line:
         print(line)
     if task in TASK_TARGETS:
@@ -192,7 +222,7 @@ def report(rows: list[Row], baseline: dict) -> None:
     if task_cells:
         print("Part 1: focused planning time (from recorded solves)")
         print(f"{'task':>4} {'method':<8} {'median':>8} {'max':>8} {'solved':>8} {'>5 s':>5} "
-              f"{'searches (median)':>18}")  # fmt: skip
+              f"{'searches (median)':>18} {'cpu (median)':>13}")  # fmt: skip
         for key in task_cells:
             print_task_row(int(key[1].split()[-1]), key[2], cells[key], baseline)
     toys = sorted({k[1] for k in cells if k[0] == "toy"})
@@ -240,13 +270,14 @@ def run(
     times, solved = [], 0
     for seed in range(reps):
         problem = problem_builder(n, seed)
-        t0 = time.monotonic()
+        c0, t0 = cpu_time(), time.monotonic()
         solution = solve(problem, algorithm, max_time=max_time)
         times.append(time.monotonic() - t0)
+        cpu = cpu_time() - c0
         ok = solution.stats.status is Status.SOLVED
         solved += ok
         if rows is not None:
-            rows.append(Row("toy", name, algorithm, n, seed, times[-1], ok, solution.stats.search_calls))
+            rows.append(Row("toy", name, algorithm, n, seed, times[-1], ok, solution.stats.search_calls, cpu))
     return statistics.median(times), solved
 
 
