@@ -100,7 +100,23 @@ class Closure:
 
 
 class Focused:
-    """Optimistic planning: plan with placeholders, evaluate only the streams the plan needs."""
+    """Optimistic planning: plan with placeholders, evaluate only the streams the plan needs.
+
+    ``widen_back`` (default True): when the focus is widened because the search failed within
+    it, the level goes back down by the levels raised while it failed. Those levels were raised
+    for the narrower focus; kept, the wider focus starts with every stream chain they allow
+    over every value (the afford-toy mid-air problem, 0 extra objects: 9813 facts and 4858
+    placeholders at level 4, 20 s in one search; at level 3 it solves in a fraction of that).
+    ``Focused.widen_back = False`` keeps the level, as before (docs/planner_speed.md).
+
+    ``retries`` (default 3): a stream that gives nothing on a value that an upstream stream call
+    of the same refinement has just made has that value sampled again, up to this many times,
+    before the plan is given up (:meth:`_resample`): Task 2's drop position for a blocker's pose
+    that no position suits cost one search per pose (30 seeds, learned: 8 searches median, 4
+    with retries). ``Focused.retries = 0`` is the behaviour before (docs/planner_speed.md)."""
+
+    widen_back: bool = True
+    retries: int = 3
 
     def __init__(self, engine: Engine, *, max_iterations: int | None = None, max_level: int = 64):
         self.engine = engine
@@ -173,6 +189,8 @@ class Focused:
                     raised_with_disabled = 0
                 elif self.focus is not None and self.focus_failures >= 1:
                     self.widen()
+                    if self.widen_back:  # the levels raised for the narrower focus
+                        level = max(1, level - self.focus_failures)
                     self.focus_failures = 0
                 elif not closure.capped and closure.placeholders == 0:
                     return Outcome(Status.UNSOLVABLE, message="no plan, and every stream is exhausted")
@@ -283,7 +301,8 @@ class Focused:
         table = engine.task.table
         states = states or {}
         ok = True
-        for node in order:
+        made: dict[str, int] = {}  # placeholder -> index in order of the node whose call made it
+        for i, node in enumerate(order):
             inputs = tuple(mapping.get(x, x) for x in node.inputs)
             if any(table.is_placeholder(x) for x in inputs):
                 ok = False
@@ -322,11 +341,48 @@ class Focused:
                     log.debug("focused: stream %s%s gave nothing", node.spec.name,
                               tuple(f"{engine.task.table.value_of(x)!r:.40}" for x in inputs))  # fmt: skip
                     self.disabled.add(inst.key)
-                    ok = False
-                    continue
+                    new = self._resample(i, order, mapping, made) if self.retries else []
+                    if not new:
+                        ok = False
+                        continue
+                else:
+                    made.update((x, i) for x in node.outputs)
                 outs = new[0]
             mapping.update(zip(node.outputs, outs, strict=True))
         return ok
+
+    def _resample(self, i: int, order: list[OptNode], mapping: dict[str, str], made: dict[str, int]) -> list:
+        """``order[i]`` gave nothing on inputs that one upstream stream call of this evaluation
+        made (a drop position for a pose just sampled): call that upstream instance again and
+        ``order[i]`` on its new outputs, at most :attr:`retries` times; the new outputs, or []."""
+        engine = self.engine
+        node = order[i]
+        ups = {made[x] for x in node.inputs if x in made}
+        if node.spec.fluents or len(ups) != 1:
+            return []
+        j = ups.pop()
+        up = order[j]
+        if up.spec.fluents or any(set(up.outputs) & set(n.inputs) for n in order[j + 1 : i]):
+            return []  # the upstream values already feed another node: they stay
+        up_inst = engine.instance(up.spec, tuple(mapping.get(x, x) for x in up.inputs))
+        for _ in range(self.retries):
+            if up_inst.exhausted:
+                return []
+            new_up = engine.call(up_inst)
+            if not new_up:
+                return []
+            mapping.update(zip(up.outputs, new_up[0], strict=True))
+            inputs = tuple(mapping.get(x, x) for x in node.inputs)
+            dom = [Fact(f.predicate, tuple(mapping.get(x, x) for x in f.args)) for f in node.domain]
+            if not all(f in engine.real for f in dom):
+                return []
+            inst = engine.instance(node.spec, inputs)
+            new = engine.call(inst)
+            if new:
+                log.debug("focused: %s gave values after %s was sampled again", node.spec.name, up.spec.name)
+                return new
+            self.disabled.add(inst.key)
+        return []
 
     def closure(self, level: int) -> Closure:
         """Real facts in focus, eager test results, and optimistic results up to ``level``."""
