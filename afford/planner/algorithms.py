@@ -345,8 +345,7 @@ class Focused:
                     if not new:
                         ok = False
                         continue
-                else:
-                    made.update((x, i) for x in node.outputs)
+                made.update((x, i) for x in node.outputs)
                 outs = new[0]
             mapping.update(zip(node.outputs, outs, strict=True))
         return ok

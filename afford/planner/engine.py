@@ -88,7 +88,7 @@ class Engine:
             if spec.is_test:
                 for atom in spec.certified:
                     self._tests_by_predicate.setdefault(atom.predicate, []).append((spec, atom))
-        self._domain_texts: dict[frozenset[str], str] = {}
+        self._domain_texts: dict[tuple[frozenset[str], bool], str] = {}  # (predicates, placeholders?)
         self._domain_text: str | None = None  # with a compiler (skeletons)
         self._triggers: dict[str, list[tuple[StreamSpec, int]]] = {}
         for spec in task.streams.values():
@@ -316,12 +316,13 @@ class Engine:
         # domain keeps (taking its whole domain here lost the pruning: Task 3's translator
         # grounded the cabinet actions in rooms without cabinets)
         present = frozenset(f.predicate for f in facts)
-        text = self._domain_texts.get(present)
+        placeholders = any(self.task.table.is_placeholder(a) for f in facts for a in f.args)
+        text = self._domain_texts.get((present, placeholders))
         if text is None:
             domain = relevant_domain(self.task.domain, present, self.test_predicates)
             costs = compiler is not None and compiler.uses_costs
-            text = domain_text(domain, self.test_predicates, costs=costs)
-            self._domain_texts[present] = text
+            text = domain_text(domain, self.test_predicates, costs=costs, guard=placeholders)
+            self._domain_texts[(present, placeholders)] = text
         return text
 
     def problem_text(self, facts: Iterable[Fact], *, real: bool = False) -> str:

@@ -22,22 +22,25 @@ PLACEHOLDER = "placeholder-value"
 REAL = "real-value"  # the values that are not placeholders (printed only if the domain needs it)
 
 
-def optimistic_tests(formula: Formula, tests: frozenset[str], *, positive: bool = True) -> Formula:
-    """``formula`` with each test atom true of placeholders (``positive``: not under a negation)."""
+def optimistic_tests(
+    formula: Formula, tests: frozenset[str], *, positive: bool = True, guard: bool = True
+) -> Formula:
+    """``formula`` with each test atom true of placeholders (``positive``: not under a negation;
+    ``guard``: negated tests with the ``real-value`` guard, else written as positive ones)."""
     if isinstance(formula, Atom):
         if formula.predicate in tests and formula.args:
-            if positive:
+            if positive or not guard:
                 return Or((formula, *(Atom(PLACEHOLDER, (a,)) for a in formula.args)))
             return Or((formula, *(Not(Atom(REAL, (a,))) for a in formula.args)))
         return formula
     if isinstance(formula, Equals):
         return formula
     if isinstance(formula, Not):
-        return Not(optimistic_tests(formula.body, tests, positive=not positive))
+        return Not(optimistic_tests(formula.body, tests, positive=not positive, guard=guard))
     if isinstance(formula, And | Or):
-        return type(formula)(tuple(optimistic_tests(p, tests, positive=positive) for p in formula.parts))
+        return type(formula)(tuple(optimistic_tests(p, tests, positive=positive, guard=guard) for p in formula.parts))
     assert isinstance(formula, Exists | Forall)
-    return type(formula)(formula.variables, optimistic_tests(formula.body, tests, positive=positive))
+    return type(formula)(formula.variables, optimistic_tests(formula.body, tests, positive=positive, guard=guard))
 
 
 def _params(params: tuple[Param, ...], typed: bool) -> str:
@@ -64,9 +67,11 @@ def _cost_precondition(act, costs: bool) -> Formula | None:
     return Atom(defined_predicate(act.cost.function.predicate), act.cost.function.args)
 
 
-def domain_text(domain: Domain, tests: frozenset[str], *, costs: bool = False) -> str:
+def domain_text(domain: Domain, tests: frozenset[str], *, costs: bool = False, guard: bool = True) -> str:
     """The domain for the search; with ``costs``, its action costs (``:action-costs``), each
-    function-valued cost guarded by a static ``cost-defined-Fn`` precondition."""
+    function-valued cost guarded by a static ``cost-defined-Fn`` precondition; ``guard=False``
+    (a search without placeholders) leaves out the ``real-value`` guards, which would only add
+    a fact per value."""
     from afford.planner.costs import defined_predicate
 
     typed = domain.typed
@@ -104,11 +109,11 @@ def domain_text(domain: Domain, tests: frozenset[str], *, costs: bool = False) -
     for name, axioms in domain.axioms.items():
         for ax in axioms:
             head = f"({name} {_params(ax.parameters, typed)})".replace(" )", ")")
-            out.append(f"  (:derived {head} {to_pddl(optimistic_tests(ax.body, tests))})")
+            out.append(f"  (:derived {head} {to_pddl(optimistic_tests(ax.body, tests, guard=guard))})")
     for act in domain.actions.values():
         effects = [to_pddl(a) for a in act.add] + [f"(not {to_pddl(a)})" for a in act.delete]
         effects += _cost_effect(act, costs)
-        pre = optimistic_tests(act.precondition, tests)
+        pre = optimistic_tests(act.precondition, tests, guard=guard)
         guard = _cost_precondition(act, costs)
         if guard is not None:
             pre = And((guard, pre))
