@@ -3,6 +3,14 @@
 Test predicates are rewritten so that a test over a placeholder holds without listing the
 optimistic facts: ``(P a b)`` becomes ``(or (P a b) (placeholder-value a) (placeholder-value b))``.
 This keeps the search problem linear, not quadratic, in the number of placeholders.
+
+Under a negation (``(not (P a b))``, as in ``(UnsafeTraj ?t)``'s body) the same test is written
+``(or (P a b) (not (real-value a)) (not (real-value b)))``, which the problem makes equivalent
+(``real-value`` holds of exactly the values that are not placeholders): negated, it becomes
+``(and (not (P a b)) (real-value a) (real-value b))``. Fast Downward's grounding explores only
+positive conditions, so with ``(not (placeholder-value a))`` it grounded that axiom for every
+placeholder trajectory and pose before throwing each instance away (Task 3, first search:
+1029 relevant atoms, 622 with ``real-value``; the translated task is the same).
 """
 
 from __future__ import annotations
@@ -11,21 +19,28 @@ from afford.planner.domain import Domain, Param
 from afford.planner.logic import And, Atom, Equals, Exists, Forall, Formula, Not, Or, to_pddl
 
 PLACEHOLDER = "placeholder-value"
+REAL = "real-value"  # the values that are not placeholders (printed only if the domain needs it)
 
 
-def optimistic_tests(formula: Formula, tests: frozenset[str]) -> Formula:
+def optimistic_tests(
+    formula: Formula, tests: frozenset[str], *, positive: bool = True, guard: bool = True
+) -> Formula:
+    """``formula`` with each test atom true of placeholders (``positive``: not under a negation;
+    ``guard``: negated tests with the ``real-value`` guard, else written as positive ones)."""
     if isinstance(formula, Atom):
         if formula.predicate in tests and formula.args:
-            return Or((formula, *(Atom(PLACEHOLDER, (a,)) for a in formula.args)))
+            if positive or not guard:
+                return Or((formula, *(Atom(PLACEHOLDER, (a,)) for a in formula.args)))
+            return Or((formula, *(Not(Atom(REAL, (a,))) for a in formula.args)))
         return formula
     if isinstance(formula, Equals):
         return formula
     if isinstance(formula, Not):
-        return Not(optimistic_tests(formula.body, tests))
+        return Not(optimistic_tests(formula.body, tests, positive=not positive, guard=guard))
     if isinstance(formula, And | Or):
-        return type(formula)(tuple(optimistic_tests(p, tests) for p in formula.parts))
+        return type(formula)(tuple(optimistic_tests(p, tests, positive=positive, guard=guard) for p in formula.parts))
     assert isinstance(formula, Exists | Forall)
-    return type(formula)(formula.variables, optimistic_tests(formula.body, tests))
+    return type(formula)(formula.variables, optimistic_tests(formula.body, tests, positive=positive, guard=guard))
 
 
 def _params(params: tuple[Param, ...], typed: bool) -> str:
@@ -52,9 +67,11 @@ def _cost_precondition(act, costs: bool) -> Formula | None:
     return Atom(defined_predicate(act.cost.function.predicate), act.cost.function.args)
 
 
-def domain_text(domain: Domain, tests: frozenset[str], *, costs: bool = False) -> str:
+def domain_text(domain: Domain, tests: frozenset[str], *, costs: bool = False, guard: bool = True) -> str:
     """The domain for the search; with ``costs``, its action costs (``:action-costs``), each
-    function-valued cost guarded by a static ``cost-defined-Fn`` precondition."""
+    function-valued cost guarded by a static ``cost-defined-Fn`` precondition; ``guard=False``
+    (a search without placeholders) leaves out the ``real-value`` guards, which would only add
+    a fact per value."""
     from afford.planner.costs import defined_predicate
 
     typed = domain.typed
@@ -74,7 +91,7 @@ def domain_text(domain: Domain, tests: frozenset[str], *, costs: bool = False) -
         consts = " ".join(c if not typed else f"{c} - {t}" for c, t in domain.constants.items())
         out.append(f"  (:constants {consts})")
     preds = [f"({p.name} {_params(p.params, typed)})".replace(" )", ")") for p in domain.predicates.values()]
-    preds.append(f"({PLACEHOLDER} ?x)")
+    preds += [f"({PLACEHOLDER} ?x)", f"({REAL} ?x)"]
     functions: dict[str, int] = {}
     if costs:
         for act in domain.actions.values():
@@ -92,11 +109,11 @@ def domain_text(domain: Domain, tests: frozenset[str], *, costs: bool = False) -
     for name, axioms in domain.axioms.items():
         for ax in axioms:
             head = f"({name} {_params(ax.parameters, typed)})".replace(" )", ")")
-            out.append(f"  (:derived {head} {to_pddl(optimistic_tests(ax.body, tests))})")
+            out.append(f"  (:derived {head} {to_pddl(optimistic_tests(ax.body, tests, guard=guard))})")
     for act in domain.actions.values():
         effects = [to_pddl(a) for a in act.add] + [f"(not {to_pddl(a)})" for a in act.delete]
         effects += _cost_effect(act, costs)
-        pre = optimistic_tests(act.precondition, tests)
+        pre = optimistic_tests(act.precondition, tests, guard=guard)
         guard = _cost_precondition(act, costs)
         if guard is not None:
             pre = And((guard, pre))
