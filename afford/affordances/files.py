@@ -40,6 +40,7 @@ from afford.affordances.model import (
     AffordanceModel,
     ModelError,
     ModelStatus,
+    ModeSelection,
     type_digest,
     world_digest,
 )
@@ -98,6 +99,7 @@ def _metadata(model: AffordanceModel) -> dict:
         "refinement": model.refinement,
         "collection_successes": model.collection_successes,
         "sharpen": model.sharpen,
+        "mode": model.mode.to_json() if model.mode is not None else None,
         "success_rule": model.success_rule,
         "ranker": model.ranker,
         "classifier": model.classifier.to_json() if model.classifier is not None else None,
@@ -172,6 +174,8 @@ def read_model(models_dir: Path, object_type: str, action: str) -> AffordanceMod
                          HeldOffset(tuple(float(v) for v in offset["centre"]), float(offset["yaw"]))),
             collection_successes=(None if meta.get("collection_successes") is None
                                   else int(meta["collection_successes"])),
+            # A file from before the fourth pass has no "mode": its draws were used as drawn.
+            mode=None if meta.get("mode") is None else ModeSelection.from_json(meta["mode"]),
         )
         n_expected = int(meta["successes"])
         if fields["ranker"] not in ("density", "classifier"):

@@ -51,6 +51,8 @@ DEFAULT_MULTIPLIERS: tuple[float, ...] = (
 )
 DEFAULT_FOLDS = 5
 TWO_PI = 2.0 * math.pi
+MODE_STEPS = 30  # mean-shift iterations: from a draw inside the data, the mode is reached in ~10-20
+SPREAD_FLOOR = 1e-9  # m or rad: a data component whose sd is below this is constant (float noise)
 
 
 class KDEError(ValueError):
@@ -91,6 +93,7 @@ class AffordanceKDE:
             raise KDEError(f"the data's covariance is singular ({exc})") from None
         images = [(-TWO_PI, 0.0, TWO_PI) if a else (0.0,) for a in self.angular]
         self._shifts = np.array(list(itertools.product(*images)))  # (m, d)
+        self._modes: dict = {}  # (factor, steps) -> _data_modes(...)
 
     @property
     def dimension(self) -> int:
@@ -114,6 +117,64 @@ class AffordanceKDE:
         u = self._to_linear(np.atleast_2d(np.asarray(x, dtype=float)))
         logs = np.stack([self._kde.logpdf((u + s).T) for s in self._shifts])
         return logsumexp(logs, axis=0)
+
+    def toward_mode(self, x: np.ndarray, *, factor: float, steps: int = MODE_STEPS) -> np.ndarray:
+        """Each row of x moved to the mode that its nearest data point's mean shift climbs to,
+        the density's kernels being the data's covariance times ``factor**2`` (not the KDE's own
+        factor: a kernel as narrow as a chosen bandwidth, 0.1-0.3 x Scott's, has a mode at almost
+        every data point). Nearness is in the same whitened units. Angles are wrapped back.
+        Deterministic: no draw. The data's modes are computed once per factor (the KDE's draws
+        lie within a fraction of a kernel of a data point, so this is the mean shift from the
+        draw, up to that fraction, at 1/30 of the cost).
+
+        Why: a draw from a density of landings is an agent pose whose landing scattered once
+        already (release noise); executing it scatters again, so a plain draw lands with about
+        twice the noise's variance. The mode of the landings' density is the pose whose landings
+        were most consistent; moving draws toward it, locally (mean shift keeps each draw on its
+        own mode, so a type that falls two ways keeps both), removes the first scatter.
+        A component with no spread in the data (a collection that always released from the same
+        height) takes no part in the distances; it is averaged like the rest."""
+        if not (math.isfinite(factor) and factor > 0.0):
+            raise ValueError(f"the mean shift's kernel factor must be positive, got {factor}")
+        x = np.atleast_2d(np.asarray(x, dtype=float))
+        key = (float(factor), int(steps))
+        if key not in self._modes:
+            self._modes[key] = self._data_modes(float(factor), int(steps))
+        whiten, white, modes = self._modes[key]
+        if whiten is None:  # every point the same: that point is the mode
+            u = np.repeat(modes[:1], x.shape[0], axis=0)
+        else:
+            z = whiten(self._to_linear(x))
+            nearest = np.argmin(((z[:, None, :] - white[None, :, :]) ** 2).sum(axis=-1), axis=1)
+            u = modes[nearest].copy()
+        a = self.angular
+        u[:, a] = wrap_angle(u[:, a] + self.centre[a])
+        return u
+
+    def _data_modes(self, factor: float, steps: int):
+        """(whiten, the data whitened, each data point's mode after `steps` mean-shift
+        iterations), in linear coordinates; whiten is None when no component has spread."""
+        data = self._kde.dataset.T  # (n, d), linear (angles relative to their circular mean)
+        cov = np.atleast_2d(self._kde.covariance) / self.factor ** 2  # the data's covariance
+        sd = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+        live = sd > SPREAD_FLOOR
+        if not live.any():
+            return None, None, data
+        try:
+            chol = np.linalg.cholesky(cov[np.ix_(live, live)])
+        except np.linalg.LinAlgError:  # collinear components: their own spreads only
+            chol = np.diag(sd[live])
+
+        def whiten(u: np.ndarray) -> np.ndarray:
+            return np.linalg.solve(chol, u[:, live].T).T / factor
+
+        white = whiten(data)
+        u = data.copy()
+        for _ in range(steps):
+            d2 = ((whiten(u)[:, None, :] - white[None, :, :]) ** 2).sum(axis=-1)  # (n, n)
+            w = np.exp(-0.5 * (d2 - d2.min(axis=1, keepdims=True)))
+            u = (w @ data) / w.sum(axis=1, keepdims=True)
+        return whiten, white, u
 
 
 def dense_core(data: np.ndarray, angular: Sequence[bool], drop: float) -> np.ndarray:

@@ -18,7 +18,7 @@ from afford.actions import subjects
 from afford.affordances.classifier import fit_classifier
 from afford.affordances.files import read_model, save_model, stale_reasons
 from afford.affordances.kde import min_points, scott_factor
-from afford.affordances.model import AffordanceModel, ModelError, fit_model
+from afford.affordances.model import AffordanceModel, ModelError, ModeSelection, fit_model
 from afford.affordances.spaces import ACTIONS
 from afford.config import REPO_ROOT, Catalogue, WorldConfig
 
@@ -63,6 +63,18 @@ CLASSIFIER_CANDIDATES = (8,)
 classifier fitted on the bandwidth selection's labelled trials (afford.affordances.classifier);
 measured on the same "sharpen" trials as the sharpening candidates, and chosen only if it beats
 them there. Off by default (DEFAULT_RANK): held out it lost to the densest draw."""
+
+MODE_CANDIDATES = (0.0, 1.0, 2.0)
+"""Mean-shift kernels tried for a model's draws (multiples of Scott's factor for its points; 0:
+draws used as drawn, the third pass's model), chosen after the sharpening by validation success
+on fresh trials (stream "mode", `select_trials` each, counted in the budget as "mode"); ties go
+to the earlier candidate. Why: careful drops the object's centre straight over the target, so
+its landings scatter by the release noise once; a draw from the density of past landings scatters
+by it twice (once in the data, once when executed). Moving the draw to the density's mode takes
+the first out; the kernel decides how local the mode is (a wide one merges the two ways a jenga
+block falls into a pose between them, so it is chosen, not fixed). NO_MODE = (0.0,) is the old
+model, which spends no trial."""
+NO_MODE = (0.0,)
 
 
 def default_models_dir() -> Path:
@@ -209,11 +221,13 @@ def learn_model(
     rank: bool = DEFAULT_RANK,
     drop_frame: str = DEFAULT_DROP_FRAME,
     core: float = DEFAULT_CORE,
+    mode_candidates: Iterable[float] = MODE_CANDIDATES,
 ) -> AffordanceModel:
     """Collect (unless `collection` is given) and fit one model, without saving it.
 
-    The model's `budget` counts every simulated trial: the collection's attempts and the
-    validation trials of the bandwidth selection (which refinement reuses at no extra cost)."""
+    The model's `budget` counts every simulated trial: the collection's attempts, the
+    validation trials of the bandwidth selection (which refinement reuses at no extra cost) and
+    those of the sharpening and mean-shift choices (`mode_candidates`, see MODE_CANDIDATES)."""
     from afford.affordances.collection import collect  # pybullet: only when learning
     from afford.affordances.evaluation import success_scorer
 
@@ -243,8 +257,37 @@ def learn_model(
     model = refined(model, scorer.successful_draws(), refine)
     if rank and model.possible:
         model = replace(model, classifier=fit_classifier(*scorer.labelled(), model.space.angular))
-    return sharpened(model, catalogue, select_trials=select_trials, seed=seed, world=world,
-                     ranked=CLASSIFIER_CANDIDATES if rank else ())
+    model = sharpened(model, catalogue, select_trials=select_trials, seed=seed, world=world,
+                      ranked=CLASSIFIER_CANDIDATES if rank else ())
+    return moded(model, catalogue, select_trials=select_trials, seed=seed, world=world,
+                 candidates=mode_candidates)
+
+
+def moded(model: AffordanceModel, catalogue: Catalogue, *, select_trials: int, seed: int,
+          world: WorldConfig, candidates: Iterable[float] = MODE_CANDIDATES,
+          part=None) -> AffordanceModel:
+    """`model` with the mean-shift kernel of `candidates` (multiples of Scott's factor for its
+    points, 0: none; AffordanceModel.mode) that succeeds most often on `select_trials` validation
+    trials (stream "mode", disjoint from selection, sharpening and evaluation; the same trials
+    for every candidate; ties go to the earlier). Every trial is added to the budget as "mode".
+    With the single candidate 0 (NO_MODE) it returns `model` unchanged, at no trial."""
+    from afford.affordances.evaluation import SuccessScorer
+
+    candidates = tuple(float(m) for m in candidates)
+    if not model.possible or candidates == NO_MODE:
+        return model
+    scott = scott_factor(model.n_successes, model.space.dimension)
+
+    def with_mode(m: float, scores=(), trials=0) -> AffordanceModel:
+        return replace(model, mode=ModeSelection(m, m * scott, candidates, tuple(scores), trials))
+
+    if len(candidates) == 1:  # nothing to choose: no trial
+        return with_mode(candidates[0])
+    scorer = SuccessScorer(catalogue, model.object_type, model.action, trials=select_trials,
+                           seed=seed, world=world, purpose="mode", part=part)
+    rates = [scorer(with_mode(m)) for m in candidates]
+    best = candidates[int(np.argmax(rates))]  # argmax: the first of equal rates
+    return with_mode(best, rates, select_trials).with_budget(mode=scorer.simulated)
 
 
 def sharpened(model: AffordanceModel, catalogue: Catalogue, *, select_trials: int, seed: int,

@@ -102,6 +102,11 @@ class AffordanceModel:
     perceived when it is used (careful's, afford.affordances.careful); None: the space's own
     features (the hand point)."""
 
+    mode: ModeSelection | None = None
+    """Draws moved to the mode their mean shift climbs to (AffordanceKDE.toward_mode), with the
+    kernel factor `mode.factor`, after sharpening; None: draws used as drawn (every model before
+    the fourth pass). See learning.moded for how it is chosen."""
+
     def __post_init__(self) -> None:
         if not self.success_rule:
             object.__setattr__(self, "success_rule", success_rule(self.action))
@@ -158,6 +163,8 @@ class AffordanceModel:
             else:
                 score = self.kde.logpdf(draws).reshape(n, k)
             draws = draws.reshape(n, k, -1)[np.arange(n), np.argmax(score, axis=1)]
+        if self.mode is not None and self.mode.factor > 0.0:
+            draws = self.kde.toward_mode(draws, factor=self.mode.factor)
         return self.params(draws, offset)
 
     def with_bandwidth(self, bandwidth: BandwidthSelection) -> AffordanceModel:
@@ -165,6 +172,34 @@ class AffordanceModel:
 
     def with_budget(self, **trials: int) -> AffordanceModel:
         return replace(self, budget={**self.budget, **{k: int(v) for k, v in trials.items()}})
+
+
+@dataclass(frozen=True)
+class ModeSelection:
+    """How far a model's draws are moved toward their modes: the mean shift's kernel `factor`
+    (`multiplier` x Scott's factor for the model's points; 0: not moved), chosen among
+    `multipliers` by the validation success rates `scores` on `trials` trials each."""
+
+    multiplier: float
+    factor: float
+    multipliers: tuple[float, ...] = ()
+    scores: tuple[float, ...] = ()
+    trials: int = 0
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.factor) and self.factor >= 0.0):
+            raise ValueError(f"the mean shift's kernel factor must be >= 0, got {self.factor}")
+
+    def to_json(self) -> dict:
+        return {"multiplier": self.multiplier, "factor": self.factor,
+                "multipliers": list(self.multipliers), "scores": list(self.scores),
+                "trials": self.trials}
+
+    @classmethod
+    def from_json(cls, data: Mapping) -> ModeSelection:
+        return cls(float(data["multiplier"]), float(data["factor"]),
+                   tuple(float(m) for m in data["multipliers"]),
+                   tuple(float(s) for s in data["scores"]), int(data["trials"]))
 
 
 def fit_model(

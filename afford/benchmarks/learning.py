@@ -31,16 +31,20 @@ from afford.affordances.learning import (
     DEFAULT_RANK,
     DEFAULT_SELECT_TRIALS,
     DROP_FRAMES,
+    MODE_CANDIDATES,
     SHARPEN_CANDIDATES,
     SUCCESS_MULTIPLIERS,
+    moded,
     sharpened,
 )
 from afford.affordances.spaces import ACTIONS
 from afford.config import WorldConfig, load_catalogue
 from afford.experiments.stats import wilson_interval
 
-OPTIONS = ("plain", "densest8", "densest32", "classifier8", "classifier32", "chosen", "core10",
-           "core20")
+OPTIONS = ("plain", "densest8", "densest32", "classifier8", "classifier32", "old", "chosen",
+           "core10", "core20")
+""""chosen" is what `afford learn` ships (with the mean-shift stage, learning.moded); "old" the
+same model without it (the third pass's default, learning.NO_MODE)."""
 CORES = {"core10": 0.1, "core20": 0.2}
 """Options fitted on the dense core of the collection (fit_model's `core`), each with its own
 bandwidth selection (its trials counted in its budget) and the default sharpening."""
@@ -80,6 +84,7 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
         model, scorer = _fit(catalogue, data, object_type, action, seed=seed, world=world, part=part,
                              select_trials=select_trials, drop_frame=drop_frame)
         samplers = {"hand": HandSampler(world), "careful": CarefulSampler(world)}
+        budgets: dict[str, int] = {}
         chosen = ""
         if model.possible:
             model = model.with_budget(selection=scorer.simulated)
@@ -88,15 +93,22 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
                               select_trials=select_trials, seed=seed, world=world,
                               candidates=SHARPEN_CANDIDATES,
                               ranked=CLASSIFIER_CANDIDATES if DEFAULT_RANK else ())
-            chosen = f"{final.ranker} {final.sharpen}"
-            for name, variant in {**_variants(model, classifier), "chosen": final}.items():
+            old = final
+            final = moded(old, catalogue, select_trials=select_trials, seed=seed, world=world,
+                          candidates=MODE_CANDIDATES, part=part)
+            chosen = f"{final.ranker} {final.sharpen}" + (
+                f", mode {final.mode.multiplier:g} x scott" if final.mode is not None else "")
+            for name, variant in {**_variants(model, classifier), "old": old, "chosen": final}.items():
                 if name in options:
                     samplers[name] = LearnedSampler({(object_type, action): variant}, world)
+                    budgets[name] = variant.interactions
             for name, q in CORES.items():
                 if name in options:
-                    samplers[name] = LearnedSampler({(object_type, action): _core_model(
-                        catalogue, data, object_type, action, q, seed=seed, world=world,
-                        part=part, select_trials=select_trials, drop_frame=drop_frame)}, world)
+                    core = _core_model(catalogue, data, object_type, action, q, seed=seed,
+                                       world=world, part=part, select_trials=select_trials,
+                                       drop_frame=drop_frame)
+                    samplers[name] = LearnedSampler({(object_type, action): core}, world)
+                    budgets[name] = core.interactions
         else:
             final = model
         for name, sampler in samplers.items():
@@ -108,7 +120,8 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
                          "successes": r.successes, "trials": r.trials, "rate": f"{r.rate:.3f}",
                          "low": f"{lo:.3f}", "high": f"{hi:.3f}",
                          "collection_successes": int(data.success.sum()),
-                         "attempts": data.attempts, "interactions": final.interactions,
+                         "attempts": data.attempts,
+                         "interactions": budgets.get(name, final.interactions),
                          "chosen": chosen})
     return rows
 

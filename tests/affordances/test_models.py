@@ -161,25 +161,28 @@ def test_loading_models_does_not_import_pybullet(tmp_path, catalogue, world):
 
 
 def test_the_budget_counts_every_simulated_trial_and_survives_the_files(tmp_path, catalogue, world):
-    from afford.affordances.learning import SHARPEN_CANDIDATES
+    from afford.affordances.learning import MODE_CANDIDATES, SHARPEN_CANDIDATES
     from afford.affordances.models import SUCCESS_MULTIPLIERS, learn_model
 
     model = learn_model(catalogue, "cube", "drop", attempts=30, seed=0, world=world, select_trials=7,
                         rank=False)
     assert model.possible and model.sharpen in SHARPEN_CANDIDATES
-    # 30 collection attempts, then 7 validation trials per bandwidth candidate and per sharpening
-    # candidate if there are several to choose from (one is used without a trial)
+    # 30 collection attempts, then 7 validation trials per bandwidth candidate, per sharpening
+    # candidate if there are several to choose from (one is used without a trial), and per
+    # mean-shift candidate
     selection = 7 * len(SUCCESS_MULTIPLIERS)
     sharpen = 7 * len(SHARPEN_CANDIDATES) if len(SHARPEN_CANDIDATES) > 1 else 0
-    expected = {"collection": 30, "selection": selection, **({"sharpen": sharpen} if sharpen else {})}
+    mode = 7 * len(MODE_CANDIDATES)
+    expected = {"collection": 30, "selection": selection, "mode": mode,
+                **({"sharpen": sharpen} if sharpen else {})}
     assert dict(model.budget) == expected
-    assert model.interactions == 30 + selection + sharpen
+    assert model.interactions == 30 + selection + sharpen + mode
     save_model(model, tmp_path)
     info = json.loads(model_paths(tmp_path, "cube", "drop")[1].read_text())
     assert info["interactions"] == model.interactions and info["budget"] == dict(model.budget)
     back = read_model(tmp_path, "cube", "drop")
     assert back.budget == model.budget and back.sharpen == model.sharpen
-    assert back.refinement == model.refinement
+    assert back.refinement == model.refinement and back.mode == model.mode
 
 
 def test_a_loglik_bandwidth_costs_only_the_collection(catalogue, world):
