@@ -41,6 +41,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg import solve_triangular
 from scipy.special import logsumexp
 from scipy.stats import gaussian_kde
 
@@ -94,6 +95,14 @@ class AffordanceKDE:
         images = [(-TWO_PI, 0.0, TWO_PI) if a else (0.0,) for a in self.angular]
         self._shifts = np.array(list(itertools.product(*images)))  # (m, d)
         self._modes: dict = {}  # (factor, steps) -> _data_modes(...)
+        # The kernel's Cholesky factor and the data whitened by it, about the data's mean (so a
+        # component with no spread stays O(1) in kernel units instead of ~1e16), for logpdf.
+        chol = getattr(self._kde, "cho_cov", None)
+        self._chol = np.linalg.cholesky(self._kde.covariance) if chol is None else np.asarray(chol)
+        self._mean = self._kde.dataset.mean(axis=1)
+        self._white = self._whiten(self._kde.dataset.T)
+        self._lognorm = (-math.log(n) - 0.5 * d * math.log(TWO_PI)
+                         - float(np.sum(np.log(np.diag(self._chol)))))
 
     @property
     def dimension(self) -> int:
@@ -112,11 +121,22 @@ class AffordanceKDE:
         u[:, a] = wrap_angle(u[:, a] + self.centre[a])
         return u
 
+    def _whiten(self, u: np.ndarray) -> np.ndarray:
+        return solve_triangular(self._chol, (u - self._mean).T, lower=True).T
+
     def logpdf(self, x: np.ndarray) -> np.ndarray:
-        """Log density of each row of x (the wrapped density along the angular components)."""
+        """Log density of each row of x (the wrapped density along the angular components).
+
+        Computed here, not by gaussian_kde.logpdf, which whitens every (point, data point)
+        difference separately: sharpening asks for the density of 32 x 16 draws per sample call,
+        and that cost 0.15 s of CPU per call under load; this whitens each row once."""
         u = self._to_linear(np.atleast_2d(np.asarray(x, dtype=float)))
-        logs = np.stack([self._kde.logpdf((u + s).T) for s in self._shifts])
-        return logsumexp(logs, axis=0)
+        logs = []
+        for s in self._shifts:
+            z = self._whiten(u + s)
+            d2 = ((z[:, None, :] - self._white[None, :, :]) ** 2).sum(axis=-1)  # (m, n)
+            logs.append(logsumexp(-0.5 * d2, axis=1) + self._lognorm)
+        return logsumexp(np.stack(logs), axis=0)
 
     def toward_mode(self, x: np.ndarray, *, factor: float, steps: int = MODE_STEPS) -> np.ndarray:
         """Each row of x moved to the mode that its nearest data point's mean shift climbs to,

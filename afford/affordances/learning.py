@@ -28,7 +28,7 @@ MODELS_ENV = "AFFORD_MODELS"
 DEFAULT_ATTEMPTS = 400
 CRITERIA = ("success", "loglik")
 DEFAULT_CRITERION = "success"
-DEFAULT_SELECT_TRIALS = 50  # per candidate; 6 bandwidths + 3 sharpenings: 450 trials
+DEFAULT_SELECT_TRIALS = 50  # per candidate; 6 bandwidths + 3 mean-shift kernels: 450 trials
 DEFAULT_ENOUGH = 150
 """A collection stops once this many attempts succeeded: a 4-D KDE's bandwidth hardly changes
 beyond (Scott's factor n^(-1/8): 150 -> 400 points shrinks it by 12%), and easy types (every
@@ -75,6 +75,12 @@ the first out; the kernel decides how local the mode is (a wide one merges the t
 block falls into a pose between them, so it is chosen, not fixed). NO_MODE = (0.0,) is the old
 model, which spends no trial."""
 NO_MODE = (0.0,)
+MODE_ACTIONS = ("drop",)
+"""The actions whose models get the mean-shift stage: a drop's landing is what the release noise
+scatters twice. A pickup's success is a region the agent stands in, not a scattered outcome, and
+its learned models already match careful (0.96-1.00, third pass); its trials are cheap, so the
+stage's cost there is the sharpened draws' densities (7.9 s of CPU per pickup model measured
+under load, for validation rates of 0.94-1.00 at every candidate)."""
 
 
 def default_models_dir() -> Path:
@@ -260,7 +266,7 @@ def learn_model(
     model = sharpened(model, catalogue, select_trials=select_trials, seed=seed, world=world,
                       ranked=CLASSIFIER_CANDIDATES if rank else ())
     return moded(model, catalogue, select_trials=select_trials, seed=seed, world=world,
-                 candidates=mode_candidates)
+                 candidates=mode_candidates if action in MODE_ACTIONS else NO_MODE)
 
 
 def moded(model: AffordanceModel, catalogue: Catalogue, *, select_trials: int, seed: int,

@@ -3,8 +3,9 @@
 `python -m afford.benchmarks.learning [--types a,b] [--trials 300] [--jobs 2] [--rule R]` learns
 each type's models as `afford learn` does (default budget) and measures, on the same held-out
 trials (stream "evaluate", never used for fitting or selection), hand, careful, and the learned
-model under each option of `--options` (default: the one learning chose; also plain KDE, densest
-of 8 and 32, most likely of 8 and 32 by the success classifier). `--rule` is the drop's success
+model under each option of `--options` (default: the one learning chose; also "old", the same
+model without the mean-shift stage (learning.moded), plain KDE, densest of 8 and 32, most likely
+of 8 and 32 by the success classifier). `--rule` is the drop's success
 rule for collection, selection and the held-out verdict alike (afford.actions.drop.DropRule:
 "on-target", the executor's, by default; "upright-on-target", the earlier passes'). Rates with 95%
 Wilson intervals; a CSV (--csv) has every number.
@@ -31,7 +32,9 @@ from afford.affordances.learning import (
     DEFAULT_RANK,
     DEFAULT_SELECT_TRIALS,
     DROP_FRAMES,
+    MODE_ACTIONS,
     MODE_CANDIDATES,
+    NO_MODE,
     SHARPEN_CANDIDATES,
     SUCCESS_MULTIPLIERS,
     moded,
@@ -95,7 +98,8 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
                               ranked=CLASSIFIER_CANDIDATES if DEFAULT_RANK else ())
             old = final
             final = moded(old, catalogue, select_trials=select_trials, seed=seed, world=world,
-                          candidates=MODE_CANDIDATES, part=part)
+                          candidates=MODE_CANDIDATES if action in MODE_ACTIONS else NO_MODE,
+                          part=part)
             chosen = f"{final.ranker} {final.sharpen}" + (
                 f", mode {final.mode.multiplier:g} x scott" if final.mode is not None else "")
             for name, variant in {**_variants(model, classifier), "old": old, "chosen": final}.items():

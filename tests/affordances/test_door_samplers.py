@@ -109,7 +109,8 @@ def test_afford_learn_fits_open_and_close_per_cabinet_type_and_counts_their_tria
     assert set(models) == {("glasscabinet", "open"), ("glasscabinet", "close")}
     for m in models.values():
         assert m.possible and m.budget["collection"] == 200
-        assert m.interactions == 200 + m.budget["selection"] + m.budget.get("sharpen", 0) + m.budget["mode"] > 200
+        assert m.interactions == 200 + m.budget["selection"] + m.budget.get("sharpen", 0) > 200
+        assert "mode" not in m.budget and m.mode is None  # the mean-shift stage is the drop's
     assert sorted(p.name for p in out.iterdir()) == [
         "glasscabinet.close.json", "glasscabinet.close.npz", "glasscabinet.open.json", "glasscabinet.open.npz"]
 

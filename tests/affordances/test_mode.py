@@ -131,3 +131,15 @@ def test_a_file_with_a_negative_mean_shift_kernel_is_refused(catalogue, world, t
     meta.write_text(json.dumps(info))
     with pytest.raises(ModelError, match="factor"):
         read_model(tmp_path, "cube", "drop")
+
+
+def test_the_kde_density_is_scipys_wrapped_density():
+    from scipy.special import logsumexp
+
+    rng = np.random.default_rng(13)
+    data = np.c_[rng.normal(0, 0.02, (80, 2)), rng.normal(3.1, 0.05, 80), rng.normal(0.5, 0.01, 80)]
+    kde = AffordanceKDE(data, DROP_ANGULAR, 0.2 * scott_factor(80, 4))
+    x = kde.sample(64, rng=rng)
+    u = kde._to_linear(x)
+    ref = logsumexp(np.stack([kde._kde.logpdf((u + s).T) for s in kde._shifts]), axis=0)
+    assert np.allclose(kde.logpdf(x), ref, rtol=0, atol=1e-9)
