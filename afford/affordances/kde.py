@@ -101,6 +101,7 @@ class AffordanceKDE:
         self._chol = np.linalg.cholesky(self._kde.covariance) if chol is None else np.asarray(chol)
         self._mean = self._kde.dataset.mean(axis=1)
         self._white = self._whiten(self._kde.dataset.T)
+        self._white2 = (self._white ** 2).sum(axis=1)
         self._lognorm = (-math.log(n) - 0.5 * d * math.log(TWO_PI)
                          - float(np.sum(np.log(np.diag(self._chol)))))
 
@@ -134,7 +135,10 @@ class AffordanceKDE:
         logs = []
         for s in self._shifts:
             z = self._whiten(u + s)
-            d2 = ((z[:, None, :] - self._white[None, :, :]) ** 2).sum(axis=-1)  # (m, n)
+            # |z - w|^2 by the expansion (one matrix product); about the data's mean the terms
+            # are a few hundred at most, so the cancellation costs ~1e-13
+            d2 = np.maximum((z ** 2).sum(axis=1)[:, None] + self._white2[None, :]
+                            - 2.0 * z @ self._white.T, 0.0)  # (m, n)
             logs.append(logsumexp(-0.5 * d2, axis=1) + self._lognorm)
         return logsumexp(np.stack(logs), axis=0)
 
