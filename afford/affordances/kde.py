@@ -41,6 +41,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg import solve_triangular
 from scipy.special import logsumexp
 from scipy.stats import gaussian_kde
 
@@ -51,6 +52,8 @@ DEFAULT_MULTIPLIERS: tuple[float, ...] = (
 )
 DEFAULT_FOLDS = 5
 TWO_PI = 2.0 * math.pi
+MODE_STEPS = 30  # mean-shift iterations: from a draw inside the data, the mode is reached in ~10-20
+SPREAD_FLOOR = 1e-9  # m or rad: a data component whose sd is below this is constant (float noise)
 
 
 class KDEError(ValueError):
@@ -91,6 +94,16 @@ class AffordanceKDE:
             raise KDEError(f"the data's covariance is singular ({exc})") from None
         images = [(-TWO_PI, 0.0, TWO_PI) if a else (0.0,) for a in self.angular]
         self._shifts = np.array(list(itertools.product(*images)))  # (m, d)
+        self._modes: dict = {}  # (factor, steps) -> _data_modes(...)
+        # The kernel's Cholesky factor and the data whitened by it, about the data's mean (so a
+        # component with no spread stays O(1) in kernel units instead of ~1e16), for logpdf.
+        chol = getattr(self._kde, "cho_cov", None)
+        self._chol = np.linalg.cholesky(self._kde.covariance) if chol is None else np.asarray(chol)
+        self._mean = self._kde.dataset.mean(axis=1)
+        self._white = self._whiten(self._kde.dataset.T)
+        self._white2 = (self._white ** 2).sum(axis=1)
+        self._lognorm = (-math.log(n) - 0.5 * d * math.log(TWO_PI)
+                         - float(np.sum(np.log(np.diag(self._chol)))))
 
     @property
     def dimension(self) -> int:
@@ -109,11 +122,83 @@ class AffordanceKDE:
         u[:, a] = wrap_angle(u[:, a] + self.centre[a])
         return u
 
+    def _whiten(self, u: np.ndarray) -> np.ndarray:
+        return solve_triangular(self._chol, (u - self._mean).T, lower=True).T
+
     def logpdf(self, x: np.ndarray) -> np.ndarray:
-        """Log density of each row of x (the wrapped density along the angular components)."""
+        """Log density of each row of x (the wrapped density along the angular components).
+
+        Computed here, not by gaussian_kde.logpdf, which whitens every (point, data point)
+        difference separately: sharpening asks for the density of 32 x 16 draws per sample call,
+        and that cost 0.15 s of CPU per call under load; this whitens each row once."""
         u = self._to_linear(np.atleast_2d(np.asarray(x, dtype=float)))
-        logs = np.stack([self._kde.logpdf((u + s).T) for s in self._shifts])
-        return logsumexp(logs, axis=0)
+        logs = []
+        for s in self._shifts:
+            z = self._whiten(u + s)
+            # |z - w|^2 by the expansion (one matrix product); about the data's mean the terms
+            # are a few hundred at most, so the cancellation costs ~1e-13
+            d2 = np.maximum((z ** 2).sum(axis=1)[:, None] + self._white2[None, :]
+                            - 2.0 * z @ self._white.T, 0.0)  # (m, n)
+            logs.append(logsumexp(-0.5 * d2, axis=1) + self._lognorm)
+        return logsumexp(np.stack(logs), axis=0)
+
+    def toward_mode(self, x: np.ndarray, *, factor: float, steps: int = MODE_STEPS) -> np.ndarray:
+        """Each row of x moved to the mode that its nearest data point's mean shift climbs to,
+        the density's kernels being the data's covariance times ``factor**2`` (not the KDE's own
+        factor: a kernel as narrow as a chosen bandwidth, 0.1-0.3 x Scott's, has a mode at almost
+        every data point). Nearness is in the same whitened units. Angles are wrapped back.
+        Deterministic: no draw. The data's modes are computed once per factor (the KDE's draws
+        lie within a fraction of a kernel of a data point, so this is the mean shift from the
+        draw, up to that fraction, at 1/30 of the cost).
+
+        Why: a draw from a density of landings is an agent pose whose landing scattered once
+        already (release noise); executing it scatters again, so a plain draw lands with about
+        twice the noise's variance. The mode of the landings' density is the pose whose landings
+        were most consistent; moving draws toward it, locally (mean shift keeps each draw on its
+        own mode, so a type that falls two ways keeps both), removes the first scatter.
+        A component with no spread in the data (a collection that always released from the same
+        height) takes no part in the distances; it is averaged like the rest."""
+        if not (math.isfinite(factor) and factor > 0.0):
+            raise ValueError(f"the mean shift's kernel factor must be positive, got {factor}")
+        x = np.atleast_2d(np.asarray(x, dtype=float))
+        key = (float(factor), int(steps))
+        if key not in self._modes:
+            self._modes[key] = self._data_modes(float(factor), int(steps))
+        whiten, white, modes = self._modes[key]
+        if whiten is None:  # every point the same: that point is the mode
+            u = np.repeat(modes[:1], x.shape[0], axis=0)
+        else:
+            z = whiten(self._to_linear(x))
+            nearest = np.argmin(((z[:, None, :] - white[None, :, :]) ** 2).sum(axis=-1), axis=1)
+            u = modes[nearest].copy()
+        a = self.angular
+        u[:, a] = wrap_angle(u[:, a] + self.centre[a])
+        return u
+
+    def _data_modes(self, factor: float, steps: int):
+        """(whiten, the data whitened, each data point's mode after `steps` mean-shift
+        iterations), in linear coordinates; whiten is None when no component has spread."""
+        data = self._kde.dataset.T  # (n, d), linear (angles relative to their circular mean)
+        cov = np.atleast_2d(self._kde.covariance) / self.factor ** 2  # the data's covariance
+        sd = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+        live = sd > SPREAD_FLOOR
+        if not live.any():
+            return None, None, data
+        try:
+            chol = np.linalg.cholesky(cov[np.ix_(live, live)])
+        except np.linalg.LinAlgError:  # collinear components: their own spreads only
+            chol = np.diag(sd[live])
+
+        def whiten(u: np.ndarray) -> np.ndarray:
+            return np.linalg.solve(chol, u[:, live].T).T / factor
+
+        white = whiten(data)
+        u = data.copy()
+        for _ in range(steps):
+            d2 = ((whiten(u)[:, None, :] - white[None, :, :]) ** 2).sum(axis=-1)  # (n, n)
+            w = np.exp(-0.5 * (d2 - d2.min(axis=1, keepdims=True)))
+            u = (w @ data) / w.sum(axis=1, keepdims=True)
+        return whiten, white, u
 
 
 def dense_core(data: np.ndarray, angular: Sequence[bool], drop: float) -> np.ndarray:
