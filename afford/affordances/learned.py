@@ -69,7 +69,7 @@ class LearnedSampler:
         if model is None or not model.possible:
             raise ValueError(f"the learned sampler cannot {action} {obj.type!r} (check can() first)")
         while True:
-            for row in model.sample(self.batch, rng=rng, offset=offset):
+            for row in model.draws(self.batch, rng=rng, offset=offset):
                 if self.on_draw is not None:
                     self.on_draw(row)
                 yield row

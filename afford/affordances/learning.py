@@ -174,19 +174,23 @@ def learn_models(
 
 
 def _learned_types_in_pool(catalogue, types, actions, job, jobs, on_stage):
-    """Each type's [(model, collection)] from a pool of `jobs` processes, in the order of `types`."""
+    """Each type's [(model, collection)] from a pool of `jobs` processes, in the order of `types`.
+    The unit of work is one (type, action), not one type: a type's pickup and drop cost very
+    different amounts of physics, and with whole types the last worker ran alone for a long tail
+    (the default catalogue on 2 cores: 108 s of CPU in 62 s of wall with types, ~1.75 of 2 cores)."""
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
     method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
-    with ProcessPoolExecutor(max_workers=min(jobs, len(types)), mp_context=mp.get_context(method)) as pool:
+    with ProcessPoolExecutor(max_workers=min(jobs, len(types) * len(actions)),
+                             mp_context=mp.get_context(method)) as pool:
         futures = []
         for t in types:
             if on_stage is not None:
                 on_stage(t, ",".join(actions), "learning")
-            futures.append(pool.submit(_learn_type, catalogue, t, actions, **job))
-        for future in futures:
-            yield future.result()
+            futures.append([pool.submit(_learn_type, catalogue, t, (a,), **job) for a in actions])
+        for per_action in futures:
+            yield [learned for future in per_action for learned in future.result()]
 
 
 def _learn_type(catalogue, object_type, actions, *, attempts, seed, world, criterion, select_trials,

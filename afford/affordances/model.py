@@ -9,7 +9,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from enum import Enum
 from functools import cached_property
@@ -155,17 +155,38 @@ class AffordanceModel:
         """n parameter vectors, shape (n, d), in the action's frame (each the densest of
         `sharpen` draws); an object-frame drop model converts them through `offset` (the held
         offset perceived now; default: its collection's)."""
+        return self.params(self._refine(self._raw_draws(n, rng)), offset)
+
+    def draws(self, n: int, *, rng: np.random.Generator,
+              offset: HeldOffset | None = None) -> Iterator[np.ndarray]:
+        """The rows of :meth:`sample` (n, rng, offset alike) one at a time, each refined
+        (densest-of-k, mode) only when it is asked for: the generator is left where sample()
+        leaves it, so the values are sample()'s, but a caller that uses one row of a batch (a
+        validation trial drops once) does not pay the density of the batch's other n-1 x k draws."""
+        raw = self._raw_draws(n, rng)
+        for i in range(n):
+            yield self.params(self._refine(raw[i:i + 1]), offset)[0]
+
+    def _raw_draws(self, n: int, rng: np.random.Generator) -> np.ndarray:
+        """n x k KDE draws, shape (n, k, d): all of a batch's draws from the generator at once."""
         k = max(1, int(self.sharpen))
-        draws = self.kde.sample(n * k, rng=rng)
+        return self.kde.sample(n * k, rng=rng).reshape(n, k, -1)
+
+    def _refine(self, raw: np.ndarray) -> np.ndarray:
+        """(n, k, d) draws -> (n, d): the densest (or most likely to succeed) of each row's k,
+        moved toward its mode if the model says so."""
+        n, k, d = raw.shape
+        draws = raw[:, 0]
         if k > 1:
+            flat = raw.reshape(n * k, d)
             if self.ranker == "classifier" and self.classifier is not None:
-                score = self.classifier.logit(self.params(draws)).reshape(n, k)
+                score = self.classifier.logit(self.params(flat)).reshape(n, k)
             else:
-                score = self.kde.logpdf(draws).reshape(n, k)
-            draws = draws.reshape(n, k, -1)[np.arange(n), np.argmax(score, axis=1)]
+                score = self.kde.logpdf(flat).reshape(n, k)
+            draws = raw[np.arange(n), np.argmax(score, axis=1)]
         if self.mode is not None and self.mode.factor > 0.0:
             draws = self.kde.toward_mode(draws, factor=self.mode.factor)
-        return self.params(draws, offset)
+        return draws
 
     def with_bandwidth(self, bandwidth: BandwidthSelection) -> AffordanceModel:
         return replace(self, bandwidth=bandwidth)
