@@ -130,12 +130,12 @@ class GenericModel:
         """Per type: the RMS scatter (m) of its successes' first two coordinates in the model's
         frame (for the drop, the hand point relative to where the object came to rest). A type
         whose landings scatter little is one whose fall is predictable from the hand alone."""
-        x = self._fitted()[:, :2]
-        out = np.empty(len(self.types))
-        for t in range(len(self.types)):
-            xt = x[self.type_index == t]
-            out[t] = math.sqrt(float(np.sum(xt.var(axis=0))))
-        return np.maximum(out, 1e-3)
+        out = self.__dict__.get("_spreads")  # cached: weights() asks on every sample call
+        if out is None:
+            x = self._fitted()[:, :2]
+            out = np.maximum([math.sqrt(float(np.sum(x[rows].var(axis=0)))) for rows in self._rows()], 1e-3)
+            object.__setattr__(self, "_spreads", out)
+        return out
 
     def weights(self, features: np.ndarray) -> np.ndarray:
         """The mixture weight of each training type for an object with `features`: closeness in

@@ -176,8 +176,9 @@ def learn_models(
 def _learned_types_in_pool(catalogue, types, actions, job, jobs, on_stage):
     """Each type's [(model, collection)] from a pool of `jobs` processes, in the order of `types`.
     The unit of work is one (type, action), not one type: a type's pickup and drop cost very
-    different amounts of physics, and with whole types the last worker ran alone for a long tail
-    (the default catalogue on 2 cores: 108 s of CPU in 62 s of wall with types, ~1.75 of 2 cores)."""
+    different amounts of physics, so smaller units leave less of a tail to one worker. Measured on
+    the default catalogue, 2 cores: 62 s wall with types, 60 s with (type, action) (within noise;
+    the models are the same bytes either way)."""
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 

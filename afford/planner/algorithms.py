@@ -302,7 +302,7 @@ class Focused:
         if node.outputs:
             return bool(set(args) & set(node.outputs))
         schema = self.engine.task.domain.actions[name]
-        binding = {p: a for (p, _), a in zip(schema.parameters, args, strict=True)}
+        binding = step_binding(schema, args)
         inputs = dict(zip(node.spec.inputs, node.inputs, strict=True))
         certified = {Fact(a.predicate, tuple(inputs.get(x, x) for x in a.args)) for a in node.spec.certified}
         return any(Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)) in certified
@@ -542,6 +542,11 @@ def atoms_of(formula: Formula) -> list[Atom]:
     return []
 
 
+def step_binding(schema, args: tuple[str, ...]) -> dict[str, str]:
+    """An action schema's parameters bound to a plan step's arguments."""
+    return {p: a for (p, _), a in zip(schema.parameters, args, strict=True)}
+
+
 def states_before(task, plan: GroundPlan) -> list[tuple[Fact, ...]]:
     """The fluent facts before each step of ``plan`` from the initial state, and after its last."""
     domain = task.domain
@@ -550,7 +555,7 @@ def states_before(task, plan: GroundPlan) -> list[tuple[Fact, ...]]:
     for name, args in plan:
         out.append(tuple(state))
         schema = domain.actions[name]
-        binding = {p: a for (p, _), a in zip(schema.parameters, args, strict=True)}
+        binding = step_binding(schema, args)
         for a in schema.delete:
             state.pop(Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)), None)
         for a in schema.add:
@@ -569,9 +574,9 @@ def fluent_tests_hold(engine: Engine, plan: GroundPlan) -> bool:
              for a in spec.certified}  # fmt: skip
     if not tests:
         return True
-    for i, ((name, args), state) in enumerate(zip(plan, states_before(engine.task, plan), strict=False)):
+    for step, ((name, args), state) in enumerate(zip(plan, states_before(engine.task, plan), strict=False)):
         schema = domain.actions[name]
-        binding = {p: a for (p, _), a in zip(schema.parameters, args, strict=True)}
+        binding = step_binding(schema, args)
         for atom in atoms_of(schema.precondition):
             if atom.predicate not in tests:
                 continue
@@ -584,7 +589,7 @@ def fluent_tests_hold(engine: Engine, plan: GroundPlan) -> bool:
             if inst.calls == 0:
                 engine.call(inst)
             if not inst.results:
-                log.debug("step %d (%s): test %s fails in its state", i, name, spec.name)
+                log.debug("step %d (%s): test %s fails in its state", step, name, spec.name)
                 return False
     return True
 

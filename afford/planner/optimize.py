@@ -156,7 +156,7 @@ def optimize(
             found = focused.refine(list(result.plan), closure)
             if found is None:
                 failures += 1
-                log.debug("a cheaper optimistic plan failed (%d of %d)", failures, MAX_SHORTCUTS)
+                log.debug("a cheaper optimistic plan failed (%d of %d)", failures, max_shortcuts)
                 continue
             if costs.plan_cost(found.plan) >= cost:
                 return shorten(engine, best)
