@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections import OrderedDict
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -54,6 +55,8 @@ DEFAULT_FOLDS = 5
 TWO_PI = 2.0 * math.pi
 MODE_STEPS = 30  # mean-shift iterations: from a draw inside the data, the mode is reached in ~10-20
 SPREAD_FLOOR = 1e-9  # m or rad: a data component whose sd is below this is constant (float noise)
+MODES_CACHED = 256  # data-mode tables kept across KDE objects (see _shared_modes)
+_MODES: OrderedDict[tuple, tuple] = OrderedDict()
 
 
 class KDEError(ValueError):
@@ -163,7 +166,7 @@ class AffordanceKDE:
         x = np.atleast_2d(np.asarray(x, dtype=float))
         key = (float(factor), int(steps))
         if key not in self._modes:
-            self._modes[key] = self._data_modes(float(factor), int(steps))
+            self._modes[key] = self._shared_modes(float(factor), int(steps))
         whiten, white, modes = self._modes[key]
         if whiten is None:  # every point the same: that point is the mode
             u = np.repeat(modes[:1], x.shape[0], axis=0)
@@ -174,6 +177,28 @@ class AffordanceKDE:
         a = self.angular
         u[:, a] = wrap_angle(u[:, a] + self.centre[a])
         return u
+
+    def _shared_modes(self, factor: float, steps: int):
+        """:meth:`_data_modes`, shared by every KDE on the same data, kernel and mean shift.
+
+        Why: an episode loads its models afresh, so each KDE object is new and its own cache
+        empty; the mean shift over the data (n x n distances, 30 steps) was about 10% of a Task 1
+        learned solve. The table is a deterministic function of the key (the bytes of the data
+        and the kernel), so sharing it changes no draw."""
+        key = (self._kde.dataset.shape, self._kde.dataset.tobytes(),
+               np.asarray(self._kde.covariance).tobytes(), self.factor, factor, steps)  # fmt: skip
+        hit = _MODES.get(key)
+        if hit is None:
+            hit = self._data_modes(factor, steps)
+            for array in hit[1:]:
+                if array is not None:
+                    array.setflags(write=False)
+            _MODES[key] = hit
+            if len(_MODES) > MODES_CACHED:
+                _MODES.popitem(last=False)
+        else:
+            _MODES.move_to_end(key)
+        return hit
 
     def _data_modes(self, factor: float, steps: int):
         """(whiten, the data whitened, each data point's mode after `steps` mean-shift
