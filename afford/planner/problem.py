@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 import logging
+from collections import OrderedDict
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -105,10 +107,39 @@ class Task:
         return (pred, *(self.table.value_of(a) for a in fact.args))
 
 
+PARSES_CACHED = 32  # parsed domain and stream files kept, by their text (see _parsed)
+_PARSED: OrderedDict[tuple, Any] = OrderedDict()
+
+
+def _parsed(key: tuple, parse):
+    """``parse()``, remembered by ``key`` (the file's text and name, and for stream files the
+    domain's): an episode compiles the same domain.pddl and stream.pddl on every solve, and
+    parsing them was about 4% of a Task 3 solve. A parse that raises is not remembered."""
+    hit = _PARSED.get(key)
+    if hit is None:
+        hit = _PARSED[key] = parse()
+        if len(_PARSED) > PARSES_CACHED:
+            _PARSED.popitem(last=False)
+    else:
+        _PARSED.move_to_end(key)
+    return hit
+
+
+def _domain_copy(domain: Domain) -> Domain:
+    """A copy whose tables are the caller's own (their entries are frozen), so that nothing a
+    solve does to its domain reaches the next solve's."""
+    return dataclasses.replace(
+        domain, types=dict(domain.types), constants=dict(domain.constants),
+        constant_display=dict(domain.constant_display), predicates=dict(domain.predicates),
+        actions=dict(domain.actions), axioms={k: list(v) for k, v in domain.axioms.items()},
+        functions=dict(domain.functions),
+    )  # fmt: skip
+
+
 def compile_problem(problem: PDDLProblem) -> Task:
     """Parse and check everything; raise a :class:`PlannerError` naming what is wrong."""
     text, source = _read(problem.domain_pddl, "domain.pddl")
-    domain = parse_domain(text, source)
+    domain = _domain_copy(_parsed(("domain", text, source), lambda: parse_domain(text, source)))
     streams: dict[str, StreamSpec] = {}
     functions: dict[str, FunctionSpec] = {}
     predicates = dict(domain.predicates)
@@ -116,11 +147,13 @@ def compile_problem(problem: PDDLProblem) -> Task:
     texts = problem.stream_pddl if isinstance(problem.stream_pddl, list | tuple) else [problem.stream_pddl]
     for pddl in (t for t in texts if t is not None):
         stext, ssource = _read(pddl, "stream.pddl")
-        for name, spec in parse_streams(stext, ssource, domain).items():
+        key = (stext, ssource, text, source)
+        parsed = _parsed(("streams", *key), lambda: parse_streams(stext, ssource, domain))  # noqa: B023
+        for name, spec in parsed.items():
             if name in streams:
                 raise StreamDefinitionError(f"stream {name!r} is defined in two stream files")
             streams[name] = spec
-        functions.update(parse_functions(stext, ssource, domain))
+        functions.update(_parsed(("functions", *key), lambda: parse_functions(stext, ssource, domain)))  # noqa: B023
         for spec in streams.values():
             for atom in (*spec.domain, *spec.certified):
                 if atom.predicate not in predicates:
