@@ -4,6 +4,7 @@ and checking plans against the real facts (the planner never trusts the search).
 from __future__ import annotations
 
 import logging
+import re
 import time
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -90,6 +91,7 @@ class Engine:
                     self._tests_by_predicate.setdefault(atom.predicate, []).append((spec, atom))
         self._domain_texts: dict[tuple[frozenset[str], bool], str] = {}  # (predicates, placeholders?)
         self._domain_text: str | None = None  # with a compiler (skeletons)
+        self._read: dict[str, frozenset[str]] = {}  # domain text -> the predicates it reads
         self._triggers: dict[str, list[tuple[StreamSpec, int]]] = {}
         for spec in task.streams.values():
             for i, atom in enumerate(spec.domain):
@@ -293,7 +295,7 @@ class Engine:
             raise BudgetSpent(f"max_search_calls={limit} searches made")
         facts = list(facts)
         domain = self.domain_text(facts)
-        text = self.problem_text(facts, real=f"(not ({REAL} " in domain)
+        text = self.problem_text(facts, real=f"(not ({REAL} " in domain, read=self._read_by(domain))
         self.stats.search_calls += 1
         result = self.backend.search(domain, text, time_limit=self.remaining())
         if self.compiler is not None:
@@ -325,9 +327,26 @@ class Engine:
             self._domain_texts[(present, placeholders)] = text
         return text
 
-    def problem_text(self, facts: Iterable[Fact], *, real: bool = False) -> str:
+    def _read_by(self, domain_text: str) -> frozenset[str]:
+        """The predicates that ``domain_text`` or the goal names anywhere but in its
+        ``(:predicates ...)`` section (what a condition, an effect or the goal can read)."""
+        read = self._read.get(domain_text)
+        if read is None:
+            text = domain_text.split("(:predicates", 1)
+            body = text[0] + (text[1].split("\n", 1)[1] if len(text) > 1 and "\n" in text[1] else "")
+            goal = to_pddl(self.task.goal) if not _empty(self.task.goal) else ""
+            read = self._read[domain_text] = frozenset(re.findall(r"\(\s*([^\s()]+)", body + goal))
+        return read
+
+    def problem_text(self, facts: Iterable[Fact], *, real: bool = False, read: frozenset[str] | None = None) -> str:
         """The problem over ``facts``; with ``real``, the ``real-value`` fact of every value that
-        is not a placeholder (a domain with tests under a negation needs them: see the writer)."""
+        is not a placeholder (a domain with tests under a negation needs them: see the writer).
+
+        With ``read`` (the predicates the domain and goal name outside their declarations), the
+        facts of other predicates are left out: no condition can read them, and Fast Downward's
+        translator parsed and grounded them only to drop them (the 94 ``placeholder-value``
+        facts of Task 3's first search, a third of its init, since the guard became
+        ``real-value``). The objects stay those of every fact, so quantifiers range as before."""
         domain = self.task.domain
         init = [f for f in facts if f.predicate in domain.predicates]
         objects: dict[str, None] = {}
@@ -343,7 +362,10 @@ class Engine:
                 continue
             typ = self.task.object_types.get(o, "object")
             decls.append(o if not domain.typed else f"{o} - {typ}")
-        init += [Fact(PLACEHOLDER, (o,)) for o in objects if table.is_placeholder(o)]
+        if read is not None:
+            init = [f for f in init if f.predicate in read]
+        if read is None or PLACEHOLDER in read:
+            init += [Fact(PLACEHOLDER, (o,)) for o in objects if table.is_placeholder(o)]
         if real:
             init += [Fact(REAL, (o,)) for o in {**objects, **dict.fromkeys(domain.constants)}
                      if not table.is_placeholder(o)]  # fmt: skip
