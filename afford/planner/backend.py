@@ -19,12 +19,14 @@ import io
 import logging
 import math
 import os
+import pickle
 import signal
 import subprocess
 import sys
 import tempfile
 import threading
 import time
+from collections import OrderedDict
 from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
@@ -274,7 +276,7 @@ def translate(domain_pddl: str, problem_pddl: str, *, time_limit: float = math.i
     """
     from fast_downward.translate import main as fd_main
     from fast_downward.translate import normalize, options
-    from fast_downward.translate.pddl_parser import lisp_parser, parse_error, parsing_functions
+    from fast_downward.translate.pddl_parser import lisp_parser, parse_error
 
     with _TRANSLATOR_LOCK, _alarm(time_limit):
         if options.options is None:
@@ -282,9 +284,8 @@ def translate(domain_pddl: str, problem_pddl: str, *, time_limit: float = math.i
         captured = io.StringIO()
         try:
             with contextlib.redirect_stdout(captured):
-                domain = lisp_parser.parse_nested_list(domain_pddl.splitlines())
                 problem = lisp_parser.parse_nested_list(problem_pddl.splitlines())
-                task = parsing_functions.parse_task(domain, problem)
+                task = _parse_task(domain_pddl, problem)
                 normalize.normalize(task)
                 sas_task = fd_main.pddl_to_sas(task)
                 out = io.StringIO()
@@ -297,6 +298,50 @@ def translate(domain_pddl: str, problem_pddl: str, *, time_limit: float = math.i
                 f"{captured.getvalue()[-2000:]}"
             ) from exc
     return out.getvalue()
+
+
+DOMAINS_CACHED = 16  # parsed domains kept by the translator front end (see _parse_task)
+_DOMAINS: OrderedDict[str, bytes] = OrderedDict()
+
+
+def _parse_task(domain_pddl: str, problem: list):
+    """The translator's ``parsing_functions.parse_task`` with the domain parsed once per text.
+
+    Why: every search of a solve (and every solve of an episode) hands the translator the same
+    domain text, and parsing it was about 6% of the translator's time on Task 3's searches. The
+    parse is kept pickled and a fresh copy unpickled for each call (7x faster than parsing),
+    because the translator's normalisation rewrites the task's actions and axioms in place.
+    Otherwise the steps of ``parse_task`` (the problem parsed against the domain's types and
+    predicates, duplicate checks, the ``=`` atoms), so the task is the one it builds."""
+    from fast_downward.translate import pddl
+    from fast_downward.translate.pddl_parser import lisp_parser
+    from fast_downward.translate.pddl_parser import parsing_functions as pf
+
+    blob = _DOMAINS.get(domain_pddl)
+    if blob is None:
+        parsed = tuple(pf.parse_domain_pddl(pf.Context(), lisp_parser.parse_nested_list(domain_pddl.splitlines())))
+        blob = _DOMAINS[domain_pddl] = pickle.dumps(parsed, protocol=pickle.HIGHEST_PROTOCOL)
+        if len(_DOMAINS) > DOMAINS_CACHED:
+            _DOMAINS.popitem(last=False)
+    else:
+        _DOMAINS.move_to_end(domain_pddl)
+    (domain_name, domain_requirements, types, type_dict, constants, predicates, predicate_dict,
+     functions, actions, axioms) = pickle.loads(blob)  # fmt: skip
+    context = pf.Context()
+    if not isinstance(problem, list):
+        context.error("Invalid definition of a PDDL problem.")
+    problem_name, problem_domain_name, problem_requirements, objects, init, goal, use_metric = pf.parse_problem_pddl(
+        context, problem, type_dict, predicate_dict, {c.name for c in constants})
+    if domain_name != problem_domain_name:
+        context.error(f"The domain name specified by the problem file ({problem_domain_name}) does not "
+                      f"match the name specified by the domain file ({domain_name}).")  # fmt: skip
+    requirements = pddl.Requirements(sorted(set(domain_requirements.requirements + problem_requirements.requirements)))
+    objects = constants + objects
+    pf.check_for_duplicates(context, [o.name for o in objects], "object")
+    pf.check_for_duplicates(context, [a.name for a in actions], "action")
+    init += [pddl.Atom("=", (obj.name, obj.name)) for obj in objects]
+    return pddl.Task(domain_name, problem_name, requirements, types, objects, predicates, functions, init, goal, actions,
+                     axioms, use_metric)  # fmt: skip
 
 
 @contextlib.contextmanager
