@@ -109,6 +109,20 @@ def _search_binary() -> Path:
     return binary
 
 
+RAM_DIRS = ("/dev/shm",)  # memory-backed directories for the search's files, if one is writable
+
+
+def scratch_dir(candidates: tuple[str, ...] | None = None) -> str | None:
+    """Where a search's temporary directory goes: the first writable memory-backed directory
+    of ``candidates``, else None (the system's temporary directory). Why: each call writes the
+    SAS task and reads the plan file there; on this machine's disk, creating, writing and
+    removing that directory took 4 ms a call (0.14 ms in /dev/shm), 3-6% of a Task 1 or 3 solve."""
+    for path in RAM_DIRS if candidates is None else candidates:
+        if os.path.isdir(path) and os.access(path, os.W_OK | os.X_OK):
+            return path
+    return None
+
+
 _UNSOLVABLE = {10, 11, 12, 13}
 _TIMEOUT = {21, 23, 24}
 _MEMORY = {20, 22}
@@ -143,7 +157,7 @@ class FastDownward:
         start = time.monotonic()
         if time_limit <= 0:
             return SearchResult(SearchStatus.TIMEOUT, None, 0.0)
-        with tempfile.TemporaryDirectory(prefix="afford-fd-") as tmp:
+        with tempfile.TemporaryDirectory(prefix="afford-fd-", dir=scratch_dir()) as tmp:
             d = Path(tmp)
             if self.in_process:
                 return self._search_in_process(d, domain_pddl, problem_pddl, time_limit, start)
