@@ -8,15 +8,17 @@ import re
 import time
 from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import Any
 
 from afford.planner.analysis import relevant_domain
-from afford.planner.backend import SearchBackend, SearchResult, SearchStatus
+from afford.planner.backend import FastDownward, SearchBackend, SearchResult, SearchStatus
+from afford.planner.bounded import plan_within
 from afford.planner.evaluate import Evaluator, FactIndex, FactView, _typed, _unify
 from afford.planner.logic import And, Atom, Fact, Formula, to_pddl
 from afford.planner.problem import Task
 from afford.planner.solution import Stats, StreamStats
 from afford.planner.streams import StreamInstance, StreamSpec
-from afford.planner.writer import PLACEHOLDER, REAL, domain_text
+from afford.planner.writer import PLACEHOLDER, REAL, domain_text, search_domain
 
 log = logging.getLogger("afford.planner")
 
@@ -63,6 +65,9 @@ class Budget:
 class Engine:
     # set by solve(): action costs and skeleton constraints (compilation.SearchCompiler)
     compiler = None
+    # a bounded optimal search that provably finds nothing is answered without Fast Downward
+    # (_proved_unsolvable); False: every search is made (the behaviour before)
+    prove = True
 
     def __init__(
         self, task: Task, backend: SearchBackend, deadline: float, stats: Stats, budget: Budget = Budget()
@@ -92,6 +97,7 @@ class Engine:
         self._domain_texts: dict[tuple[frozenset[str], bool], str] = {}  # (predicates, placeholders?)
         self._domain_text: str | None = None  # with a compiler (skeletons)
         self._read: dict[str, frozenset[str]] = {}  # domain text -> the predicates it reads
+        self._search_domains: dict[str, Any] = {}  # domain text -> what it means (bounded.py)
         self._triggers: dict[str, list[tuple[StreamSpec, int]]] = {}
         for spec in task.streams.values():
             for i, atom in enumerate(spec.domain):
@@ -295,9 +301,12 @@ class Engine:
             raise BudgetSpent(f"max_search_calls={limit} searches made")
         facts = list(facts)
         domain = self.domain_text(facts)
-        text = self.problem_text(facts, real=f"(not ({REAL} " in domain, read=self._read_by(domain))
+        objects, init = self.problem_facts(facts, real=f"(not ({REAL} " in domain, read=self._read_by(domain))
         self.stats.search_calls += 1
-        result = self.backend.search(domain, text, time_limit=self.remaining())
+        if self._proved_unsolvable(domain, objects, init):
+            log.debug("search %d: no plan within the bound (proved in Python)", self.stats.search_calls)
+            return SearchResult(SearchStatus.UNSOLVABLE, None, 0.0)
+        result = self.backend.search(domain, self._problem_text(objects, init), time_limit=self.remaining())
         if self.compiler is not None:
             result = self.compiler.map_result(result)
         self.stats.search_time += result.time
@@ -325,7 +334,31 @@ class Engine:
             costs = compiler is not None and compiler.uses_costs
             text = domain_text(domain, self.test_predicates, costs=costs, guard=placeholders)
             self._domain_texts[(present, placeholders)] = text
+            self._search_domains[text] = (domain, placeholders)
         return text
+
+    def _proved_unsolvable(self, text: str, objects: dict[str, None], init: list[Fact]) -> bool:
+        """Whether a bounded optimal search over domain ``text`` and ``init`` is shown to find
+        nothing without calling it: :func:`afford.planner.bounded.plan_within` over the same domain, init facts
+        and objects finds no plan within the bound (plans must cost less than ``cost_bound``;
+        unit costs, so at most bound - 1 steps). Only for Fast Downward's optimal searches with
+        a bound and without costs or skeletons (what :func:`afford.planner.optimize.optimize`
+        asks for when lengths count); any other search is made as before."""
+        backend = self.backend
+        bound = getattr(backend, "cost_bound", None)
+        if not (isinstance(backend, FastDownward) and backend.optimal and bound is not None and self.prove):
+            return False
+        compiler = self.compiler
+        if compiler is not None and (compiler.uses_costs or compiler.skeletons is not None):
+            return False
+        entry = self._search_domains[text]
+        if isinstance(entry, tuple):  # rewritten once per printed domain
+            entry = self._search_domains[text] = search_domain(entry[0], self.test_predicates, guard=entry[1])
+        if bound <= 0:
+            return True  # nothing costs less than 0
+        universe = {**objects, **dict.fromkeys(self.task.domain.constants)}
+        types = {o: self.task.object_types.get(o, "object") for o in universe}
+        return plan_within(entry, init, self.task.goal, types, bound - 1, check=self.check_time) is False
 
     def _read_by(self, domain_text: str) -> frozenset[str]:
         """The predicates that ``domain_text`` or the goal names anywhere but in its
@@ -339,6 +372,12 @@ class Engine:
         return read
 
     def problem_text(self, facts: Iterable[Fact], *, real: bool = False, read: frozenset[str] | None = None) -> str:
+        """The problem over ``facts`` as the search gets it (see :meth:`problem_facts`)."""
+        return self._problem_text(*self.problem_facts(facts, real=real, read=read))
+
+    def problem_facts(
+        self, facts: Iterable[Fact], *, real: bool = False, read: frozenset[str] | None = None
+    ) -> tuple[dict[str, None], list[Fact]]:
         """The problem over ``facts``; with ``real``, the ``real-value`` fact of every value that
         is not a placeholder (a domain with tests under a negation needs them: see the writer).
 
@@ -356,12 +395,6 @@ class Engine:
                 objects[a] = None
         for a in self.task.goal_names:
             objects[a] = None
-        decls = []
-        for o in objects:
-            if o in domain.constants:
-                continue
-            typ = self.task.object_types.get(o, "object")
-            decls.append(o if not domain.typed else f"{o} - {typ}")
         if read is not None:
             init = [f for f in init if f.predicate in read]
         if read is None or PLACEHOLDER in read:
@@ -369,6 +402,16 @@ class Engine:
         if real:
             init += [Fact(REAL, (o,)) for o in {**objects, **dict.fromkeys(domain.constants)}
                      if not table.is_placeholder(o)]  # fmt: skip
+        return objects, init
+
+    def _problem_text(self, objects: dict[str, None], init: list[Fact]) -> str:
+        domain = self.task.domain
+        decls = []
+        for o in objects:
+            if o in domain.constants:
+                continue
+            typ = self.task.object_types.get(o, "object")
+            decls.append(o if not domain.typed else f"{o} - {typ}")
         goal = to_pddl(self.task.goal) if not _empty(self.task.goal) else "(and)"
         extra = self.compiler.init_lines(init, set(objects)) if self.compiler else []
         goal = self.compiler.goal(goal) if self.compiler else goal

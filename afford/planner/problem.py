@@ -98,8 +98,14 @@ class Task:
 
     def add_fact(self, predicate: str, names: tuple[str, ...], what: str) -> Fact:
         pred = self.predicates[predicate]
-        for name, (_, typ) in zip(names, pred.params, strict=True):
-            self.assign_type(name, typ, what)
+        if len(names) != len(pred.params):
+            raise ValueError(f"{what}: {predicate} takes {len(pred.params)} arguments, not {len(names)}")
+        if not self.domain.typed:  # every value an object (the planner's closures add thousands of facts)
+            for name in names:
+                self.object_types.setdefault(name, "object")
+        else:
+            for name, (_, typ) in zip(names, pred.params, strict=True):
+                self.assign_type(name, typ, what)
         return Fact(predicate, names)
 
     def display(self, fact: Fact) -> tuple:

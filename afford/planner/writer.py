@@ -15,6 +15,8 @@ placeholder trajectory and pose before throwing each instance away (Task 3, firs
 
 from __future__ import annotations
 
+import dataclasses
+
 from afford.planner.domain import Domain, Param
 from afford.planner.logic import And, Atom, Equals, Exists, Forall, Formula, Not, Or, to_pddl
 
@@ -41,6 +43,17 @@ def optimistic_tests(
         return type(formula)(tuple(optimistic_tests(p, tests, positive=positive, guard=guard) for p in formula.parts))
     assert isinstance(formula, Exists | Forall)
     return type(formula)(formula.variables, optimistic_tests(formula.body, tests, positive=positive, guard=guard))
+
+
+def search_domain(domain: Domain, tests: frozenset[str], *, guard: bool = True) -> Domain:
+    """The domain as :func:`domain_text` prints it without costs (its preconditions and axiom
+    bodies through :func:`optimistic_tests`): what a search over it means, for evaluating it
+    in Python (:mod:`afford.planner.bounded`)."""
+    actions = {name: dataclasses.replace(act, precondition=optimistic_tests(act.precondition, tests, guard=guard))
+               for name, act in domain.actions.items()}  # fmt: skip
+    axioms = {pred: [dataclasses.replace(ax, body=optimistic_tests(ax.body, tests, guard=guard)) for ax in axs]
+              for pred, axs in domain.axioms.items()}  # fmt: skip
+    return dataclasses.replace(domain, actions=actions, axioms=axioms)
 
 
 def _params(params: tuple[Param, ...], typed: bool) -> str:
@@ -114,9 +127,11 @@ def domain_text(domain: Domain, tests: frozenset[str], *, costs: bool = False, g
         effects = [to_pddl(a) for a in act.add] + [f"(not {to_pddl(a)})" for a in act.delete]
         effects += _cost_effect(act, costs)
         pre = optimistic_tests(act.precondition, tests, guard=guard)
-        guard = _cost_precondition(act, costs)
-        if guard is not None:
-            pre = And((guard, pre))
+        # (named ``guard`` once, which overwrote the flag: the later actions' negated tests went
+        # unguarded, the same meaning with more grounding)
+        cost_guard = _cost_precondition(act, costs)
+        if cost_guard is not None:
+            pre = And((cost_guard, pre))
         out.append(
             f"  (:action {act.name} :parameters ({_params(act.parameters, typed)})\n"
             f"    :precondition {to_pddl(pre)}\n"

@@ -1,0 +1,66 @@
+"""Whether a plan of at most k steps exists, by breadth-first search over a small problem's states.
+
+Why: once the focused algorithm's plan is verified, :func:`afford.planner.optimize.optimize`
+asks one optimal A* search, bounded by the plan's length, whether a shorter plan exists over
+the sampled values. On Tasks 1 and 3 the answer was no on every seed measured, and that one
+call (the translator and a search process) was about a third of a solve. The question is small:
+Task 3's 8-step plan leaves at most 7 steps, over about 30 reachable states. This module answers
+it exactly, over the same problem the search would get (the same pruned, rewritten domain, init
+facts and objects), with the planner's own evaluator (the one every plan check uses). The engine
+calls Fast Downward only when this finds a plan (so that the plan is the search's own) or gives
+up (:data:`MAX_STATES`); a "no" is the search's "unsolvable" without the call.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from afford.planner.domain import Domain
+from afford.planner.evaluate import Evaluator, FactIndex, _typed
+from afford.planner.logic import Fact, Formula
+
+MAX_STATES = 256  # distinct states generated before the search gives up (work, not time)
+
+
+def plan_within(
+    domain: Domain, init: list[Fact], goal: Formula, object_types: dict[str, str], steps: int,
+    *, max_states: int = MAX_STATES, check: Callable[[], None] | None = None,
+) -> bool | None:  # fmt: skip
+    """True if some plan of at most ``steps`` actions of ``domain`` reaches ``goal`` from
+    ``init`` (closed world; derived predicates evaluated in each state; quantifiers range over
+    ``object_types``, which must be the problem's objects), False if none does, None if more
+    than ``max_states`` states were generated first. ``check`` is called before each state's
+    expansion (the engine's deadline).
+
+    The answer does not depend on the order states are visited in: False only after every
+    state within ``steps`` was expanded, and True and None both send the caller to the search."""
+    fluents = domain.fluents
+    static = FactIndex(f for f in init if f.predicate not in fluents)
+    start = frozenset(f for f in init if f.predicate in fluents)
+    schemas = [(s, _typed(s.parameters, s.precondition)) for s in domain.actions.values()]
+    seen = {start}
+    frontier = [start]
+    for depth in range(steps + 1):
+        following: list[frozenset[Fact]] = []
+        for state in frontier:
+            if check is not None:
+                check()
+            ev = Evaluator(domain, [static, FactIndex(state)], object_types)
+            if ev.first(goal) is not None:
+                return True
+            if depth == steps:
+                continue
+            for schema, pre in schemas:
+                for b, _ in ev.solutions(pre):
+                    deleted = {Fact(a.predicate, tuple(b.get(x, x) for x in a.args)) for a in schema.delete}
+                    added = {Fact(a.predicate, tuple(b.get(x, x) for x in a.args)) for a in schema.add}
+                    after = (state - deleted) | added  # an atom both deleted and added stays (PDDL)
+                    if after not in seen:
+                        if len(seen) >= max_states:
+                            return None
+                        seen.add(after)
+                        following.append(after)
+        if not following:
+            return False
+        frontier = following
+    return False

@@ -1,0 +1,99 @@
+"""A bounded optimal search that can find nothing is answered in Python, with the same plan."""
+
+from __future__ import annotations
+
+import pytest
+
+from afford.planner import Status, solve
+from afford.planner.backend import FastDownward
+from afford.planner.bounded import plan_within
+from afford.planner.domain import parse_domain
+from afford.planner.engine import Engine
+from afford.planner.logic import Atom, Fact
+from tests.planner.one_d import check_plan, make_problem, make_world
+
+ROOMS = parse_domain("""
+(define (domain rooms)
+  (:requirements :strips :negative-preconditions :derived-predicates)
+  (:predicates (at ?x) (link ?x ?y) (jammed ?x) (blocked ?x) (visited ?x))
+  (:derived (blocked ?x) (and (jammed ?x) (at ?x)))
+  (:action walk :parameters (?x ?y)
+    :precondition (and (at ?x) (link ?x ?y) (not (blocked ?x)))
+    :effect (and (at ?y) (visited ?y) (not (at ?x)))))
+""")
+
+
+def _rooms(*jammed: str) -> tuple[list[Fact], dict[str, str]]:
+    rooms = "abcd"
+    init = [Fact("at", ("a",))] + [Fact("link", (x, y)) for x, y in zip(rooms, rooms[1:], strict=False)]
+    init += [Fact("link", ("a", "c"))] + [Fact("jammed", (r,)) for r in jammed]
+    return init, dict.fromkeys(rooms, "object")
+
+
+def test_a_plan_is_found_at_its_length_and_not_below():
+    init, objects = _rooms()
+    goal = Atom("visited", ("d",))
+    assert plan_within(ROOMS, init, goal, objects, 1) is False
+    assert plan_within(ROOMS, init, goal, objects, 2) is True  # a -> c -> d
+
+
+def test_a_derived_negative_precondition_is_evaluated_in_each_state():
+    init, objects = _rooms("c")  # at c the walk out is blocked: d is never reached
+    assert plan_within(ROOMS, init, Atom("visited", ("d",)), objects, 6) is False
+    assert plan_within(ROOMS, init, Atom("visited", ("c",)), objects, 6) is True
+
+
+def test_the_search_gives_up_after_its_state_budget():
+    init, objects = _rooms()
+    assert plan_within(ROOMS, init, Atom("visited", ("z",)), objects, 6, max_states=2) is None
+
+
+def _counting(monkeypatch) -> list[int | None]:
+    bounds: list[int | None] = []
+    original = FastDownward.search
+
+    def search(self, *args, **kwargs):
+        bounds.append(self.cost_bound)
+        return original(self, *args, **kwargs)
+
+    monkeypatch.setattr(FastDownward, "search", search)
+    return bounds
+
+
+ROOMS_TEXT = ROOMS.text
+
+
+def _solve_rooms(monkeypatch, prove: bool):
+    from afford.planner import PDDLProblem
+
+    init, _ = _rooms()
+    monkeypatch.setattr(Engine, "prove", prove)
+    facts = [(f.predicate, *f.args) for f in init]
+    return solve(PDDLProblem(ROOMS_TEXT, {}, None, {}, facts, ("visited", "d")), "focused", max_time=60)
+
+
+def test_the_optimal_check_after_a_plan_needs_no_search_call_and_keeps_the_plan(monkeypatch):
+    bounds = _counting(monkeypatch)
+    before = _solve_rooms(monkeypatch, prove=False)
+    searched = list(bounds)
+    assert any(b is not None for b in searched)  # the bounded optimal search was made
+    bounds.clear()
+    after = _solve_rooms(monkeypatch, prove=True)
+    assert after.stats.status is before.stats.status is Status.SOLVED
+    assert [(a.name, a.args) for a in after.plan] == [(a.name, a.args) for a in before.plan]
+    assert len(after.plan) == 2  # a -> c -> d
+    assert after.stats.search_calls == before.stats.search_calls  # a proof counts as a search
+    assert bounds == [b for b in searched if b is None]  # the bounded one was not made
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_proof_that_gives_up_leaves_the_plan_to_the_search(monkeypatch, seed):
+    world = make_world()
+    plans = []
+    for prove in (False, True):
+        monkeypatch.setattr(Engine, "prove", prove)
+        solution = solve(make_problem(world, seed=seed), "focused", max_time=60)
+        assert solution.stats.status is Status.SOLVED
+        check_plan(world, solution.plan)
+        plans.append(([(a.name, a.args) for a in solution.plan], solution.stats.search_calls))
+    assert plans[0] == plans[1]
