@@ -301,12 +301,12 @@ class Engine:
             raise BudgetSpent(f"max_search_calls={limit} searches made")
         facts = list(facts)
         domain = self.domain_text(facts)
-        objects, init = self.problem_facts(facts, real=f"(not ({REAL} " in domain, read=self._read_by(domain))
+        objects, init, extra = self.problem_facts(facts, real=f"(not ({REAL} " in domain, read=self._read_by(domain))
         self.stats.search_calls += 1
         if self._proved_unsolvable(domain, objects, init):
             log.debug("search %d: no plan within the bound (proved in Python)", self.stats.search_calls)
             return SearchResult(SearchStatus.UNSOLVABLE, None, 0.0)
-        result = self.backend.search(domain, self._problem_text(objects, init), time_limit=self.remaining())
+        result = self.backend.search(domain, self._problem_text(objects, init, extra), time_limit=self.remaining())
         if self.compiler is not None:
             result = self.compiler.map_result(result)
         self.stats.search_time += result.time
@@ -377,8 +377,9 @@ class Engine:
 
     def problem_facts(
         self, facts: Iterable[Fact], *, real: bool = False, read: frozenset[str] | None = None
-    ) -> tuple[dict[str, None], list[Fact]]:
-        """The problem over ``facts``; with ``real``, the ``real-value`` fact of every value that
+    ) -> tuple[dict[str, None], list[Fact], list[str]]:
+        """The problem over ``facts`` (its objects, init facts and the compiler's extra init
+        lines); with ``real``, the ``real-value`` fact of every value that
         is not a placeholder (a domain with tests under a negation needs them: see the writer).
 
         With ``read`` (the predicates the domain and goal name outside their declarations), the
@@ -395,16 +396,18 @@ class Engine:
                 objects[a] = None
         for a in self.task.goal_names:
             objects[a] = None
-        if read is not None:
-            init = [f for f in init if f.predicate in read]
-        if read is None or PLACEHOLDER in read:
-            init += [Fact(PLACEHOLDER, (o,)) for o in objects if table.is_placeholder(o)]
+        init += [Fact(PLACEHOLDER, (o,)) for o in objects if table.is_placeholder(o)]
         if real:
             init += [Fact(REAL, (o,)) for o in {**objects, **dict.fromkeys(domain.constants)}
                      if not table.is_placeholder(o)]  # fmt: skip
-        return objects, init
+        # the compiler's lines (costs: the cost-defined facts of the values the init names) see
+        # every fact, as before the filter
+        extra = self.compiler.init_lines(init, set(objects)) if self.compiler else []
+        if read is not None:
+            init = [f for f in init if f.predicate in read]
+        return objects, init, extra
 
-    def _problem_text(self, objects: dict[str, None], init: list[Fact]) -> str:
+    def _problem_text(self, objects: dict[str, None], init: list[Fact], extra: list[str]) -> str:
         domain = self.task.domain
         decls = []
         for o in objects:
@@ -413,7 +416,6 @@ class Engine:
             typ = self.task.object_types.get(o, "object")
             decls.append(o if not domain.typed else f"{o} - {typ}")
         goal = to_pddl(self.task.goal) if not _empty(self.task.goal) else "(and)"
-        extra = self.compiler.init_lines(init, set(objects)) if self.compiler else []
         goal = self.compiler.goal(goal) if self.compiler else goal
         metric = self.compiler.metric() if self.compiler else None
         lines = [
