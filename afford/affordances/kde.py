@@ -43,7 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import solve_triangular
-from scipy.special import logsumexp
+from scipy.special import logsumexp as scipy_logsumexp
 from scipy.stats import gaussian_kde
 
 from afford.geometry.poses import wrap_angle
@@ -57,6 +57,53 @@ MODE_STEPS = 30  # mean-shift iterations: from a draw inside the data, the mode 
 SPREAD_FLOOR = 1e-9  # m or rad: a data component whose sd is below this is constant (float noise)
 MODES_CACHED = 256  # data-mode tables kept across KDE objects (see _shared_modes)
 _MODES: OrderedDict[tuple, tuple] = OrderedDict()
+
+
+def _logsumexp_steps(a: np.ndarray, axis: int) -> np.ndarray:
+    """scipy's logsumexp (1.15 and later) of a real array, step by step without its array-API
+    dispatch: the maxima taken out of the sum and counted, ``log1p`` of the rest, the direct
+    formula where that is not finite. 2-3x faster on the (32, 150) arrays a sharpened draw
+    asks for (logpdf was most of a learned sample call); used only where it gives scipy's
+    bits (:data:`_FAST_LOGSUMEXP`), so densities, models and draws stay what they were."""
+    a = np.asarray(a, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        a_max = np.max(a, axis=axis, keepdims=True)
+        is_max = a == a_max
+        m = np.sum(is_max.astype(a.dtype), axis=axis, keepdims=True, dtype=a.dtype)
+        s = np.sum(np.exp(np.where(is_max, -np.inf, a) - a_max), axis=axis, keepdims=True, dtype=a.dtype)
+        s = np.where(s == 0, s, s / m)
+        out = np.log1p(s) + np.log(m) + a_max
+        finite = np.isfinite(out)
+        if not finite.all():
+            out = np.where(finite, out, np.log(np.sum(np.exp(a), axis=axis, keepdims=True)))
+    return np.squeeze(out, axis=axis)
+
+
+def _probe_arrays() -> list[tuple[np.ndarray, int]]:
+    """Fixed arrays (no draw) with ties, wide and narrow spreads, -inf entries and rows."""
+    grid = np.arange(32 * 150, dtype=float).reshape(32, 150)
+    wide = -0.5 * (np.sin(grid * 0.37) * 40.0) ** 2
+    narrow = -0.5 * (np.cos(grid * 1.3) * 1e-3) ** 2
+    ties = wide.copy()
+    ties[:, 7] = ties.max(axis=1)
+    holes = narrow[:3, :20].copy()
+    holes[0, 0] = -np.inf
+    holes[2, :] = -np.inf
+    return [(wide, 1), (narrow, 1), (ties, 1), (holes, 1), (holes, 0), (wide[:3], 0), (wide[:1, :1], 0)]
+
+
+def _reproduces_scipy() -> bool:
+    for a, axis in _probe_arrays():
+        if np.asarray(_logsumexp_steps(a, axis)).tobytes() != np.asarray(scipy_logsumexp(a, axis=axis)).tobytes():
+            return False
+    return True
+
+
+_FAST_LOGSUMEXP = _reproduces_scipy()  # False with a scipy whose logsumexp computes otherwise
+
+
+def logsumexp(a: np.ndarray, axis: int) -> np.ndarray:
+    return _logsumexp_steps(a, axis) if _FAST_LOGSUMEXP else scipy_logsumexp(a, axis=axis)
 
 
 class KDEError(ValueError):
