@@ -11,16 +11,10 @@ from afford.planner.domain import parse_domain
 from afford.planner.engine import Engine
 from afford.planner.logic import Atom, Fact
 from tests.planner.one_d import check_plan, make_problem, make_world
+from tests.planner.test_speed_translate import DOMAIN as ROOMS_TEXT
 
-ROOMS = parse_domain("""
-(define (domain rooms)
-  (:requirements :strips :negative-preconditions :derived-predicates)
-  (:predicates (at ?x) (link ?x ?y) (jammed ?x) (blocked ?x) (visited ?x))
-  (:derived (blocked ?x) (and (jammed ?x) (at ?x)))
-  (:action walk :parameters (?x ?y)
-    :precondition (and (at ?x) (link ?x ?y) (not (blocked ?x)))
-    :effect (and (at ?y) (visited ?y) (not (at ?x)))))
-""")
+ROOMS = parse_domain(ROOMS_TEXT)  # walk between rooms; at a jammed room the walk out is blocked
+
 
 
 def _rooms(*jammed: str) -> tuple[list[Fact], dict[str, str]]:
@@ -58,9 +52,6 @@ def _counting(monkeypatch) -> list[int | None]:
 
     monkeypatch.setattr(FastDownward, "search", search)
     return bounds
-
-
-ROOMS_TEXT = ROOMS.text
 
 
 def _solve_rooms(monkeypatch, prove: bool):
