@@ -19,7 +19,9 @@ from afford.planner.domain import Domain
 from afford.planner.evaluate import Evaluator, FactIndex, _typed
 from afford.planner.logic import Fact, Formula
 
-MAX_STATES = 256  # distinct states generated before the search gives up (work, not time)
+# distinct states generated before the search gives up (work, not time): tasks 1-5 needed at most
+# 31 (seeds 0-4); at 256 the 1-D blocker toy (16 steps) spent about 60 ms of CPU before giving up
+MAX_STATES = 64
 
 
 def plan_within(
