@@ -22,20 +22,26 @@ from afford.planner.logic import Fact, Formula
 # distinct states generated before the search gives up (work, not time): tasks 1-5 needed at most
 # 31 (seeds 0-4); at 256 the 1-D blocker toy (16 steps) spent about 60 ms of CPU before giving up
 MAX_STATES = 64
+# plans longer than this are not looked for (None at once): the states within reach grow with the
+# depth, and at 64 states the 1-D blocker toy's 15-step bound still cost 10-30% of its solves
+# (CPU, n = 5) in proofs that gave up; tasks 1-5 ask for at most 7 steps
+MAX_STEPS = 8
 
 
 def plan_within(
     domain: Domain, init: list[Fact], goal: Formula, object_types: dict[str, str], steps: int,
-    *, max_states: int = MAX_STATES, check: Callable[[], None] | None = None,
+    *, max_states: int = MAX_STATES, max_steps: int = MAX_STEPS, check: Callable[[], None] | None = None,
 ) -> bool | None:  # fmt: skip
     """True if some plan of at most ``steps`` actions of ``domain`` reaches ``goal`` from
     ``init`` (closed world; derived predicates evaluated in each state; quantifiers range over
     ``object_types``, which must be the problem's objects), False if none does, None if more
-    than ``max_states`` states were generated first. ``check`` is called before each state's
-    expansion (the engine's deadline).
+    than ``max_states`` states were generated first or ``steps`` exceeds ``max_steps``. ``check``
+    is called before each state's expansion (the engine's deadline).
 
     The answer does not depend on the order states are visited in: False only after every
     state within ``steps`` was expanded, and True and None both send the caller to the search."""
+    if steps > max_steps:
+        return None
     fluents = domain.fluents
     static = FactIndex(f for f in init if f.predicate not in fluents)
     start = frozenset(f for f in init if f.predicate in fluents)

@@ -40,6 +40,7 @@ def test_a_derived_negative_precondition_is_evaluated_in_each_state():
 def test_the_search_gives_up_after_its_state_budget():
     init, objects = _rooms()
     assert plan_within(ROOMS, init, Atom("visited", ("z",)), objects, 6, max_states=2) is None
+    assert plan_within(ROOMS, init, Atom("visited", ("d",)), objects, 6, max_steps=5) is None  # too deep
 
 
 def _counting(monkeypatch) -> list[int | None]:
