@@ -37,12 +37,13 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections import OrderedDict
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import solve_triangular
-from scipy.special import logsumexp
+from scipy.special import logsumexp as scipy_logsumexp
 from scipy.stats import gaussian_kde
 
 from afford.geometry.poses import wrap_angle
@@ -54,6 +55,55 @@ DEFAULT_FOLDS = 5
 TWO_PI = 2.0 * math.pi
 MODE_STEPS = 30  # mean-shift iterations: from a draw inside the data, the mode is reached in ~10-20
 SPREAD_FLOOR = 1e-9  # m or rad: a data component whose sd is below this is constant (float noise)
+MODES_CACHED = 256  # data-mode tables kept across KDE objects (see _shared_modes)
+_MODES: OrderedDict[tuple, tuple] = OrderedDict()
+
+
+def _logsumexp_steps(a: np.ndarray, axis: int) -> np.ndarray:
+    """scipy's logsumexp (1.15 and later) of a real array, step by step without its array-API
+    dispatch: the maxima taken out of the sum and counted, ``log1p`` of the rest, the direct
+    formula where that is not finite. 2-3x faster on the (32, 150) arrays a sharpened draw
+    asks for (logpdf was most of a learned sample call); used only where it gives scipy's
+    bits (:data:`_FAST_LOGSUMEXP`), so densities, models and draws stay what they were."""
+    a = np.asarray(a, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        a_max = np.max(a, axis=axis, keepdims=True)
+        is_max = a == a_max
+        m = np.sum(is_max.astype(a.dtype), axis=axis, keepdims=True, dtype=a.dtype)
+        s = np.sum(np.exp(np.where(is_max, -np.inf, a) - a_max), axis=axis, keepdims=True, dtype=a.dtype)
+        s = np.where(s == 0, s, s / m)
+        out = np.log1p(s) + np.log(m) + a_max
+        finite = np.isfinite(out)
+        if not finite.all():
+            out = np.where(finite, out, np.log(np.sum(np.exp(a), axis=axis, keepdims=True)))
+    return np.squeeze(out, axis=axis)
+
+
+def _probe_arrays() -> list[tuple[np.ndarray, int]]:
+    """Fixed arrays (no draw) with ties, wide and narrow spreads, -inf entries and rows."""
+    grid = np.arange(32 * 150, dtype=float).reshape(32, 150)
+    wide = -0.5 * (np.sin(grid * 0.37) * 40.0) ** 2
+    narrow = -0.5 * (np.cos(grid * 1.3) * 1e-3) ** 2
+    ties = wide.copy()
+    ties[:, 7] = ties.max(axis=1)
+    holes = narrow[:3, :20].copy()
+    holes[0, 0] = -np.inf
+    holes[2, :] = -np.inf
+    return [(wide, 1), (narrow, 1), (ties, 1), (holes, 1), (holes, 0), (wide[:3], 0), (wide[:1, :1], 0)]
+
+
+def _reproduces_scipy() -> bool:
+    for a, axis in _probe_arrays():
+        if np.asarray(_logsumexp_steps(a, axis)).tobytes() != np.asarray(scipy_logsumexp(a, axis=axis)).tobytes():
+            return False
+    return True
+
+
+_FAST_LOGSUMEXP = _reproduces_scipy()  # False with a scipy whose logsumexp computes otherwise
+
+
+def logsumexp(a: np.ndarray, axis: int) -> np.ndarray:
+    return _logsumexp_steps(a, axis) if _FAST_LOGSUMEXP else scipy_logsumexp(a, axis=axis)
 
 
 class KDEError(ValueError):
@@ -163,7 +213,7 @@ class AffordanceKDE:
         x = np.atleast_2d(np.asarray(x, dtype=float))
         key = (float(factor), int(steps))
         if key not in self._modes:
-            self._modes[key] = self._data_modes(float(factor), int(steps))
+            self._modes[key] = self._shared_modes(float(factor), int(steps))
         whiten, white, modes = self._modes[key]
         if whiten is None:  # every point the same: that point is the mode
             u = np.repeat(modes[:1], x.shape[0], axis=0)
@@ -174,6 +224,28 @@ class AffordanceKDE:
         a = self.angular
         u[:, a] = wrap_angle(u[:, a] + self.centre[a])
         return u
+
+    def _shared_modes(self, factor: float, steps: int):
+        """:meth:`_data_modes`, shared by every KDE on the same data, kernel and mean shift.
+
+        Why: an episode loads its models afresh, so each KDE object is new and its own cache
+        empty; the mean shift over the data (n x n distances, 30 steps) was about 10% of a Task 1
+        learned solve. The table is a deterministic function of the key (the bytes of the data
+        and the kernel), so sharing it changes no draw."""
+        key = (self._kde.dataset.shape, self._kde.dataset.tobytes(),
+               np.asarray(self._kde.covariance).tobytes(), self.factor, factor, steps)  # fmt: skip
+        hit = _MODES.get(key)
+        if hit is None:
+            hit = self._data_modes(factor, steps)
+            for array in hit[1:]:
+                if array is not None:
+                    array.setflags(write=False)
+            _MODES[key] = hit
+            if len(_MODES) > MODES_CACHED:
+                _MODES.popitem(last=False)
+        else:
+            _MODES.move_to_end(key)
+        return hit
 
     def _data_modes(self, factor: float, steps: int):
         """(whiten, the data whitened, each data point's mode after `steps` mean-shift
