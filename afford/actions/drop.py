@@ -22,7 +22,8 @@ old one is kept to measure both (docs/learning.md, "Third pass"). Model files na
 
 Collection: the object is held by an agent at a random pose, with the hand at a height drawn
 uniformly from [min_hand_height, min(max_hand_height, object height + DROP_SPAN)] (a span relative
-to the object's perceivable size, never its grip) and dropped. A drop the world refuses (the held
+to the object's perceivable size, never its grip; ``DropLearning(heights="lowest")``: up to
+min_hand_height + DROP_SPAN, see HEIGHT_SPANS) and dropped. A drop the world refuses (the held
 object would hit the floor: hand too low for the grip) fails. Held-out trial: a target rest pose on
 the floor; the object is held (at the default hand height) and perceived in the hand; the sampler
 proposes one (agent pose, hand height) from that Observation.
@@ -93,9 +94,19 @@ def rest_heading(rest: Pose) -> float:
     return float(math.atan2(twist[1, 0], twist[0, 0]))
 
 
-def drop_height_range(height: float, world) -> tuple[float, float]:
+HEIGHT_SPANS = ("object", "lowest")
+"""Where the collection's hand heights end: "object", DROP_SPAN above the object's perceivable
+height (the first passes'; in the default world, 0.75-1.35 m, every catalogue type's interval is
+empty, so every drop is released at 0.75 m); "lowest", DROP_SPAN above the lowest release the hand
+allows (so the learned density can find a height where the landings are more consistent)."""
+
+
+def drop_height_range(height: float, world, span: str = "object") -> tuple[float, float]:
+    if span not in HEIGHT_SPANS:
+        raise ValueError(f"unknown height span {span!r} (choose from: {', '.join(HEIGHT_SPANS)})")
     lo = world.min_hand_height
-    return lo, max(lo, min(world.max_hand_height, height + DROP_SPAN))
+    top = height + DROP_SPAN if span == "object" else lo + DROP_SPAN
+    return lo, max(lo, min(world.max_hand_height, top))
 
 
 HAND_REACH = WorldConfig().hand_reach
@@ -189,6 +200,7 @@ LEGACY_RULE = DropRule.UPRIGHT_ON_TARGET
 @dataclass(frozen=True)
 class DropLearning:
     rule: DropRule = DropRule.ON_TARGET
+    heights: str = "object"  # the collection's hand heights (HEIGHT_SPANS)
     affordance: str = "drop"
     space: ActionSpace = SPACE
     legacy_rule: str = LEGACY_RULE.value
@@ -199,7 +211,7 @@ class DropLearning:
 
     def proposal(self, room: LearningRoom) -> dict:
         b = central_half_width(room.world, WALL_MARGIN - 1.0)
-        lo, hi = drop_height_range(room.kind.size[2], room.world)
+        lo, hi = drop_height_range(room.kind.size[2], room.world, self.heights)
         return {"agent_xy": f"uniform in [-{b:g}, {b:g}]^2", "agent_yaw": "uniform",
                 "hand_height": f"uniform in [{lo:g}, {hi:g}] m"}
 
@@ -210,7 +222,7 @@ class DropLearning:
 
     def attempt(self, room: LearningRoom, *, rng: np.random.Generator) -> tuple[tuple | None, bool]:
         b = central_half_width(room.world, WALL_MARGIN - 1.0)
-        lo, hi = drop_height_range(room.kind.size[2], room.world)
+        lo, hi = drop_height_range(room.kind.size[2], room.world, self.heights)
         x, y = rng.uniform(-b, b, size=2)
         yaw = rng.uniform(-math.pi, math.pi)
         height = rng.uniform(lo, hi)

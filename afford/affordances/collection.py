@@ -25,7 +25,7 @@ from afford.config import Catalogue, WorldConfig
 from afford.geometry.poses import AgentPose, Pose
 from afford.seeding import Stream, rng
 
-__all__ = ["OBJECT", "Collection", "collect", "empty_room", "generator_for"]
+__all__ = ["OBJECT", "Collection", "collect", "collection_part", "empty_room", "generator_for"]
 
 
 def generator_for(seed: int, object_type: str, action: str, purpose: str) -> np.random.Generator:
@@ -58,6 +58,16 @@ class Collection:
     def prefix(self, first: int) -> Collection:
         return Collection(self.object_type, self.action, self.params[:first], self.success[:first],
                           self.proposal, self.held_offset)
+
+
+def collection_part(action: str, drop_heights: str):
+    """The learning part a collection of `action` runs: drop's with its hand heights spanning
+    `drop_heights` (afford.actions.drop.HEIGHT_SPANS); None (the action's own) for the others."""
+    if action != "drop":
+        return None
+    from afford.actions.drop import DropLearning
+
+    return DropLearning(heights=drop_heights)
 
 
 def perceived_held_offset(room: LearningRoom) -> HeldOffset:

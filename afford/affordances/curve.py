@@ -18,7 +18,12 @@ from pathlib import Path
 
 from afford.actions import subjects
 from afford.affordances.evaluation import HeldOut, held_out_success
-from afford.affordances.learning import DEFAULT_CRITERION, DEFAULT_SELECT_TRIALS, learn_model
+from afford.affordances.learning import (
+    DEFAULT_CRITERION,
+    DEFAULT_DROP_HEIGHTS,
+    DEFAULT_SELECT_TRIALS,
+    learn_model,
+)
 from afford.affordances.spaces import ACTIONS
 from afford.config import Catalogue, WorldConfig
 
@@ -53,11 +58,13 @@ def learning_curve(
     select_trials: int = DEFAULT_SELECT_TRIALS,
     on_step: Callable[[], None] | None = None,
     generic: Mapping[tuple[str, str], object] | None = None,
+    drop_heights: str = DEFAULT_DROP_HEIGHTS,
 ) -> list[CurvePoint]:
     """One point per (type, action, size); `on_step` is called after each point. `generic`
-    ((type, action) -> GenericModel, e.g. fitted on the other types) adds its flat line."""
+    ((type, action) -> GenericModel, e.g. fitted on the other types) adds its flat line. The drop
+    collection's hand heights span `drop_heights` (learning.DEFAULT_DROP_HEIGHTS, as `afford learn`)."""
     from afford.affordances.careful import CarefulSampler
-    from afford.affordances.collection import collect
+    from afford.affordances.collection import collect, collection_part
     from afford.affordances.hand import HandSampler
     from afford.affordances.learned import GenericSampler, LearnedSampler
 
@@ -68,7 +75,8 @@ def learning_curve(
         for action in actions:
             if object_type not in subjects(catalogue, action):  # open/close: cabinet types only
                 continue
-            full = collect(catalogue, object_type, action, max(sizes), seed=seed, world=world)
+            full = collect(catalogue, object_type, action, max(sizes), seed=seed, world=world,
+                           part=collection_part(action, drop_heights))
             hand_rate = held_out_success(hand, catalogue, object_type, action, trials=eval_trials,
                                          seed=seed, world=world)
             careful_rate = held_out_success(careful, catalogue, object_type, action,
