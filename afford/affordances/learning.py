@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from afford.actions import subjects
+from afford.actions.drop import HEIGHT_SPANS
 from afford.affordances.classifier import fit_classifier
 from afford.affordances.files import read_model, save_model, stale_reasons
 from afford.affordances.kde import min_points, scott_factor
@@ -47,6 +48,22 @@ DEFAULT_DROP_FRAME = "object"
 held object is at release, through the perceived held offset; AffordanceModel.held_offset).
 "object" measured >= "hand" held out (n = 300, on-target rule): icebox 0.77 -> 0.85 (careful
 0.84), plank 0.89 / 0.88, slab 0.92 / 0.92, cube 0.73 / 0.73 (docs/learning.md, third pass)."""
+DEFAULT_DROP_HEIGHTS = "object"
+"""The drop collection's hand heights (afford.actions.drop.HEIGHT_SPANS): "object" (the first four
+passes': every default-world drop released at 0.75 m) or "lowest" (up to DROP_SPAN above the
+lowest release; no extra trial: the densest draws go to the height whose landings were most
+consistent). "lowest" measured held out (docs/learning.md, fifth pass): tall box 0.63 -> 0.95 and
+cube 0.90 -> 0.95, but plank 0.93 -> 0.88 and jenga 0.18 -> 0.09 (the same 150 landings spread
+over the heights), so it is an option, not the default."""
+DEFAULT_ATTEMPT_RANK = 8
+"""k of the attempts-classifier ranking (attempt_ranked) for the actions of ATTEMPT_RANK_ACTIONS;
+0: off (the densest of SHARPEN_CANDIDATES, the first four passes'). Measured held out (pickup,
+seed 0, n = 300 per type, docs/learning.md, fifth pass): the densest of 32 succeeded on 288-300 of
+300 (icebox 288, lego 295: below careful's 300 beyond the intervals), the ranking at k = 8 and
+k = 32 on 300 of 300 on all 18 types; k = 8 draws fewer. It costs no trial."""
+ATTEMPT_RANK_ACTIONS = ("pickup",)
+"""The actions whose collection has failures to learn an edge from (a drop collection under the
+on-target rule fails only when the world refuses the release)."""
 DEFAULT_CORE = 0.0
 """Fraction of the collection's successes, the lowest in density, left out before fitting
 (fit_model's `core`); 0 keeps them all. 0.1 and 0.2 measured (docs/learning.md, "Option measured:
@@ -134,6 +151,8 @@ def learn_models(
     on_stage: Callable[[str, str, str], None] | None = None,
     on_model: Callable[[AffordanceModel], None] | None = None,
     collections: dict | None = None,
+    drop_heights: str = DEFAULT_DROP_HEIGHTS,
+    attempt_rank: int = DEFAULT_ATTEMPT_RANK,
 ) -> list[AffordanceModel]:
     """Collect, fit and save the models of `types` (default: all) x `actions` into `out`.
 
@@ -154,7 +173,8 @@ def learn_models(
     types = list(types if types is not None else [*catalogue.objects, *catalogue.cabinets])
     actions = tuple(actions)
     job = dict(attempts=attempts, seed=seed, world=world or WorldConfig(), criterion=criterion,
-               select_trials=select_trials, enough=enough)
+               select_trials=select_trials, enough=enough, drop_heights=drop_heights,
+               attempt_rank=attempt_rank)
     if jobs < 1:
         raise ValueError(f"jobs must be positive, got {jobs}")
     results = (_learned_types_in_pool(catalogue, types, actions, job, jobs, on_stage) if jobs > 1
@@ -195,9 +215,10 @@ def _learned_types_in_pool(catalogue, types, actions, job, jobs, on_stage):
 
 
 def _learn_type(catalogue, object_type, actions, *, attempts, seed, world, criterion, select_trials,
-                enough, on_attempt=None, on_stage=None) -> list:
+                enough, drop_heights=DEFAULT_DROP_HEIGHTS, attempt_rank=DEFAULT_ATTEMPT_RANK,
+                on_attempt=None, on_stage=None) -> list:
     """[(model, collection)] of one type, for each action (a worker's unit of work)."""
-    from afford.affordances.collection import collect  # pybullet: only when learning
+    from afford.affordances.collection import collect, collection_part  # pybullet: learning only
 
     out = []
     for action in actions:
@@ -206,12 +227,13 @@ def _learn_type(catalogue, object_type, actions, *, attempts, seed, world, crite
         if on_stage is not None:
             on_stage(object_type, action, "collecting")
         data = collect(catalogue, object_type, action, attempts, seed=seed, world=world,
-                       on_attempt=on_attempt, enough=enough)
+                       on_attempt=on_attempt, enough=enough,
+                       part=collection_part(action, drop_heights))
         if on_stage is not None:
             on_stage(object_type, action, "fitting")
         model = learn_model(catalogue, object_type, action, attempts=data.attempts, seed=seed,
                             world=world, criterion=criterion, select_trials=select_trials,
-                            collection=data)
+                            collection=data, drop_heights=drop_heights, attempt_rank=attempt_rank)
         out.append((model, data))
     return out
 
@@ -233,13 +255,15 @@ def learn_model(
     drop_frame: str = DEFAULT_DROP_FRAME,
     core: float = DEFAULT_CORE,
     mode_candidates: Iterable[float] = MODE_CANDIDATES,
+    drop_heights: str = DEFAULT_DROP_HEIGHTS,
+    attempt_rank: int = DEFAULT_ATTEMPT_RANK,
 ) -> AffordanceModel:
     """Collect (unless `collection` is given) and fit one model, without saving it.
 
     The model's `budget` counts every simulated trial: the collection's attempts, the
     validation trials of the bandwidth selection (which refinement reuses at no extra cost) and
     those of the sharpening and mean-shift choices (`mode_candidates`, see MODE_CANDIDATES)."""
-    from afford.affordances.collection import collect  # pybullet: only when learning
+    from afford.affordances.collection import collect, collection_part  # pybullet: learning only
     from afford.affordances.evaluation import success_scorer
 
     world = world or WorldConfig()
@@ -249,8 +273,11 @@ def learn_model(
         raise ValueError(f"unknown drop frame {drop_frame!r} (choose from: {', '.join(DROP_FRAMES)})")
     if refine not in REFINEMENTS:
         raise ValueError(f"unknown refinement {refine!r} (choose from: {', '.join(REFINEMENTS)})")
+    if drop_heights not in HEIGHT_SPANS:
+        raise ValueError(f"unknown drop heights {drop_heights!r} (choose from: {', '.join(HEIGHT_SPANS)})")
     data = collection if collection is not None else collect(
-        catalogue, object_type, action, attempts, seed=seed, world=world, on_attempt=on_attempt
+        catalogue, object_type, action, attempts, seed=seed, world=world, on_attempt=on_attempt,
+        part=collection_part(action, drop_heights),
     )
     scorer = None
     if criterion == "success":
@@ -270,8 +297,26 @@ def learn_model(
         model = replace(model, classifier=fit_classifier(*scorer.labelled(), model.space.angular))
     model = sharpened(model, catalogue, select_trials=select_trials, seed=seed, world=world,
                       ranked=CLASSIFIER_CANDIDATES if rank else ())
+    if action in ATTEMPT_RANK_ACTIONS:
+        model = attempt_ranked(model, data, attempt_rank)
     return moded(model, catalogue, select_trials=select_trials, seed=seed, world=world,
                  candidates=mode_candidates if action in MODE_ACTIONS else NO_MODE)
+
+
+def attempt_ranked(model: AffordanceModel, data, k: int) -> AffordanceModel:
+    """`model` drawing the most likely to succeed of `k` KDE draws by a success classifier
+    fitted on its collection's attempts, failures included (`data`: a Collection; 0: `model`
+    unchanged). It costs no trial: the attempts were made to collect. Why: a density of
+    successes puts as many draws next to the edge of the success region as inside it, and a
+    pickup succeeds in a region with hard edges (range, field of view), so the KDE's spread
+    carries some of the draws made at its edge out of it; the attempts' failures mark the edge."""
+    if k <= 0 or not model.possible:
+        return model
+    tried = np.all(np.isfinite(data.params), axis=1)
+    classifier = fit_classifier(data.params[tried], data.success[tried], model.space.angular)
+    if classifier is None:
+        return model
+    return replace(model, sharpen=int(k), ranker="classifier", classifier=classifier)
 
 
 def moded(model: AffordanceModel, catalogue: Catalogue, *, select_trials: int, seed: int,

@@ -23,11 +23,16 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 
-from afford.actions.drop import DropLearning, DropRule
+import numpy as np
+
+from afford.actions.drop import HEIGHT_SPANS, DropLearning, DropRule
 from afford.affordances.learning import (
+    ATTEMPT_RANK_ACTIONS,
     CLASSIFIER_CANDIDATES,
+    DEFAULT_ATTEMPT_RANK,
     DEFAULT_ATTEMPTS,
     DEFAULT_DROP_FRAME,
+    DEFAULT_DROP_HEIGHTS,
     DEFAULT_ENOUGH,
     DEFAULT_RANK,
     DEFAULT_SELECT_TRIALS,
@@ -37,6 +42,7 @@ from afford.affordances.learning import (
     NO_MODE,
     SHARPEN_CANDIDATES,
     SUCCESS_MULTIPLIERS,
+    attempt_ranked,
     moded,
     sharpened,
 )
@@ -44,33 +50,42 @@ from afford.affordances.spaces import ACTIONS
 from afford.config import WorldConfig, load_catalogue
 from afford.experiments.stats import wilson_interval
 
-OPTIONS = ("plain", "densest8", "densest32", "classifier8", "classifier32", "old", "chosen",
-           "core10", "core20")
-""""chosen" is what `afford learn` ships (with the mean-shift stage, learning.moded); "old" the
-same model without it (the third pass's default, learning.NO_MODE)."""
+OPTIONS = ("plain", "densest8", "densest32", "classifier8", "classifier32", "attempts8",
+           "attempts32", "old", "chosen", "core10", "core20")
+""""chosen" is what `afford learn` ships (with the mean-shift stage, learning.moded, for drop and
+the attempts' classifier ranking, learning.attempt_ranked, for pickup); "old" the same model
+without either (the third pass's default, learning.NO_MODE). "attempts8" / "attempts32": the
+ranking alone at k = 8 / 32."""
 CORES = {"core10": 0.1, "core20": 0.2}
 """Options fitted on the dense core of the collection (fit_model's `core`), each with its own
 bandwidth selection (its trials counted in its budget) and the default sharpening."""
-FIELDS = ("rule", "drop_frame", "object_type", "action", "sampler", "successes", "trials", "rate", "low", "high",
+FIELDS = ("rule", "drop_frame", "heights", "object_type", "action", "sampler", "successes", "trials", "rate", "low", "high",
           "collection_successes", "attempts", "interactions", "chosen")
 
 
-def _variants(model, classifier) -> dict:
+def _variants(model, classifier, attempts=None) -> dict:
     out = {"plain": replace(model, sharpen=1, ranker="density", classifier=None),
            "densest8": replace(model, sharpen=8, ranker="density", classifier=None),
            "densest32": replace(model, sharpen=32, ranker="density", classifier=None)}
     if classifier is not None:
         out["classifier8"] = replace(model, sharpen=8, ranker="classifier", classifier=classifier)
         out["classifier32"] = replace(model, sharpen=32, ranker="classifier", classifier=classifier)
+    if attempts is not None:  # fitted on the collection's attempts, failures included: no trial
+        out["attempts8"] = replace(model, sharpen=8, ranker="classifier", classifier=attempts)
+        out["attempts32"] = replace(model, sharpen=32, ranker="classifier", classifier=attempts)
     return out
 
 
 def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: int = 0,
                  attempts: int = DEFAULT_ATTEMPTS, enough: int | None = DEFAULT_ENOUGH,
                  select_trials: int = DEFAULT_SELECT_TRIALS, options=OPTIONS,
-                 rule: str = DropRule.ON_TARGET.value, drop_frame: str = DEFAULT_DROP_FRAME) -> list[dict]:
+                 rule: str = DropRule.ON_TARGET.value, drop_frame: str = DEFAULT_DROP_FRAME,
+                 heights: str = DEFAULT_DROP_HEIGHTS,
+                 attempt_rank: int = DEFAULT_ATTEMPT_RANK) -> list[dict]:
     """Rows (one per sampler) of `object_type`'s held-out success for each action, every drop
-    judged by `rule` (a DropRule value)."""
+    judged by `rule` (a DropRule value), the drop collection's hand heights spanning `heights`
+    (afford.actions.drop.HEIGHT_SPANS), a pickup's draws ranked by the attempts' classifier
+    (learning.attempt_ranked, k = `attempt_rank`; 0: off)."""
     from afford.affordances.careful import CarefulSampler
     from afford.affordances.classifier import fit_classifier
     from afford.affordances.collection import collect
@@ -81,7 +96,7 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
     catalogue, world = load_catalogue(), WorldConfig()
     rows = []
     for action in actions:
-        part = DropLearning(DropRule(rule)) if action == "drop" else None
+        part = DropLearning(DropRule(rule), heights) if action == "drop" else None
         data = collect(catalogue, object_type, action, attempts, seed=seed, world=world, enough=enough,
                        part=part)
         model, scorer = _fit(catalogue, data, object_type, action, seed=seed, world=world, part=part,
@@ -97,12 +112,17 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
                               candidates=SHARPEN_CANDIDATES,
                               ranked=CLASSIFIER_CANDIDATES if DEFAULT_RANK else ())
             old = final
-            final = moded(old, catalogue, select_trials=select_trials, seed=seed, world=world,
+            if action in ATTEMPT_RANK_ACTIONS:
+                final = attempt_ranked(final, data, attempt_rank)
+            final = moded(final, catalogue, select_trials=select_trials, seed=seed, world=world,
                           candidates=MODE_CANDIDATES if action in MODE_ACTIONS else NO_MODE,
                           part=part)
             chosen = f"{final.ranker} {final.sharpen}" + (
                 f", mode {final.mode.multiplier:g} x scott" if final.mode is not None else "")
-            for name, variant in {**_variants(model, classifier), "old": old, "chosen": final}.items():
+            tried = np.all(np.isfinite(data.params), axis=1)
+            on_attempts = fit_classifier(data.params[tried], data.success[tried], model.space.angular)
+            for name, variant in {**_variants(model, classifier, on_attempts), "old": old,
+                                  "chosen": final}.items():
                 if name in options:
                     samplers[name] = LearnedSampler({(object_type, action): variant}, world)
                     budgets[name] = variant.interactions
@@ -120,7 +140,8 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
                                  world=world, part=part)
             lo, hi = wilson_interval(r.successes, r.trials)
             rows.append({"rule": rule if action == "drop" else "",
-                         "drop_frame": drop_frame if action == "drop" else "", "object_type": object_type, "action": action, "sampler": name,
+                         "drop_frame": drop_frame if action == "drop" else "",
+                         "heights": heights if action == "drop" else "", "object_type": object_type, "action": action, "sampler": name,
                          "successes": r.successes, "trials": r.trials, "rate": f"{r.rate:.3f}",
                          "low": f"{lo:.3f}", "high": f"{hi:.3f}",
                          "collection_successes": int(data.success.sum()),
@@ -196,12 +217,18 @@ def main(argv=None) -> int:
                     help="the drop KDE's features: the hand point, or the held object (perceived)")
     ap.add_argument("--rule", default=DropRule.ON_TARGET.value, choices=[r.value for r in DropRule],
                     help="the drop's success rule (collection, selection and held-out verdict)")
+    ap.add_argument("--heights", default=DEFAULT_DROP_HEIGHTS, choices=list(HEIGHT_SPANS),
+                    help="the drop collection's hand heights: up to DROP_SPAN above the object's "
+                         "height (the old) or above the lowest release")
+    ap.add_argument("--attempt-rank", type=int, default=DEFAULT_ATTEMPT_RANK,
+                    help="pickup: the most likely of K draws by the attempts' classifier (0: off)")
     a = ap.parse_args(argv)
     logging.basicConfig(level=logging.ERROR)
     types = a.types.split(",") if a.types else list(load_catalogue().objects)
     kwargs = dict(actions=tuple(a.actions.split(",")), trials=a.trials, seed=a.seed,
                   options=tuple(a.options.split(",")), rule=a.rule,
-                  drop_frame=a.drop_frame)
+                  drop_frame=a.drop_frame, heights=a.heights,
+                  attempt_rank=a.attempt_rank)
     start = time.perf_counter()
     method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
     rows: list[dict] = []
