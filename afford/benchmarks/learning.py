@@ -181,8 +181,30 @@ def _core_model(catalogue, data, object_type, action, core, *, seed, world, part
 
 
 def _measure(args) -> list[dict]:
-    object_type, kwargs = args
-    return measure_type(object_type, **kwargs)
+    measure, object_type, kwargs = args
+    return measure(object_type, **kwargs)
+
+
+def run_per_type(measure, types, kwargs: dict, *, jobs: int, csv_path: Path | None, fields,
+                 table) -> list[dict]:
+    """`measure(type, **kwargs)`'s rows for every type, in `jobs` processes, in the order of
+    `types`; the CSV (if any) rewritten and `table(rows)`'s last line printed as each type
+    finishes, the whole table at the end."""
+    start = time.perf_counter()
+    method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
+    rows: list[dict] = []
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context(method)) as pool:
+        for result in pool.map(_measure, [(measure, t, kwargs) for t in types]):
+            rows += result
+            if csv_path is not None:
+                with open(csv_path, "w", newline="") as fh:
+                    w = csv.DictWriter(fh, fields, lineterminator="\n")
+                    w.writeheader()
+                    w.writerows(rows)
+            print(table(result).splitlines()[-1], flush=True)
+    print(table(rows))
+    print(f"{len(types)} types in {time.perf_counter() - start:.0f} s", file=sys.stderr)
+    return rows
 
 
 def markdown(rows: list[dict]) -> str:
@@ -229,20 +251,8 @@ def main(argv=None) -> int:
                   options=tuple(a.options.split(",")), rule=a.rule,
                   drop_frame=a.drop_frame, heights=a.heights,
                   attempt_rank=a.attempt_rank)
-    start = time.perf_counter()
-    method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
-    rows: list[dict] = []
-    with ProcessPoolExecutor(max_workers=a.jobs, mp_context=mp.get_context(method)) as pool:
-        for result in pool.map(_measure, [(t, kwargs) for t in types]):
-            rows += result
-            if a.csv is not None:
-                with open(a.csv, "w", newline="") as fh:
-                    w = csv.DictWriter(fh, FIELDS, lineterminator="\n")
-                    w.writeheader()
-                    w.writerows(rows)
-            print(markdown(result).splitlines()[-1], flush=True)
-    print(markdown(rows))
-    print(f"{len(types)} types in {time.perf_counter() - start:.0f} s", file=sys.stderr)
+    run_per_type(measure_type, types, kwargs, jobs=a.jobs, csv_path=a.csv, fields=FIELDS,
+                 table=markdown)
     return 0
 
 

@@ -27,14 +27,9 @@ Three measurements per type, none on the "evaluate" stream except the last:
 from __future__ import annotations
 
 import argparse
-import csv
 import logging
 import math
-import multiprocessing as mp
-import sys
-import time
 from collections.abc import Iterator
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -42,6 +37,7 @@ import numpy as np
 
 from afford.actions.drop import DropLearning
 from afford.affordances.careful import CarefulSampler
+from afford.benchmarks.learning import run_per_type
 from afford.config import WorldConfig, load_catalogue
 from afford.experiments.stats import wilson_interval
 from afford.geometry.landing import LANDING_TOLERANCE
@@ -159,11 +155,6 @@ def measure_type(object_type: str, *, trials: int = 300, grid_trials: int = 100,
     return rows
 
 
-def _measure(args) -> list[dict]:
-    object_type, kwargs = args
-    return measure_type(object_type, **kwargs)
-
-
 def summary(rows: list[dict]) -> str:
     """Per type: careful on the probe, the counterfactual best offset, the best real grid cell,
     and the held-out pair."""
@@ -196,20 +187,8 @@ def main(argv=None) -> int:
     logging.basicConfig(level=logging.ERROR)
     types = a.types.split(",")
     kwargs = dict(trials=a.trials, grid_trials=a.grid_trials, seed=a.seed)
-    start = time.perf_counter()
-    method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
-    rows: list[dict] = []
-    with ProcessPoolExecutor(max_workers=a.jobs, mp_context=mp.get_context(method)) as pool:
-        for result in pool.map(_measure, [(t, kwargs) for t in types]):
-            rows += result
-            if a.csv is not None:
-                with open(a.csv, "w", newline="") as fh:
-                    w = csv.DictWriter(fh, FIELDS, lineterminator="\n")
-                    w.writeheader()
-                    w.writerows(rows)
-            print(summary(result).splitlines()[-1], flush=True)
-    print(summary(rows))
-    print(f"{len(types)} types in {time.perf_counter() - start:.0f} s", file=sys.stderr)
+    run_per_type(measure_type, types, kwargs, jobs=a.jobs, csv_path=a.csv, fields=FIELDS,
+                 table=summary)
     return 0
 
 
