@@ -59,10 +59,39 @@ def learning_curve(
     on_step: Callable[[], None] | None = None,
     generic: Mapping[tuple[str, str], object] | None = None,
     drop_heights: str = DEFAULT_DROP_HEIGHTS,
+    jobs: int = 1,
 ) -> list[CurvePoint]:
     """One point per (type, action, size); `on_step` is called after each point. `generic`
     ((type, action) -> GenericModel, e.g. fitted on the other types) adds its flat line. The drop
-    collection's hand heights span `drop_heights` (learning.DEFAULT_DROP_HEIGHTS, as `afford learn`)."""
+    collection's hand heights span `drop_heights` (learning.DEFAULT_DROP_HEIGHTS, as `afford learn`).
+    `jobs` > 1 runs the types in that many processes (each type draws from its own streams, so the
+    points are the same; `on_step` is then called as each type's points arrive, once a point)."""
+    types = list(types)
+    kwargs = dict(catalogue=catalogue, actions=actions, sizes=sizes, seed=seed, eval_trials=eval_trials, world=world,
+                  criterion=criterion, select_trials=select_trials, generic=generic,
+                  drop_heights=drop_heights)
+    if jobs > 1 and len(types) > 1:
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
+
+        method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
+        points = []
+        with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context(method)) as pool:
+            for part in pool.map(_type_curve, [(t, kwargs) for t in types]):
+                points += part
+                for _ in part if on_step is not None else ():
+                    on_step()
+        return points
+    return [p for t in types for p in _curve_of_type(t, on_step=on_step, **kwargs)]
+
+
+def _type_curve(args) -> list[CurvePoint]:
+    object_type, kwargs = args
+    return _curve_of_type(object_type, **kwargs)
+
+
+def _curve_of_type(object_type, *, catalogue, actions, sizes, seed, eval_trials, world, criterion,
+                   select_trials, generic, drop_heights, on_step=None) -> list[CurvePoint]:
     from afford.affordances.careful import CarefulSampler
     from afford.affordances.collection import collect, collection_part
     from afford.affordances.hand import HandSampler
@@ -71,34 +100,33 @@ def learning_curve(
     world = world or WorldConfig()
     hand, careful = HandSampler(world), CarefulSampler(world)
     points = []
-    for object_type in types:
-        for action in actions:
-            if object_type not in subjects(catalogue, action):  # open/close: cabinet types only
-                continue
-            full = collect(catalogue, object_type, action, max(sizes), seed=seed, world=world,
-                           part=collection_part(action, drop_heights))
-            hand_rate = held_out_success(hand, catalogue, object_type, action, trials=eval_trials,
-                                         seed=seed, world=world)
-            careful_rate = held_out_success(careful, catalogue, object_type, action,
-                                            trials=eval_trials, seed=seed, world=world)
-            model_g = (generic or {}).get((object_type, action))
-            generic_rate = None if model_g is None else held_out_success(
-                GenericSampler({}, world, generic={action: model_g}), catalogue, object_type, action,
-                trials=eval_trials, seed=seed, world=world)
-            for n in sorted(sizes):
-                model = learn_model(catalogue, object_type, action, attempts=n, seed=seed, world=world,
-                                    criterion=criterion, select_trials=select_trials,
-                                    collection=full.prefix(n))
-                learned = held_out_success(LearnedSampler({(object_type, action): model}, world),
-                                           catalogue, object_type, action, trials=eval_trials,
-                                           seed=seed, world=world)
-                points.append(CurvePoint(
-                    object_type, action, n, model.n_successes, model.possible,
-                    model.bandwidth.multiplier if model.bandwidth is not None else None,
-                    learned, hand_rate, model.interactions, careful_rate, generic_rate,
-                ))
-                if on_step is not None:
-                    on_step()
+    for action in actions:
+        if object_type not in subjects(catalogue, action):  # open/close: cabinet types only
+            continue
+        full = collect(catalogue, object_type, action, max(sizes), seed=seed, world=world,
+                       part=collection_part(action, drop_heights))
+        hand_rate = held_out_success(hand, catalogue, object_type, action, trials=eval_trials,
+                                     seed=seed, world=world)
+        careful_rate = held_out_success(careful, catalogue, object_type, action,
+                                        trials=eval_trials, seed=seed, world=world)
+        model_g = (generic or {}).get((object_type, action))
+        generic_rate = None if model_g is None else held_out_success(
+            GenericSampler({}, world, generic={action: model_g}), catalogue, object_type, action,
+            trials=eval_trials, seed=seed, world=world)
+        for n in sorted(sizes):
+            model = learn_model(catalogue, object_type, action, attempts=n, seed=seed, world=world,
+                                criterion=criterion, select_trials=select_trials,
+                                collection=full.prefix(n))
+            learned = held_out_success(LearnedSampler({(object_type, action): model}, world),
+                                       catalogue, object_type, action, trials=eval_trials,
+                                       seed=seed, world=world)
+            points.append(CurvePoint(
+                object_type, action, n, model.n_successes, model.possible,
+                model.bandwidth.multiplier if model.bandwidth is not None else None,
+                learned, hand_rate, model.interactions, careful_rate, generic_rate,
+            ))
+            if on_step is not None:
+                on_step()
     return points
 
 

@@ -19,3 +19,15 @@ def test_the_learning_curve_is_written_read_back_and_plotted(tmp_path, catalogue
         assert p.interactions >= p.attempts and (p.interactions > p.attempts) == p.possible
     png = plot_curve(back, tmp_path / "learning_curve.png")
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_curve_is_the_same_in_two_processes_as_in_one():
+    from afford.affordances.curve import learning_curve
+    from afford.config import load_catalogue
+
+    cat = load_catalogue()
+    kwargs = dict(actions=("pickup",), sizes=(30,), eval_trials=4, select_trials=4)
+    one = learning_curve(cat, ["cube", "brick"], **kwargs)
+    two = learning_curve(cat, ["cube", "brick"], jobs=2, **kwargs)
+    assert [(p.object_type, p.learned.successes, p.careful.successes, p.interactions) for p in one] == \
+        [(p.object_type, p.learned.successes, p.careful.successes, p.interactions) for p in two]

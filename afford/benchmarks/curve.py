@@ -1,0 +1,47 @@
+"""The learning curve of `afford learn --curve --generic`, with its types in `--jobs` processes.
+
+`python -m afford.benchmarks.curve --types cube,teddy --sizes 25,50,150,400 --trials 300 --jobs 2
+--out DIR` learns the types' models as `afford learn` does (to collect what the generic line is
+fitted on), fits the CLI's leave-one-type-out generic models, and writes DIR/learning_curve.csv
+and .png: the same points as the CLI's curve (afford.affordances.curve.learning_curve), which runs
+its types one after another.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import tempfile
+from pathlib import Path
+
+
+def main(argv=None) -> int:
+    from afford.affordances.curve import learning_curve, plot_curve, write_curve_csv
+    from afford.affordances.learning import DEFAULT_ATTEMPTS, learn_models
+    from afford.cli.learn import _leave_one_out_generic
+    from afford.config import load_catalogue
+
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--types", required=True, help="comma-separated object types")
+    ap.add_argument("--sizes", default="25,50,100,200,400,800")
+    ap.add_argument("--trials", type=int, default=300, help="held-out trials per point")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--out", type=Path, required=True)
+    a = ap.parse_args(argv)
+    logging.basicConfig(level=logging.ERROR)
+    cat, types = load_catalogue(), a.types.split(",")
+    collections: dict = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        learn_models(cat, Path(tmp), types=types, seed=a.seed, jobs=a.jobs, collections=collections)
+    generic = _leave_one_out_generic(cat, types, collections, DEFAULT_ATTEMPTS, a.seed)
+    points = learning_curve(cat, types, sizes=tuple(int(s) for s in a.sizes.split(",")),
+                            seed=a.seed, eval_trials=a.trials, generic=generic, jobs=a.jobs)
+    a.out.mkdir(parents=True, exist_ok=True)
+    print(write_curve_csv(points, a.out / "learning_curve.csv"))
+    print(plot_curve(points, a.out / "learning_curve.png"))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
