@@ -2,7 +2,7 @@
 
 `python -m afford.benchmarks.curve --types cube,teddy --sizes 25,50,150,400 --trials 300 --jobs 2
 --out DIR` learns the types' models as `afford learn` does (to collect what the generic line is
-fitted on), fits the CLI's leave-one-type-out generic models, and writes DIR/learning_curve.csv
+fitted on; not with --no-generic), fits the CLI's leave-one-type-out generic models, and writes DIR/learning_curve.csv
 and .png: the same points as the CLI's curve (afford.affordances.curve.learning_curve), which runs
 its types one after another.
 """
@@ -28,13 +28,18 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", type=Path, required=True)
+    ap.add_argument("--no-generic", action="store_true",
+                    help="no generic line (spares learning every type first)")
     a = ap.parse_args(argv)
     logging.basicConfig(level=logging.ERROR)
     cat, types = load_catalogue(), a.types.split(",")
-    collections: dict = {}
-    with tempfile.TemporaryDirectory() as tmp:
-        learn_models(cat, Path(tmp), types=types, seed=a.seed, jobs=a.jobs, collections=collections)
-    generic = _leave_one_out_generic(cat, types, collections, DEFAULT_ATTEMPTS, a.seed)
+    generic = None
+    if not a.no_generic:
+        collections: dict = {}
+        with tempfile.TemporaryDirectory() as tmp:
+            learn_models(cat, Path(tmp), types=types, seed=a.seed, jobs=a.jobs,
+                         collections=collections)
+        generic = _leave_one_out_generic(cat, types, collections, DEFAULT_ATTEMPTS, a.seed)
     points = learning_curve(cat, types, sizes=tuple(int(s) for s in a.sizes.split(",")),
                             seed=a.seed, eval_trials=a.trials, generic=generic, jobs=a.jobs)
     a.out.mkdir(parents=True, exist_ok=True)
