@@ -11,6 +11,7 @@ of this type's interactions).
 from __future__ import annotations
 
 import csv
+import logging
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -18,6 +19,7 @@ from pathlib import Path
 
 from afford.actions import subjects
 from afford.affordances.evaluation import HeldOut, held_out_success
+from afford.affordances.kde import KDEError
 from afford.affordances.learning import (
     DEFAULT_CRITERION,
     DEFAULT_DROP_HEIGHTS,
@@ -26,6 +28,8 @@ from afford.affordances.learning import (
 )
 from afford.affordances.spaces import ACTIONS
 from afford.config import Catalogue, WorldConfig
+
+log = logging.getLogger(__name__)
 
 DEFAULT_SIZES = (25, 50, 100, 200, 400, 800)
 
@@ -114,9 +118,14 @@ def _curve_of_type(object_type, *, catalogue, actions, sizes, seed, eval_trials,
             GenericSampler({}, world, generic={action: model_g}), catalogue, object_type, action,
             trials=eval_trials, seed=seed, world=world)
         for n in sorted(sizes):
-            model = learn_model(catalogue, object_type, action, attempts=n, seed=seed, world=world,
-                                criterion=criterion, select_trials=select_trials,
-                                collection=full.prefix(n))
+            try:
+                model = learn_model(catalogue, object_type, action, attempts=n, seed=seed,
+                                    world=world, criterion=criterion, select_trials=select_trials,
+                                    collection=full.prefix(n))
+            except KDEError as exc:  # e.g. a drop's dz with no spread at all: no point, said so
+                log.warning("learning curve: %s %s at %d attempts: no model (%s)", object_type,
+                            action, n, exc)
+                continue
             learned = held_out_success(LearnedSampler({(object_type, action): model}, world),
                                        catalogue, object_type, action, trials=eval_trials,
                                        seed=seed, world=world)

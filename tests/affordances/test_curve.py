@@ -31,3 +31,21 @@ def test_the_curve_is_the_same_in_two_processes_as_in_one():
     two = learning_curve(cat, ["cube", "brick"], jobs=2, **kwargs)
     assert [(p.object_type, p.learned.successes, p.careful.successes, p.interactions) for p in one] == \
         [(p.object_type, p.learned.successes, p.careful.successes, p.interactions) for p in two]
+
+
+def test_a_size_whose_kde_cannot_be_fitted_is_left_out_of_the_curve_not_fatal(monkeypatch):
+    import afford.affordances.curve as curve
+    from afford.affordances.kde import KDEError
+    from afford.config import load_catalogue
+
+    real = curve.learn_model
+
+    def fails_at_30(*args, attempts, **kwargs):
+        if attempts == 30:
+            raise KDEError("the data's covariance is singular")
+        return real(*args, attempts=attempts, **kwargs)
+
+    monkeypatch.setattr(curve, "learn_model", fails_at_30)
+    points = curve.learning_curve(load_catalogue(), ["cube"], actions=("pickup",), sizes=(30, 40),
+                                  eval_trials=2, select_trials=2)
+    assert [p.attempts for p in points] == [40]
