@@ -53,8 +53,9 @@ DEFAULT_DROP_HEIGHTS = "object"
 passes': every default-world drop released at 0.75 m) or "lowest" (up to DROP_SPAN above the
 lowest release; no extra trial: the densest draws go to the height whose landings were most
 consistent). "lowest" measured held out (docs/learning.md, fifth pass): tall box 0.63 -> 0.95 and
-cube 0.90 -> 0.95, but plank 0.93 -> 0.88 and jenga 0.18 -> 0.09 (the same 150 landings spread
-over the heights), so it is an option, not the default."""
+cube 0.90 -> 0.95, but plank 0.93 -> 0.88, crate 0.91 -> 0.86, random_000 0.96 -> 0.88 and jenga
+0.18 -> 0.09 (the same 150 landings spread over the heights), so it is an option, not the
+default."""
 DEFAULT_ATTEMPT_RANK = 8
 """k of the attempts-classifier ranking (attempt_ranked) for the actions of ATTEMPT_RANK_ACTIONS;
 0: off (the densest of SHARPEN_CANDIDATES, the first four passes'). Measured held out (pickup,

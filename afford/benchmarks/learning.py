@@ -4,8 +4,11 @@
 each type's models as `afford learn` does (default budget) and measures, on the same held-out
 trials (stream "evaluate", never used for fitting or selection), hand, careful, and the learned
 model under each option of `--options` (default: the one learning chose; also "old", the same
-model without the mean-shift stage (learning.moded), plain KDE, densest of 8 and 32, most likely
-of 8 and 32 by the success classifier). `--rule` is the drop's success
+model without the mean-shift stage (learning.moded) and the pickup ranking (learning.
+attempt_ranked), plain KDE, densest of 8 and 32, most likely of 8 and 32 by the success
+classifier of the selection trials, or of the collection's attempts: attempts8, attempts32).
+`--heights` is the drop collection's hand heights, `--attempt-rank` the pickup ranking's k
+(0: off). `--rule` is the drop's success
 rule for collection, selection and the held-out verdict alike (afford.actions.drop.DropRule:
 "on-target", the executor's, by default; "upright-on-target", the earlier passes'). Rates with 95%
 Wilson intervals; a CSV (--csv) has every number.
