@@ -11,6 +11,7 @@ of this type's interactions).
 from __future__ import annotations
 
 import csv
+import logging
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -18,9 +19,17 @@ from pathlib import Path
 
 from afford.actions import subjects
 from afford.affordances.evaluation import HeldOut, held_out_success
-from afford.affordances.learning import DEFAULT_CRITERION, DEFAULT_SELECT_TRIALS, learn_model
+from afford.affordances.kde import KDEError
+from afford.affordances.learning import (
+    DEFAULT_CRITERION,
+    DEFAULT_DROP_HEIGHTS,
+    DEFAULT_SELECT_TRIALS,
+    learn_model,
+)
 from afford.affordances.spaces import ACTIONS
 from afford.config import Catalogue, WorldConfig
+
+log = logging.getLogger(__name__)
 
 DEFAULT_SIZES = (25, 50, 100, 200, 400, 800)
 
@@ -53,44 +62,80 @@ def learning_curve(
     select_trials: int = DEFAULT_SELECT_TRIALS,
     on_step: Callable[[], None] | None = None,
     generic: Mapping[tuple[str, str], object] | None = None,
+    drop_heights: str = DEFAULT_DROP_HEIGHTS,
+    jobs: int = 1,
 ) -> list[CurvePoint]:
     """One point per (type, action, size); `on_step` is called after each point. `generic`
-    ((type, action) -> GenericModel, e.g. fitted on the other types) adds its flat line."""
+    ((type, action) -> GenericModel, e.g. fitted on the other types) adds its flat line. The drop
+    collection's hand heights span `drop_heights` (learning.DEFAULT_DROP_HEIGHTS, as `afford learn`).
+    `jobs` > 1 runs the types in that many processes (each type draws from its own streams, so the
+    points are the same; `on_step` is then called as each type's points arrive, once a point)."""
+    types = list(types)
+    kwargs = dict(catalogue=catalogue, actions=actions, sizes=sizes, seed=seed, eval_trials=eval_trials, world=world,
+                  criterion=criterion, select_trials=select_trials, generic=generic,
+                  drop_heights=drop_heights)
+    if jobs > 1 and len(types) > 1:
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
+
+        method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
+        points = []
+        with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context(method)) as pool:
+            for part in pool.map(_type_curve, [(t, kwargs) for t in types]):
+                points += part
+                for _ in part if on_step is not None else ():
+                    on_step()
+        return points
+    return [p for t in types for p in _curve_of_type(t, on_step=on_step, **kwargs)]
+
+
+def _type_curve(args) -> list[CurvePoint]:
+    object_type, kwargs = args
+    return _curve_of_type(object_type, **kwargs)
+
+
+def _curve_of_type(object_type, *, catalogue, actions, sizes, seed, eval_trials, world, criterion,
+                   select_trials, generic, drop_heights, on_step=None) -> list[CurvePoint]:
     from afford.affordances.careful import CarefulSampler
-    from afford.affordances.collection import collect
+    from afford.affordances.collection import collect, collection_part
     from afford.affordances.hand import HandSampler
     from afford.affordances.learned import GenericSampler, LearnedSampler
 
     world = world or WorldConfig()
     hand, careful = HandSampler(world), CarefulSampler(world)
     points = []
-    for object_type in types:
-        for action in actions:
-            if object_type not in subjects(catalogue, action):  # open/close: cabinet types only
-                continue
-            full = collect(catalogue, object_type, action, max(sizes), seed=seed, world=world)
-            hand_rate = held_out_success(hand, catalogue, object_type, action, trials=eval_trials,
-                                         seed=seed, world=world)
-            careful_rate = held_out_success(careful, catalogue, object_type, action,
-                                            trials=eval_trials, seed=seed, world=world)
-            model_g = (generic or {}).get((object_type, action))
-            generic_rate = None if model_g is None else held_out_success(
-                GenericSampler({}, world, generic={action: model_g}), catalogue, object_type, action,
-                trials=eval_trials, seed=seed, world=world)
-            for n in sorted(sizes):
-                model = learn_model(catalogue, object_type, action, attempts=n, seed=seed, world=world,
-                                    criterion=criterion, select_trials=select_trials,
+    for action in actions:
+        if object_type not in subjects(catalogue, action):  # open/close: cabinet types only
+            continue
+        full = collect(catalogue, object_type, action, max(sizes), seed=seed, world=world,
+                       part=collection_part(action, drop_heights))
+        hand_rate = held_out_success(hand, catalogue, object_type, action, trials=eval_trials,
+                                     seed=seed, world=world)
+        careful_rate = held_out_success(careful, catalogue, object_type, action,
+                                        trials=eval_trials, seed=seed, world=world)
+        model_g = (generic or {}).get((object_type, action))
+        generic_rate = None if model_g is None else held_out_success(
+            GenericSampler({}, world, generic={action: model_g}), catalogue, object_type, action,
+            trials=eval_trials, seed=seed, world=world)
+        for n in sorted(sizes):
+            try:
+                model = learn_model(catalogue, object_type, action, attempts=n, seed=seed,
+                                    world=world, criterion=criterion, select_trials=select_trials,
                                     collection=full.prefix(n))
-                learned = held_out_success(LearnedSampler({(object_type, action): model}, world),
-                                           catalogue, object_type, action, trials=eval_trials,
-                                           seed=seed, world=world)
-                points.append(CurvePoint(
-                    object_type, action, n, model.n_successes, model.possible,
-                    model.bandwidth.multiplier if model.bandwidth is not None else None,
-                    learned, hand_rate, model.interactions, careful_rate, generic_rate,
-                ))
-                if on_step is not None:
-                    on_step()
+            except KDEError as exc:  # e.g. a drop's dz with no spread at all: no point, said so
+                log.warning("learning curve: %s %s at %d attempts: no model (%s)", object_type,
+                            action, n, exc)
+                continue
+            learned = held_out_success(LearnedSampler({(object_type, action): model}, world),
+                                       catalogue, object_type, action, trials=eval_trials,
+                                       seed=seed, world=world)
+            points.append(CurvePoint(
+                object_type, action, n, model.n_successes, model.possible,
+                model.bandwidth.multiplier if model.bandwidth is not None else None,
+                learned, hand_rate, model.interactions, careful_rate, generic_rate,
+            ))
+            if on_step is not None:
+                on_step()
     return points
 
 
