@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from afford.actions import AFFORDANCES
-from afford.affordances.kde import circular_mean, min_points, scott_factor
+from afford.affordances.kde import MODE_STEPS, SPREAD_FLOOR, circular_mean, min_points, scott_factor
 from afford.affordances.model import ModelError
 from afford.affordances.spaces import SPACES
 from afford.geometry.poses import wrap_angle
@@ -49,6 +49,13 @@ DEFAULT_SHARPEN = 32  # densest of 32 mixture draws (docs/generalization.md: the
 DEFAULT_FRAME = "features"
 DEFAULT_CONCENTRATION = 2.0
 DEFAULT_LOW_RELEASE = 1.0
+DEFAULT_MODE = 0.0
+"""The mean-shift kernel of each draw (a multiple of each type's Scott factor on its data's
+covariance; 0: draws used as drawn). 0 unless a mode selection (MODE_CANDIDATES, counted trials)
+chose otherwise: see :meth:`GenericModel.toward_mode`."""
+MODE_CANDIDATES: tuple[dict, ...] = ({"mode": 0.0}, {"mode": 1.0}, {"mode": 2.0})
+"""The mean-shift kernels :func:`select_options` chooses among for the mode stage (as the per-type
+models' learning.MODE_CANDIDATES): the first (no shift) wins ties."""
 FRAMES = ("features", "params")
 GENERIC_FORMAT = "afford-generic-affordance-model/2"
 GENERIC_DIR = "generic"
@@ -97,6 +104,8 @@ class GenericModel:
     concentration: float = DEFAULT_CONCENTRATION  # weight x spread**-concentration (see `spreads`)
     low_release: float = DEFAULT_LOW_RELEASE  # the fraction of each type's lowest releases fitted
     selection: Mapping[str, object] | None = None  # how the options were chosen (select_options)
+    mode: float = DEFAULT_MODE  # mean-shift kernel (x each type's Scott factor); 0: none
+    mode_selection: Mapping[str, object] | None = None  # how `mode` was chosen (select_options)
 
     def __post_init__(self):
         if self.frame not in FRAMES:
@@ -105,6 +114,8 @@ class GenericModel:
             raise ValueError("sharpen must be >= 1 and the bandwidths positive")
         if self.concentration < 0 or not 0 < self.low_release <= 1:
             raise ValueError("concentration must be >= 0 and low_release in (0, 1]")
+        if not (math.isfinite(self.mode) and self.mode >= 0):
+            raise ValueError(f"the mean shift's kernel must be >= 0 (0: none), got {self.mode}")
 
     @property
     def space(self):
@@ -215,15 +226,86 @@ class GenericModel:
         top = terms.max(axis=0)
         return top + np.log(np.sum(np.exp(terms - top), axis=0))
 
+    def _mode_kernels(self, multiplier: float) -> list[tuple[np.ndarray, np.ndarray, float]]:
+        """Per type: (its live components, the inverse Cholesky factor of its mean-shift kernel
+        on them, that kernel's log determinant / 2): the type's data covariance x (multiplier x
+        Scott's factor)^2, as AffordanceKDE.toward_mode makes it. A component with no spread in a
+        type's data (the drop's dz: one release height per type) takes no part in its distances."""
+        cache = self.__dict__.setdefault("_mode_kernels_by", {})
+        if multiplier in cache:
+            return cache[multiplier]
+        angular = np.array(self.space.angular)
+        out = []
+        for rows in self._rows():
+            x = np.array(self._fitted()[rows], dtype=float)
+            n, d = x.shape
+            for i in np.flatnonzero(angular):
+                x[:, i] = wrap_angle(x[:, i] - circular_mean(x[:, i]))
+            cov = np.atleast_2d(np.cov(x.T))
+            live = np.sqrt(np.clip(np.diag(cov), 0.0, None)) > SPREAD_FLOOR
+            factor = multiplier * scott_factor(n, d)
+            sub = cov[np.ix_(live, live)] * factor**2
+            try:
+                chol = np.linalg.cholesky(sub)
+            except np.linalg.LinAlgError:  # collinear components: their own spreads only
+                chol = np.diag(np.sqrt(np.diag(sub)))
+            out.append((live, np.linalg.inv(chol), float(np.sum(np.log(np.diag(chol))))))
+        cache[multiplier] = out
+        return out
+
+    def toward_mode(self, features: np.ndarray, z: np.ndarray, *, steps: int = MODE_STEPS) -> np.ndarray:
+        """Rows z of the model's frame, each moved by `steps` mean-shift iterations up the
+        queried object's mixture density with the kernels of `mode` (:meth:`_mode_kernels`);
+        angles wrapped. Deterministic: no draw.
+
+        Why (as the per-type models' mode stage, docs/learning.md): a draw from a density of
+        landings is a hand pose whose landing already scattered once by the release noise, and
+        executing it scatters it again; the density's mode is where landings were most
+        consistent. The density is the object's own mixture (its weights over the training
+        types), so the shift follows the types it is close to, and pools them where they agree.
+        Each step moves a row to the responsibility-weighted mean of the data points (the
+        standard mean shift; with per-type kernels it climbs toward a mode, not exactly onto it).
+        A component with no spread in any type's data is left as drawn."""
+        z = np.array(np.atleast_2d(np.asarray(z, dtype=float)))
+        if not self.mode:
+            return z
+        w = self.weights(features)
+        x, rows = self._fitted(), self._rows()
+        angular = np.array(self.space.angular)
+        kernels = self._mode_kernels(float(self.mode))
+        used = [t for t in np.flatnonzero(w > 1e-12)]
+        # a component with no spread in any type (the drop's dz: each type's own release height)
+        # keeps the draw's value: averaging it would hand one object the others' heights
+        moving = np.any([kernels[t][0] for t in used], axis=0).astype(float)
+        for _ in range(int(steps)):
+            diffs, logks = [], []
+            for t in used:
+                live, inv, half_logdet = kernels[t]
+                diff = x[rows[t]][None, :, :] - z[:, None, :]
+                diff[..., angular] = wrap_angle(diff[..., angular])
+                u = diff[..., live] @ inv.T
+                logks.append(math.log(w[t] / rows[t].size) - half_logdet - 0.5 * np.sum(u * u, axis=-1))
+                diffs.append(diff)
+            logk = np.concatenate(logks, axis=1)
+            a = np.exp(logk - logk.max(axis=1, keepdims=True))
+            a /= a.sum(axis=1, keepdims=True)
+            step = np.einsum("ij,ijk->ik", a, np.concatenate(diffs, axis=1))
+            z = z + step * moving
+            z[:, angular] = wrap_angle(z[:, angular])
+            if np.max(np.abs(step)) < 1e-10:
+                break
+        return z
+
     def sample(self, features: np.ndarray, n: int, *, rng: np.random.Generator) -> np.ndarray:
         """n parameter vectors for an object with `features`, shape (n, d) (each the densest of
-        `sharpen` mixture draws)."""
+        `sharpen` mixture draws, then moved toward the mixture's mode if `mode` > 0)."""
         features = np.asarray(features, dtype=float)
         k = int(self.sharpen)
         out = self._mixture_draws(self.weights(features), n * k, rng)
         if k > 1:
             score = self.log_density(features, out).reshape(n, k)
             out = out.reshape(n, k, -1)[np.arange(n), np.argmax(score, axis=1)]
+        out = self.toward_mode(features, out)
         if self.action in PIVOT_RELATIVE:
             out[:, :2] += pivot_shift(out, features[PIVOT])
         return self.space.from_features(out) if self.frame == "features" else out
@@ -234,7 +316,8 @@ def fit_generic(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndarray
                 frame: str = DEFAULT_FRAME, feature_bandwidth: float = FEATURE_BANDWIDTH,
                 kernel_multiplier: float = KERNEL_MULTIPLIER,
                 concentration: float = DEFAULT_CONCENTRATION, low_release: float = DEFAULT_LOW_RELEASE,
-                selection: Mapping[str, object] | None = None) -> GenericModel:
+                selection: Mapping[str, object] | None = None, mode: float = DEFAULT_MODE,
+                mode_selection: Mapping[str, object] | None = None) -> GenericModel:
     """One generic model from `per_type`: type -> (its perceived features, its successes (n, d),
     in the action space's parameters, as Collection.successes() gives them). Types with too few
     successes for a kernel are left out (they teach nothing to draw). The stored `params` are the
@@ -267,6 +350,8 @@ def fit_generic(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndarray
         concentration=float(concentration),
         low_release=float(low_release),
         selection=selection,
+        mode=float(mode),
+        mode_selection=mode_selection,
     )
 
 
@@ -307,6 +392,8 @@ def save_generic(model: GenericModel, models_dir: Path) -> tuple[Path, Path]:
         "frame": model.frame, "concentration": model.concentration,
         "low_release": model.low_release,
         **({"selection": model.selection} if model.selection is not None else {}),
+        "mode": model.mode,
+        **({"mode_selection": model.mode_selection} if model.mode_selection is not None else {}),
         "points": int(model.params.shape[0]), "seed": model.seed,
         "budget": {k: int(v) for k, v in sorted(model.budget.items())},
         "interactions": model.interactions,
@@ -338,7 +425,9 @@ def read_generic(models_dir: Path, action: str) -> GenericModel:
                         kernel_multiplier=float(meta["kernel_multiplier"]),
                         concentration=float(meta.get("concentration", 0.0)),
                         low_release=float(meta.get("low_release", 1.0)),
-                        selection=meta.get("selection"))
+                        selection=meta.get("selection"),
+                        mode=float(meta.get("mode", 0.0)),  # files before the stage: draws as drawn
+                        mode_selection=meta.get("mode_selection"))
 
 
 def load_generic(models_dir: Path, actions: Sequence[str] | None = None) -> dict[str, GenericModel]:
@@ -365,18 +454,25 @@ each type's lowest releases fitted (1: all; 0.25: the lowest quarter). The first
 model before selection (OLD_OPTIONS): it wins ties."""
 
 
+STAGES = {"selection": "selection", "mode": "mode_selection"}
+"""The selection stages: budget key -> the model's field that records the stage's table. The
+options are chosen first (SELECTION_CANDIDATES), then the mean shift's kernel (MODE_CANDIDATES)
+on top of them, each by its own counted leave-one-type-out trials."""
+
+
 def selection_fits(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndarray]],
                    candidates: Sequence[Mapping[str, object]] = SELECTION_CANDIDATES, *, seed: int,
-                   ) -> list[tuple[int, str, GenericModel]]:
+                   base: Mapping[str, object] | None = None) -> list[tuple[int, str, GenericModel]]:
     """The validation models of :func:`select_options`: (candidate index, held-out type, the model
-    with that candidate's options fitted on every *other* type of `per_type`), for each candidate
-    and each type. Whoever runs them measures each on its held-out type (counted trials)."""
+    with `base`'s options and that candidate's fitted on every *other* type of `per_type`), for
+    each candidate and each type. Whoever runs them measures each on its held-out type (counted
+    trials)."""
     out = []
     for c, options in enumerate(candidates):
         for held, train in leave_one_out(list(per_type)):
             others = {t: per_type[t] for t in train}
             try:
-                out.append((c, held, fit_generic(action, others, seed=seed, **options)))
+                out.append((c, held, fit_generic(action, others, seed=seed, **{**dict(base or {}), **options})))
             except ModelError:  # no other type has enough successes: nothing to validate
                 continue
     return out
@@ -385,13 +481,17 @@ def selection_fits(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndar
 def select_options(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndarray]],
                    results: Mapping[tuple[int, str], tuple[int, int]],
                    candidates: Sequence[Mapping[str, object]] = SELECTION_CANDIDATES, *, seed: int,
-                   budget: Mapping[str, int] | None = None) -> GenericModel:
-    """The generic model over all of `per_type` with the candidate options whose validation models
-    (:func:`selection_fits`) succeeded most often on their held-out types, pooled over the types:
-    `results` maps (candidate index, held type) -> (successes, trials). Why leave-one-type-out:
-    the model is for types it never saw, so its options are chosen by how it does on a type left
-    out of its training, never on the objects it is reported on. Ties go to the earlier candidate.
-    Every validation trial is added to the budget ("selection") and the table to the file."""
+                   budget: Mapping[str, int] | None = None, base: Mapping[str, object] | None = None,
+                   stage: str = "selection") -> GenericModel:
+    """The generic model over all of `per_type` with `base` and the candidate options whose
+    validation models (:func:`selection_fits`, same `base`) succeeded most often on their held-out
+    types, pooled over the types: `results` maps (candidate index, held type) -> (successes,
+    trials). Why leave-one-type-out: the model is for types it never saw, so its options are
+    chosen by how it does on a type left out of its training, never on the objects it is reported
+    on. Ties go to the earlier candidate. Every validation trial is added to the budget under
+    `stage` (STAGES) and the table to the file (`selection` or `mode_selection`)."""
+    if stage not in STAGES:
+        raise ValueError(f"unknown selection stage {stage!r} (choose from: {', '.join(STAGES)})")
     wins = np.zeros(len(candidates), dtype=int)
     tried = np.zeros(len(candidates), dtype=int)
     for (c, _), (s, n) in sorted(results.items()):
@@ -402,6 +502,6 @@ def select_options(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndar
     record = {"rule": "leave-one-type-out held-out success, pooled over the training types",
               "candidates": [dict(sorted((k, float(v)) for k, v in o.items())) for o in candidates],
               "successes": wins.tolist(), "trials": tried.tolist(), "chosen": chosen}
-    spent = {**dict(budget or {}), "selection": int(tried.sum())}
-    return fit_generic(action, per_type, seed=seed, budget=spent, selection=record,
-                       **candidates[chosen])
+    spent = {**dict(budget or {}), stage: int(tried.sum())}
+    return fit_generic(action, per_type, seed=seed, **{**dict(base or {}), **candidates[chosen],
+                                                       "budget": spent, STAGES[stage]: record})

@@ -16,6 +16,9 @@
    (afford.affordances.generic.SELECTION_CANDIDATES) leave-one-type-out validation on its own
    training types chose, M counted trials per candidate and type (nested in the leave-one-out
    split: the held-out type is neither trained nor validated on); OUT/selection.csv.
+5. **`--mode-trials M`** adds `generic-moded`: the same, for the mean-shift kernel of the draws
+   (afford.affordances.generic.MODE_CANDIDATES), on top of the defaults (or of generic-selected);
+   the variants `generic-m1` / `generic-m2` fix the kernel instead.
 
 Writes `OUT/generalization.csv` (one row per split, type, action and sampler, with the count of
 successes and trials), `OUT/summary.csv` (per split and action: pooled rates, the generic /
@@ -40,14 +43,14 @@ from pathlib import Path
 import numpy as np
 
 from afford.affordances.generic import (
+    MODE_CANDIDATES,
     OLD_OPTIONS,
     SELECTION_CANDIDATES,
     fit_generic,
     leave_one_out,
     perceived_features,
-    select_options,
-    selection_fits,
 )
+from afford.affordances.generic_selection import GENERIC_BATCH, run_stage
 from afford.affordances.learning import (
     DEFAULT_ATTEMPTS,
     DEFAULT_ENOUGH,
@@ -75,12 +78,18 @@ VARIANTS: dict[str, dict] = {
     "generic-fb025": {"feature_bandwidth": 0.25, "concentration": 0.0},
     "generic-fb1000": {"feature_bandwidth": 1000.0, "concentration": 0.0},  # every type weighted alike
     "generic-old": dict(OLD_OPTIONS),  # the defaults before 2026-12-20 (fb 0.5, no concentration)
+    **{f"generic-m{o['mode']:g}": dict(o) for o in MODE_CANDIDATES},  # a fixed mean-shift kernel
     **{f"generic-fb{o['feature_bandwidth']:g}-c{o['concentration']:g}-q{o['low_release']:g}": dict(o)
        for o in SELECTION_CANDIDATES},  # each candidate of the leave-one-type-out selection
 }
 SELECTED = "generic-selected"
 """The sampler row of the model whose options leave-one-type-out validation on its own training
 types chose (--select-trials): what `afford learn --generic` would ship with selection on."""
+MODED = "generic-moded"
+"""The sampler row of the model whose mean-shift kernel (MODE_CANDIDATES) leave-one-type-out
+validation on its own training types chose (--mode-trials), on top of the default options (or of
+the selected ones, with --select-trials): what `afford learn --generic --generic-select-trials`
+ships."""
 DEFAULT_VARIANTS = ("generic", "generic-plain")
 FIELDS = ("split", "object_type", "action", "sampler", "successes", "trials", "rate", "low", "high",
           "collection_successes", "attempts", "interactions", "training_types")
@@ -154,45 +163,25 @@ def generic_models(training: Sequence[Training], action: str, *, seed: int,
     return {v: fit_generic(action, per_type, seed=seed, budget=budget, **VARIANTS[v]) for v in variants}
 
 
-SELECT_PURPOSE = "select-generic"  # the stream of the generic options' validation trials
-GENERIC_BATCH = 1
-"""Draws per generic resample call in this benchmark's trials. A held-out trial uses the first
-draw only, and each draw is the densest of 32 scored under every training type: with the
-sampler's default 16 a trial spent 15 of 16 draws' scoring for nothing (0.15 s against the
-simulation's 0.01 s). 16 keeps the numbers of the runs before 2026-12-20 (same distribution,
-other draws)."""
-
-
-def _select_trial(args) -> tuple[tuple[int, str], tuple[int, int]]:
-    from afford.affordances.evaluation import held_out_success
-    from afford.affordances.learned import GenericSampler
-
-    c, held, action, model, trials, seed, batch = args
-    world = WorldConfig()
-    sampler = GenericSampler({}, world, generic={action: model}, batch=batch)
-    r = held_out_success(sampler, load_catalogue(), held, action, trials=trials, seed=seed,
-                         world=world, purpose=SELECT_PURPOSE)
-    return (c, held), (r.successes, r.trials)
-
-
 def selected_model(training: Sequence[Training], action: str, *, seed: int, pool, trials: int,
-                   batch: int = GENERIC_BATCH, leave_out: str | None = None):
-    """The generic `action` model over `training` (without `leave_out`) whose options were chosen
-    by leave-one-type-out validation on those training types only (`trials` counted trials per
-    candidate and type, stream SELECT_PURPOSE): `leave_out` is never trained on nor validated on."""
+                   batch: int = GENERIC_BATCH, leave_out: str | None = None, base=None,
+                   stage: str = "selection"):
+    """The generic `action` model over `training` (without `leave_out`) whose `stage` options (on
+    top of `base`'s) were chosen by leave-one-type-out validation on those training types only
+    (`trials` counted trials per candidate and type, generic_selection.run_stage): `leave_out` is
+    never trained on nor validated on."""
     per_type = {t.object_type: (t.features, t.successes) for t in training
                 if t.action == action and t.object_type != leave_out}
-    budget = {"collection": sum(t.attempts for t in training
-                                if t.action == action and t.object_type != leave_out)}
-    fits = selection_fits(action, per_type, seed=seed)
-    results = dict(pool.map(_select_trial, [(c, h, action, m, trials, seed, batch) for c, h, m in fits]))
-    return select_options(action, per_type, results, seed=seed, budget=budget)
+    budget = None if base is not None else {
+        "collection": sum(t.attempts for t in training if t.action == action and t.object_type != leave_out)}
+    return run_stage(action, per_type, seed=seed, trials=trials, stage=stage, base=base, budget=budget,
+                     batch=batch, mapper=pool.map)
 
 
-def selection_rows(split: str, held: str, model) -> list[dict]:
+def selection_rows(split: str, held: str, model, stage: str = "selection") -> list[dict]:
     """One row per candidate of a selected model's choice (what the validation measured)."""
-    sel = model.selection
-    return [{"split": split, "held_out": held, "action": model.action,
+    sel = model.selection if stage == "selection" else model.mode_selection
+    return [{"split": split, "held_out": held, "action": model.action, "stage": stage,
              "candidate": ",".join(f"{k}={v:g}" for k, v in o.items()),
              "successes": s, "trials": n, "rate": f"{s / n:.3f}" if n else "",
              "chosen": int(k == sel["chosen"])}
@@ -200,7 +189,7 @@ def selection_rows(split: str, held: str, model) -> list[dict]:
                                               strict=True))]
 
 
-SELECTION_FIELDS = ("split", "held_out", "action", "candidate", "successes", "trials", "rate", "chosen")
+SELECTION_FIELDS = ("split", "held_out", "action", "stage", "candidate", "successes", "trials", "rate", "chosen")
 
 
 def measure_cell(split: str, object_type: str, action: str, generic: Mapping[str, object], *,
@@ -362,11 +351,13 @@ def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: 
         splits: Sequence[str] = SPLITS, types: Sequence[str] | None = None,
         unseen: Sequence[int] = UNSEEN_INDICES, variants: Sequence[str] = DEFAULT_VARIANTS,
         cache: Path | None = None, baselines: bool = True, select_trials: int = 0,
-        batch: int = GENERIC_BATCH, echo=None) -> list[dict]:
+        mode_trials: int = 0, batch: int = GENERIC_BATCH, echo=None) -> list[dict]:
     """Measure every cell (see the module's doc) and write the CSVs in `out`; returns the rows.
     `types` restricts both splits to those names (unseen ones are random_NNN of `unseen`).
     `select_trials` > 0 adds the SELECTED model (its options chosen by leave-one-type-out on its
-    own training types, that many trials per candidate and type; OUT/selection.csv)."""
+    own training types, that many trials per candidate and type; OUT/selection.csv); `mode_trials`
+    > 0 the MODED model (its mean-shift kernel chosen so, on top of the defaults or the SELECTED
+    model's options)."""
     unknown = sorted(set(variants) - set(VARIANTS))
     if unknown:
         raise ValueError(f"unknown generic variants {unknown} (choose from: {', '.join(VARIANTS)})")
@@ -383,13 +374,22 @@ def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: 
     chosen: list[dict] = []
 
     def with_selected(models: dict, split: str, action: str, leave_out: str | None) -> dict:
-        if select_trials <= 0:
-            return models
-        m = selected_model(training, action, seed=seed, pool=pool, trials=select_trials, batch=batch,
-                           leave_out=leave_out)
-        chosen.extend(selection_rows(split, leave_out or "-", m))
-        _write(out / "selection.csv", SELECTION_FIELDS, chosen)
-        return {**models, SELECTED: m}
+        models = dict(models)
+        base = None
+        if select_trials > 0:
+            base = models[SELECTED] = selected_model(training, action, seed=seed, pool=pool,
+                                                     trials=select_trials, batch=batch, leave_out=leave_out)
+            chosen.extend(selection_rows(split, leave_out or "-", base))
+        if mode_trials > 0:
+            if base is None:
+                base = generic_models(training, action, seed=seed, variants=("generic",),
+                                      leave_out=leave_out)["generic"]
+            models[MODED] = selected_model(training, action, seed=seed, pool=pool, trials=mode_trials,
+                                           batch=batch, leave_out=leave_out, base=base, stage="mode")
+            chosen.extend(selection_rows(split, leave_out or "-", models[MODED], "mode"))
+        if chosen:
+            _write(out / "selection.csv", SELECTION_FIELDS, chosen)
+        return models
 
     with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context(method)) as pool:
         training = training_data(train_types, actions, seed=seed, pool=pool, cache=cache)
@@ -438,6 +438,9 @@ def main(argv=None) -> int:
     ap.add_argument("--select-trials", type=int, default=0,
                     help=f"also measure {SELECTED}: options chosen by leave-one-type-out on the "
                          "training types, this many counted trials per candidate and type (0: off)")
+    ap.add_argument("--mode-trials", type=int, default=0,
+                    help=f"also measure {MODED}: the mean-shift kernel chosen by leave-one-type-out on "
+                         "the training types, this many counted trials per candidate and type (0: off)")
     ap.add_argument("--generic-batch", type=int, default=GENERIC_BATCH,
                     help="draws per generic resample call (16: the runs before 2026-12-20)")
     ap.add_argument("--generic-only", action="store_true",
@@ -461,7 +464,8 @@ def main(argv=None) -> int:
     rows = run(out=a.out, trials=a.trials, seed=a.seed, jobs=a.jobs, actions=tuple(a.actions.split(",")),
                splits=tuple(a.splits.split(",")), types=a.types.split(",") if a.types else None,
                unseen=UNSEEN_INDICES[: a.unseen], variants=tuple(a.variants.split(",")), cache=a.cache,
-               baselines=not a.generic_only, select_trials=a.select_trials, batch=a.generic_batch,
+               baselines=not a.generic_only, select_trials=a.select_trials, mode_trials=a.mode_trials,
+               batch=a.generic_batch,
                echo=lambda line: print(line, flush=True))
     print(type_table(rows))
     print()

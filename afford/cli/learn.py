@@ -60,6 +60,8 @@ def learn(
     enough: int = typer.Option(DEFAULT_ENOUGH, "--enough", help="Stop a (type, action)'s collection once this many attempts succeeded (0: make all --attempts)."),
     jobs: int = typer.Option(DEFAULT_JOBS, "--jobs", "-j", help="Worker processes, one object type each (the models are the same bytes for any number)."),
     generic: bool = typer.Option(False, "--generic", help="Also fit one generic model per action over all the types (OUT/generic/), conditioned on perceived features; `--method learned-generic` uses it."),
+    generic_select_trials: int = typer.Option(0, "--generic-select-trials", help="With --generic: choose the generic drop model's options and mean-shift kernel by leave-one-type-out validation, this many counted trials per candidate and type (0: the defaults, no trial)."),
+    generic_select: str = typer.Option("selection,mode", "--generic-select", help="Which selection stages --generic-select-trials runs (selection: feature bandwidth, concentration, low release, 12 candidates; mode: the mean shift's kernel, 3)."),
 ) -> None:
     """Learn the affordance models: try each action on each object type alone in an empty room,
     fit one KDE per (type, action) on the successes, save them, and report held-out success of the
@@ -78,6 +80,13 @@ def learn(
         raise fail(f"--enough must be 0 or more, not {enough}")
     if jobs <= 0:
         raise fail(f"--jobs must be positive, not {jobs}")
+    if generic_select_trials < 0:
+        raise fail(f"--generic-select-trials must be 0 or more, not {generic_select_trials}")
+    stages = tuple(s.strip() for s in generic_select.split(",") if s.strip())
+    from afford.affordances.generic_selection import STAGE_CANDIDATES
+
+    if not stages or set(stages) - set(STAGE_CANDIDATES):
+        raise fail(f"--generic-select must name stages among {', '.join(STAGE_CANDIDATES)}, not {generic_select!r}")
     sizes = _sizes(curve_sizes) if curve else ()
     try:
         from afford.config import load_catalogue
@@ -100,13 +109,14 @@ def learn(
         raise fail(f"--out {out} exists and is not a directory")
     try:
         _run(cat, types, attempts, out, seed, eval_trials, bandwidth, select_trials, sizes, generic,
-             enough=enough or None, jobs=jobs)
+             enough=enough or None, jobs=jobs,
+             generic_select=(generic_select_trials, stages) if generic_select_trials else None)
     except ConfigError as exc:
         raise fail(str(exc)) from None
 
 
 def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials, sizes,
-         generic=False, *, enough=DEFAULT_ENOUGH, jobs=1) -> None:
+         generic=False, *, enough=DEFAULT_ENOUGH, jobs=1, generic_select=None) -> None:
     from afford.affordances.learning import learn_generic, learn_models
 
     start = time.perf_counter()
@@ -133,6 +143,9 @@ def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials,
             progress.update(bar, description="generic models: fitting")
             fitted = learn_generic(cat, out, types=types, attempts=attempts, seed=seed,
                                    collections=collections)
+            if generic_select is not None:
+                progress.update(bar, description="generic models: selecting (counted trials)")
+                fitted = _select_generic(cat, fitted, collections, out, seed, jobs, *generic_select)
             if eval_trials:
                 _evaluate_generic(cat, fitted, rows, eval_trials, seed)
     elapsed = time.perf_counter() - start
@@ -147,6 +160,35 @@ def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials,
     if sizes:
         loo = _leave_one_out_generic(cat, types, collections, attempts, seed) if generic else None
         _curve(cat, types, sizes, out, seed, eval_trials or 200, criterion, select_trials, loo)
+
+
+def _select_generic(cat, fitted: dict, collections: dict, out, seed: int, jobs: int, trials: int,
+                    stages: tuple[str, ...]) -> dict:
+    """The generic models with SELECT_ACTIONS' options chosen by counted leave-one-type-out
+    trials (afford.affordances.generic_selection), saved over the defaults' files."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    from afford.affordances.generic import perceived_features, save_generic
+    from afford.affordances.generic_selection import SELECT_ACTIONS, select_generic
+    from afford.affordances.learning import perceived_type
+    from afford.config import WorldConfig
+
+    world = WorldConfig()
+    chosen = dict(fitted)
+    method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context(method)) as pool:
+        for action, model in fitted.items():
+            if action not in SELECT_ACTIONS:
+                continue
+            types = [t for (t, a) in collections if a == action and t in cat.objects]
+            per_type = {t: (perceived_features(perceived_type(cat, t, world)), collections[(t, action)].successes())
+                        for t in types}
+            chosen[action] = select_generic(action, per_type, seed=seed, trials=trials, budget=model.budget,
+                                            stages=stages, mapper=pool.map if jobs > 1 else map,
+                                            catalogue=cat)
+            save_generic(chosen[action], out)
+    return chosen
 
 
 def _evaluate_generic(cat, models, rows, eval_trials: int, seed: int) -> None:

@@ -250,3 +250,67 @@ def test_low_release_fits_only_each_types_lowest_releases():
     assert few.params.shape[0] >= generic.min_points(4)
     with pytest.raises(ValueError):
         fit_generic("drop", {"a": (f, x)}, seed=0, low_release=0.0)
+
+
+def _cluster(rng, centre, sd, n=80):
+    return rng.normal(size=(n, 4)) * [sd, sd, 0.05, 0.0] + [*centre, 0.0, 0.8]
+
+
+def test_the_mode_stage_pulls_draws_to_where_the_landings_centre():
+    # one type whose landings scatter about (-0.5, 0): shifted draws sit far nearer that centre
+    rng = np.random.default_rng(0)
+    f = perceived_features(_obj(pivot=(0.0, 0.0, 0.0)))
+    data = {"a": (f, _cluster(rng, (-0.5, 0.0), 0.05))}
+    plain = fit_generic("drop", data, seed=0, sharpen=1).sample(f, 200, rng=np.random.default_rng(1))
+    moded = fit_generic("drop", data, seed=0, sharpen=1, mode=2.0).sample(f, 200, rng=np.random.default_rng(1))
+
+    def miss(x):
+        return np.median(np.hypot(x[:, 0] + 0.5, x[:, 1]))
+
+    assert miss(moded) < miss(plain) / 3
+    off = fit_generic("drop", data, seed=0, sharpen=1, mode=0.0).sample(f, 200, rng=np.random.default_rng(1))
+    assert np.array_equal(off, plain)  # mode 0 is the model without the stage, draw for draw
+    with pytest.raises(ValueError):
+        fit_generic("drop", data, seed=0, mode=-1.0)
+
+
+def test_the_mode_follows_the_queried_objects_own_mixture_and_stays_local():
+    # two types with different features and landing centres: a narrow feature bandwidth sends an
+    # object like "near" to its centre, and a narrow kernel keeps each draw on its own mode
+    rng = np.random.default_rng(0)
+    near, far = perceived_features(_obj(pivot=(0.0, 0.0, 0.0))), perceived_features(_obj(half=(0.05, 0.05, 0.05), pivot=(0.0, 0.0, 0.0)))
+    data = {"near": (near, _cluster(rng, (-0.5, 0.0), 0.03)), "far": (far, _cluster(rng, (-0.8, 0.0), 0.03))}
+    model = fit_generic("drop", data, seed=0, sharpen=1, mode=1.0, feature_bandwidth=0.1, concentration=0.0)
+    space = model.space  # the model's frame is the hand point: map the rows in and out
+
+    def shifted(m, f, rows):
+        return space.from_features(m.toward_mode(f, space.to_features(np.array(rows))))
+
+    z = shifted(model, near, [[-0.48, 0.01, 0.0, 0.8]])
+    assert z[0, 0] == pytest.approx(-0.5, abs=0.01)
+    pooled = fit_generic("drop", data, seed=0, sharpen=1, mode=1.0, feature_bandwidth=100.0, concentration=0.0)
+    both = shifted(pooled, near, [[-0.52, 0.0, 0.0, 0.8], [-0.78, 0.0, 0.0, 0.8]])
+    assert both[0, 0] == pytest.approx(-0.5, abs=0.03) and both[1, 0] == pytest.approx(-0.8, abs=0.03)
+
+
+def test_the_mode_stage_is_chosen_on_top_of_the_options_counted_and_kept_in_the_file(tmp_path):
+    f, data = _two_landings()
+    base = {"feature_bandwidth": 4.0, "concentration": 1.0}
+    fits = generic.selection_fits("drop", data, generic.MODE_CANDIDATES, seed=0, base=base)
+    assert {(m.mode, m.feature_bandwidth) for _, _, m in fits} == {(0.0, 4.0), (1.0, 4.0), (2.0, 4.0)}
+    results = {(0, "tight"): (3, 10), (0, "wide"): (4, 10), (1, "tight"): (5, 10), (1, "wide"): (5, 10),
+               (2, "tight"): (6, 10), (2, "wide"): (4, 10)}
+    model = generic.select_options("drop", data, results, generic.MODE_CANDIDATES, seed=0,
+                                   budget={"collection": 300, "selection": 60}, base=base, stage="mode")
+    assert model.mode == 1.0 and (model.feature_bandwidth, model.concentration) == (4.0, 1.0)
+    assert model.budget == {"collection": 300, "selection": 60, "mode": 60}
+    assert model.mode_selection["successes"] == [7, 10, 10] and model.selection is None
+    save_generic(model, tmp_path)
+    back = load_generic(tmp_path, ["drop"])["drop"]
+    assert back.mode == 1.0 and back.mode_selection == model.mode_selection
+    meta = json.loads((tmp_path / "generic/drop.json").read_text())
+    del meta["mode"]  # a file from before the stage: its draws are used as drawn
+    (tmp_path / "generic/drop.json").write_text(json.dumps(meta))
+    assert load_generic(tmp_path, ["drop"])["drop"].mode == 0.0
+    with pytest.raises(ValueError):
+        generic.select_options("drop", data, results, generic.MODE_CANDIDATES, seed=0, stage="other")

@@ -89,3 +89,17 @@ def test_the_selected_model_never_trains_or_validates_on_the_held_out_type():
     assert len(rows) == len(SELECTION_CANDIDATES) and sum(r["chosen"] for r in rows) == 1
     again = gen.selected_model(_training(), "drop", seed=0, pool=_Serial(), trials=1, leave_out="plank")
     assert again.selection == model.selection
+
+
+def test_the_mode_stage_keeps_the_options_before_it_and_counts_its_own_trials():
+    from afford.affordances.generic import MODE_CANDIDATES
+
+    base = generic_models(_training(), "drop", seed=0, variants=("generic-fb0.5-c0-q1",),
+                          leave_out="plank")["generic-fb0.5-c0-q1"]
+    model = gen.selected_model(_training(), "drop", seed=0, pool=_Serial(), trials=1, leave_out="plank",
+                               base=base, stage="mode")
+    assert model.types == ("cube", "brick") and model.feature_bandwidth == 0.5
+    assert model.budget == {"collection": 100 + 102, "mode": 2 * len(MODE_CANDIDATES)}
+    assert model.mode == MODE_CANDIDATES[model.mode_selection["chosen"]]["mode"]
+    rows = gen.selection_rows("leave-one-out", "plank", model, "mode")
+    assert [r["candidate"] for r in rows] == ["mode=0", "mode=1", "mode=2"] and rows[0]["stage"] == "mode"

@@ -69,3 +69,24 @@ def test_learn_generic_writes_one_model_per_action_that_the_method_loads(tmp_pat
     assert all(0 <= float(r["generic_success"]) <= 1 for r in rows)
     sampler = make_sampler("learned-generic", world=WorldConfig(), models_dir=out)
     assert sampler.name == "learned-generic" and set(sampler.generic) == {"pickup", "drop"}
+
+
+def test_learn_generic_selection_counts_its_trials_in_the_drop_models_budget(tmp_path):
+    import json
+
+    out = tmp_path / "models"
+    result = runner.invoke(app, ["learn", "--objects", "cube,plank,brick", "--attempts", "30", "--out",
+                                 str(out), "--eval-trials", "0", "--select-trials", "3", "--generic",
+                                 "--generic-select-trials", "1", "--generic-select", "mode"])
+    assert result.exit_code == 0, result.output
+    drop = json.loads((out / "generic/drop.json").read_text())
+    pickup = json.loads((out / "generic/pickup.json").read_text())
+    # one trial per mean-shift candidate and type left out of its fit (types with successes)
+    assert drop["budget"]["mode"] == 3 * len(drop["types"]) and "selection" not in drop["budget"]
+    assert drop["mode"] == drop["mode_selection"]["candidates"][drop["mode_selection"]["chosen"]]["mode"]
+    assert drop["interactions"] == sum(drop["budget"].values()) and "mode" not in pickup["budget"]
+
+
+def test_an_unknown_generic_selection_stage_is_a_one_line_error(tmp_path):
+    _fails_cleanly(["--generic", "--generic-select", "bandwidth", "--out", str(tmp_path)],
+                   "--generic-select must name stages")
