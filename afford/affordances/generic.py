@@ -23,7 +23,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -106,6 +106,7 @@ class GenericModel:
     selection: Mapping[str, object] | None = None  # how the options were chosen (select_options)
     mode: float = DEFAULT_MODE  # mean-shift kernel (x each type's Scott factor); 0: none
     mode_selection: Mapping[str, object] | None = None  # how `mode` was chosen (select_options)
+    own: float = 0.0  # > 0: the last type is the queried object's own trials, this share of weight (adapted)
 
     def __post_init__(self):
         if self.frame not in FRAMES:
@@ -114,6 +115,8 @@ class GenericModel:
             raise ValueError("sharpen must be >= 1 and the bandwidths positive")
         if self.concentration < 0 or not 0 < self.low_release <= 1:
             raise ValueError("concentration must be >= 0 and low_release in (0, 1]")
+        if not 0 <= self.own < 1:
+            raise ValueError(f"the own trials' weight must be in [0, 1), got {self.own}")
         if not (math.isfinite(self.mode) and self.mode >= 0):
             raise ValueError(f"the mean shift's kernel must be >= 0 (0: none), got {self.mode}")
 
@@ -152,30 +155,46 @@ class GenericModel:
         """The mixture weight of each training type for an object with `features`: closeness in
         features, times spread**-concentration (concentration > 0 leans on the types whose
         landings are predictable when the features do not single one out)."""
-        z = (self.type_features - np.asarray(features, dtype=float)) / self._scale()
+        others = slice(0, len(self.types) - 1) if self.own else slice(None)
+        z = (self.type_features[others] - np.asarray(features, dtype=float)) / self._scale()
         logw = -0.5 * np.sum(z * z, axis=1) / self.feature_bandwidth**2
         if self.concentration:
-            logw = logw - self.concentration * np.log(self.spreads())
+            logw = logw - self.concentration * np.log(self.spreads()[others])
         w = np.exp(logw - logw.max())
-        return w / w.sum()
+        w = w / w.sum()
+        return np.r_[w * (1.0 - self.own), self.own] if self.own else w
 
     def _kernels(self) -> list[np.ndarray]:
         """Per type: the Cholesky factor of its kernel covariance (angles about their mean)."""
         chol = self.__dict__.get("_chol")
         if chol is not None:
             return chol
-        angular = np.array(self.space.angular)
         chol = []
         for t in range(len(self.types)):
-            x = np.array(self._fitted()[self.type_index == t], dtype=float)
+            x = self._centred(t)
             n, d = x.shape
-            for i in np.flatnonzero(angular):
-                x[:, i] = wrap_angle(x[:, i] - circular_mean(x[:, i]))
-            cov = np.cov(x.T) + 1e-10 * np.eye(d)
+            cov = self._covariance(t) + 1e-10 * np.eye(d)
             cov *= (self.kernel_multiplier * scott_factor(n, d)) ** 2
             chol.append(np.linalg.cholesky(cov))
         object.__setattr__(self, "_chol", chol)
         return chol
+
+    def _centred(self, t: int) -> np.ndarray:
+        """Type t's rows in the model's frame, angles about their circular mean."""
+        x = np.array(self._fitted()[self.type_index == t], dtype=float)
+        for i in np.flatnonzero(np.array(self.space.angular)):
+            x[:, i] = wrap_angle(x[:, i] - circular_mean(x[:, i]))
+        return x
+
+    def _covariance(self, t: int) -> np.ndarray:
+        """Type t's data covariance; for a type of fewer than min_points rows (an adapted model's
+        own trials, k = 10 gives a few successes), the mean of the other types' covariances: too
+        few points say where, not how widely."""
+        x = self._centred(t)
+        if x.shape[0] >= min_points(x.shape[1]):
+            return np.atleast_2d(np.cov(x.T))
+        full = [u for u in range(len(self.types)) if np.sum(self.type_index == u) >= min_points(x.shape[1])]
+        return np.mean([np.atleast_2d(np.cov(self._centred(u).T)) for u in full], axis=0)
 
     def _rows(self) -> list[np.ndarray]:
         """Per type: the indices of its rows (cached)."""
@@ -236,12 +255,9 @@ class GenericModel:
             return cache[multiplier]
         angular = np.array(self.space.angular)
         out = []
-        for rows in self._rows():
-            x = np.array(self._fitted()[rows], dtype=float)
-            n, d = x.shape
-            for i in np.flatnonzero(angular):
-                x[:, i] = wrap_angle(x[:, i] - circular_mean(x[:, i]))
-            cov = np.atleast_2d(np.cov(x.T))
+        for t, rows in enumerate(self._rows()):
+            n, d = rows.size, len(angular)
+            cov = self._covariance(t)
             live = np.sqrt(np.clip(np.diag(cov), 0.0, None)) > SPREAD_FLOOR
             factor = multiplier * scott_factor(n, d)
             sub = cov[np.ix_(live, live)] * factor**2
@@ -361,6 +377,36 @@ def _lowest(x: np.ndarray, column: int, fraction: float, least: int) -> np.ndarr
     k = min(len(x), max(least, math.ceil(fraction * len(x))))
     keep = np.sort(np.argsort(x[:, column], kind="stable")[:k])
     return x[keep]
+
+
+ADAPT_PRIOR = 5.0
+"""Pseudo-successes of the training types' mixture in an adapted model: the object's own s
+successes get s / (s + ADAPT_PRIOR) of the weight. Fixed, not chosen on the unseen set."""
+OWN = "(own trials)"  # the adapted model's name for the queried object's own trials
+
+
+def adapted(model: GenericModel, features: np.ndarray, successes: np.ndarray, *,
+            prior: float = ADAPT_PRIOR, trials: int = 0) -> GenericModel:
+    """The generic model adapted to one object from counted trials on it: their successes
+    (`successes`, in the action space's parameters, from `trials` trials, e.g. a Collection's)
+    become one more type of the mixture, with the object's perceived `features`, weighted s / (s + prior) whatever the
+    feature distances (the generic model as a prior, the object's own landings as the evidence:
+    its own topple direction, which perception does not show). The trials are added to the budget
+    ("adapt"). With no success the model is returned as it is, but for the budget. In memory only:
+    it serves the object it was adapted to."""
+    successes = np.asarray(successes, dtype=float).reshape(-1, model.space.dimension)
+    budget = {**dict(model.budget), "adapt": int(trials)}
+    if successes.shape[0] == 0:
+        return replace(model, budget=budget)
+    own = np.array(successes)
+    if model.action in PIVOT_RELATIVE:
+        own[:, :2] -= pivot_shift(own, np.asarray(features, dtype=float)[PIVOT])
+    s = float(own.shape[0])
+    return replace(model, types=(*model.types, OWN),
+                   type_features=np.r_[model.type_features, np.asarray(features, dtype=float)[None]],
+                   params=np.r_[model.params, own],
+                   type_index=np.r_[model.type_index, np.full(own.shape[0], len(model.types), dtype=np.int64)],
+                   budget=budget, own=s / (s + float(prior)))
 
 
 def leave_one_out(types: Sequence[str]) -> list[tuple[str, tuple[str, ...]]]:

@@ -192,13 +192,67 @@ def selection_rows(split: str, held: str, model, stage: str = "selection") -> li
 SELECTION_FIELDS = ("split", "held_out", "action", "stage", "candidate", "successes", "trials", "rate", "chosen")
 
 
+@dataclass(frozen=True)
+class Spent:
+    """What a sampler that could not be fitted spent (its row still counts its interactions)."""
+
+    interactions: int
+
+
+def budget_samplers(catalogue, object_type: str, action: str, prior, *, budgets: Sequence[int],
+                    seed: int, batch: int = GENERIC_BATCH) -> dict:
+    """For each k of `budgets`, three samplers that spend k interactions on the object (name ->
+    (sampler, its model)):
+
+    - `generic-adapt{k}`: the generic `prior` adapted by k random attempts at the object, made
+      as `afford learn` collects (a resting landing is a success relative to where it came to
+      rest: the object's own topple offset), which join the mixture as one more type
+      (afford.affordances.generic.adapted);
+    - `own{k}`: the same mixture over those k attempts alone (no prior): the per-type density at
+      budget k, with the generic model's sharpening and kernels;
+    - `learned{k}`: the per-type pipeline on those k attempts with one validation trial per
+      candidate (its bandwidth, sharpening and mode stages: 10-12 trials more than k, counted in
+      its `interactions`). Where it cannot be fitted (fewer than d + 2 successes, or KDEError: a
+      few successes of one release height are a singular covariance for gaussian_kde) it cannot
+      drop, and its row is 0."""
+    from afford.affordances.collection import collect
+    from afford.affordances.generic import adapted
+    from afford.affordances.kde import KDEError
+    from afford.affordances.learned import GenericSampler, LearnedSampler
+    from afford.affordances.learning import learn_model
+    from afford.affordances.model import ModelError
+
+    world = WorldConfig()
+    features = perceived_features(perceived_type(catalogue, object_type, world))
+    out = {}
+    for k in budgets:
+        data = collect(catalogue, object_type, action, k, seed=seed, world=world)
+        model = adapted(prior, features, data.successes(), trials=data.attempts)
+        out[f"generic-adapt{k}"] = (GenericSampler({}, world, generic={action: model}, batch=batch), model)
+        try:
+            own = fit_generic(action, {object_type: (features, data.successes())}, seed=seed,
+                              budget={"collection": data.attempts})
+            out[f"own{k}"] = (GenericSampler({}, world, generic={action: own}, batch=batch), own)
+        except ModelError:
+            out[f"own{k}"] = (GenericSampler({}, world, generic={}), Spent(data.attempts))
+        try:
+            mine = learn_model(catalogue, object_type, action, attempts=k, seed=seed, world=world,
+                               select_trials=1, collection=data)
+            out[f"learned{k}"] = (LearnedSampler({(object_type, action): mine}, world), mine)
+        except KDEError:
+            out[f"learned{k}"] = (LearnedSampler({}, world), Spent(data.attempts))
+    return out
+
+
 def measure_cell(split: str, object_type: str, action: str, generic: Mapping[str, object], *,
                  trials: int, seed: int, indices: Sequence[int] = UNSEEN_INDICES,
                  attempts: int = DEFAULT_ATTEMPTS, select_trials: int = DEFAULT_SELECT_TRIALS,
-                 baselines: bool = True, batch: int = GENERIC_BATCH) -> list[dict]:
+                 baselines: bool = True, batch: int = GENERIC_BATCH, budgets: Sequence[int] = ()) -> list[dict]:
     """One row per sampler: held-out success of `object_type` at `action` for hand, careful, the
-    per-type model learned on it (the default budget unless `attempts` / `select_trials` say) and
-    each generic model in `generic` (`baselines` False: the generic models only, no learning)."""
+    per-type model learned on it (the default budget unless `attempts` / `select_trials` say),
+    each generic model in `generic` (`baselines` False: the generic models only, no learning) and,
+    for each k of `budgets`, the generic model adapted by k trials on the object and the per-type
+    model of k attempts (budget_samplers; the prior is `generic["generic"]`)."""
     from afford.affordances.careful import CarefulSampler
     from afford.affordances.collection import collect
     from afford.affordances.evaluation import held_out_success
@@ -218,19 +272,24 @@ def measure_cell(split: str, object_type: str, action: str, generic: Mapping[str
                     "learned": LearnedSampler({(object_type, action): model}, world)}
     for name, g in generic.items():
         samplers[name] = GenericSampler({}, world, generic={action: g}, batch=batch)
+    models = {**({"learned": model} if model is not None else {}), **generic}
+    extra = budget_samplers(catalogue, object_type, action, generic["generic"], budgets=budgets,
+                            seed=seed, batch=batch) if budgets else {}
+    for name, (sampler, m) in extra.items():
+        samplers[name], models[name] = sampler, m
     rows = []
     for name, sampler in samplers.items():
         r = held_out_success(sampler, catalogue, object_type, action, trials=trials, seed=seed,
                              world=world)
         lo, hi = wilson_interval(r.successes, r.trials)
-        g = generic.get(name)
+        m = models.get(name)
         rows.append({"split": split, "object_type": object_type, "action": action, "sampler": name,
                      "successes": r.successes, "trials": r.trials, "rate": f"{r.rate:.3f}",
                      "low": f"{lo:.3f}", "high": f"{hi:.3f}",
                      "collection_successes": int(data.success.sum()) if data is not None else "",
                      "attempts": data.attempts if data is not None else "",
-                     "interactions": g.interactions if g is not None else model.interactions,
-                     "training_types": len(g.types) if g is not None else ""})
+                     "interactions": m.interactions if m is not None else "",
+                     "training_types": len(m.types) if hasattr(m, "types") else ""})
     return rows
 
 
@@ -351,7 +410,8 @@ def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: 
         splits: Sequence[str] = SPLITS, types: Sequence[str] | None = None,
         unseen: Sequence[int] = UNSEEN_INDICES, variants: Sequence[str] = DEFAULT_VARIANTS,
         cache: Path | None = None, baselines: bool = True, select_trials: int = 0,
-        mode_trials: int = 0, batch: int = GENERIC_BATCH, echo=None) -> list[dict]:
+        mode_trials: int = 0, batch: int = GENERIC_BATCH, budgets: Sequence[int] = (),
+        echo=None) -> list[dict]:
     """Measure every cell (see the module's doc) and write the CSVs in `out`; returns the rows.
     `types` restricts both splits to those names (unseen ones are random_NNN of `unseen`).
     `select_trials` > 0 adds the SELECTED model (its options chosen by leave-one-type-out on its
@@ -361,7 +421,7 @@ def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: 
     unknown = sorted(set(variants) - set(VARIANTS))
     if unknown:
         raise ValueError(f"unknown generic variants {unknown} (choose from: {', '.join(VARIANTS)})")
-    if "generic" not in variants and baselines:
+    if "generic" not in variants and (baselines or budgets):
         variants = ("generic", *variants)
     catalogue = load_catalogue()
     train_types = list(catalogue.objects)
@@ -370,7 +430,8 @@ def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: 
     out.mkdir(parents=True, exist_ok=True)
     method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
     rows: list[dict] = []
-    kwargs = dict(trials=trials, seed=seed, indices=tuple(unseen), baselines=baselines, batch=batch)
+    kwargs = dict(trials=trials, seed=seed, indices=tuple(unseen), baselines=baselines, batch=batch,
+                  budgets=tuple(budgets))
     chosen: list[dict] = []
 
     def with_selected(models: dict, split: str, action: str, leave_out: str | None) -> dict:
@@ -441,6 +502,9 @@ def main(argv=None) -> int:
     ap.add_argument("--mode-trials", type=int, default=0,
                     help=f"also measure {MODED}: the mean-shift kernel chosen by leave-one-type-out on "
                          "the training types, this many counted trials per candidate and type (0: off)")
+    ap.add_argument("--budgets", default="",
+                    help="comma-separated k: also measure generic-adapt{k} (the generic model adapted by "
+                         "k counted trials on the object) and learned{k} (the per-type model of k attempts)")
     ap.add_argument("--generic-batch", type=int, default=GENERIC_BATCH,
                     help="draws per generic resample call (16: the runs before 2026-12-20)")
     ap.add_argument("--generic-only", action="store_true",
@@ -465,7 +529,7 @@ def main(argv=None) -> int:
                splits=tuple(a.splits.split(",")), types=a.types.split(",") if a.types else None,
                unseen=UNSEEN_INDICES[: a.unseen], variants=tuple(a.variants.split(",")), cache=a.cache,
                baselines=not a.generic_only, select_trials=a.select_trials, mode_trials=a.mode_trials,
-               batch=a.generic_batch,
+               batch=a.generic_batch, budgets=tuple(int(k) for k in a.budgets.split(",") if k.strip()),
                echo=lambda line: print(line, flush=True))
     print(type_table(rows))
     print()

@@ -314,3 +314,24 @@ def test_the_mode_stage_is_chosen_on_top_of_the_options_counted_and_kept_in_the_
     assert load_generic(tmp_path, ["drop"])["drop"].mode == 0.0
     with pytest.raises(ValueError):
         generic.select_options("drop", data, results, generic.MODE_CANDIDATES, seed=0, stage="other")
+
+
+def test_an_adapted_model_leans_on_the_objects_own_successes_as_they_accumulate():
+    rng = np.random.default_rng(0)
+    f = perceived_features(_obj(pivot=(0.0, 0.0, 0.0)))
+    prior = fit_generic("drop", {"a": (f, _cluster(rng, (-0.5, 0.0), 0.02)),
+                                 "b": (f, _cluster(rng, (-0.5, 0.02), 0.02))}, seed=0,
+                        budget={"collection": 300}, sharpen=1)  # plain draws: shares show as rates
+    own = _cluster(rng, (-0.5, 0.15), 0.01, n=20)  # this object topples 15 cm to one side
+    few, many = generic.adapted(prior, f, own[:3], trials=10), generic.adapted(prior, f, own, trials=50)
+    assert few.weights(f)[-1] == pytest.approx(3 / 8) and many.weights(f)[-1] == pytest.approx(20 / 25)
+    assert many.types[-1] == generic.OWN and many.budget == {"collection": 300, "adapt": 50}
+
+    def sideways(m):
+        return np.mean(m.sample(f, 200, rng=np.random.default_rng(1))[:, 1] > 0.1)
+
+    assert sideways(prior) < 0.05 < sideways(few) < sideways(many)
+    none = generic.adapted(prior, f, np.empty((0, 4)), trials=10)
+    assert none.types == prior.types and none.budget["adapt"] == 10
+    assert np.array_equal(none.sample(f, 20, rng=np.random.default_rng(2)),
+                          prior.sample(f, 20, rng=np.random.default_rng(2)))
