@@ -43,16 +43,18 @@ FEATURE_BANDWIDTH = 16.0
 (:func:`select_options`, 30 trials a candidate and type, seed 0: 0.459 of 540 validation drops
 against 0.341 for the first passes' 0.5; docs/generalization.md, 2026-12-20). At 16 the types are
 weighted nearly alike: pooling beat copying the nearest type in perceived features."""
-OLD_OPTIONS = {"feature_bandwidth": 0.5, "concentration": 0.0}  # the defaults before 2026-12-20
+OLD_OPTIONS = {"feature_bandwidth": 0.5, "concentration": 0.0, "mode": 0.0}  # the defaults before 2026-12-20
 KERNEL_MULTIPLIER = 0.3  # of each type's Scott factor: the per-type models' usual choice
 DEFAULT_SHARPEN = 32  # densest of 32 mixture draws (docs/generalization.md: the numbers that chose it)
 DEFAULT_FRAME = "features"
 DEFAULT_CONCENTRATION = 2.0
 DEFAULT_LOW_RELEASE = 1.0
-DEFAULT_MODE = 0.0
+DEFAULT_MODE = 2.0
 """The mean-shift kernel of each draw (a multiple of each type's Scott factor on its data's
-covariance; 0: draws used as drawn). 0 unless a mode selection (MODE_CANDIDATES, counted trials)
-chose otherwise: see :meth:`GenericModel.toward_mode`."""
+covariance; 0: draws used as drawn, the model before 2026-12-20, variant `generic-m0`; see
+:meth:`GenericModel.toward_mode`). Chosen by leave-one-type-out validation on the 18 catalogue
+types (the mode stage of :func:`select_options`, 30 trials a candidate and type, seed 0: 0.459 /
+0.485 / 0.487 of 540 validation drops for kernels 0 / 1 / 2; docs/generalization.md)."""
 MODE_CANDIDATES: tuple[dict, ...] = ({"mode": 0.0}, {"mode": 1.0}, {"mode": 2.0})
 """The mean-shift kernels :func:`select_options` chooses among for the mode stage (as the per-type
 models' learning.MODE_CANDIDATES): the first (no shift) wins ties."""

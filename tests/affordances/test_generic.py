@@ -133,8 +133,8 @@ def test_sharpened_draws_gather_at_the_mixtures_densest_region():
     tight = rng.normal(size=(60, 4)) * 0.005 + [-0.5, 0.0, 0.0, 0.8]
     broad = rng.normal(size=(60, 4)) * [0.2, 0.2, 0.5, 0.1] + [-0.5, 0.0, 0.0, 0.8]
     data = {"a": (f, np.r_[tight, broad])}
-    plain = fit_generic("drop", data, seed=0, sharpen=1).sample(f, 300, rng=np.random.default_rng(1))
-    sharp = fit_generic("drop", data, seed=0, sharpen=32).sample(f, 300, rng=np.random.default_rng(1))
+    plain = fit_generic("drop", data, seed=0, sharpen=1, mode=0).sample(f, 300, rng=np.random.default_rng(1))
+    sharp = fit_generic("drop", data, seed=0, sharpen=32, mode=0).sample(f, 300, rng=np.random.default_rng(1))
 
     def near(x):
         return np.mean(np.hypot(x[:, 0] + 0.5, x[:, 1]) < 0.03)
@@ -261,15 +261,16 @@ def test_the_mode_stage_pulls_draws_to_where_the_landings_centre():
     rng = np.random.default_rng(0)
     f = perceived_features(_obj(pivot=(0.0, 0.0, 0.0)))
     data = {"a": (f, _cluster(rng, (-0.5, 0.0), 0.05))}
-    plain = fit_generic("drop", data, seed=0, sharpen=1).sample(f, 200, rng=np.random.default_rng(1))
+    plain = fit_generic("drop", data, seed=0, sharpen=1, mode=0).sample(f, 200, rng=np.random.default_rng(1))
     moded = fit_generic("drop", data, seed=0, sharpen=1, mode=2.0).sample(f, 200, rng=np.random.default_rng(1))
 
     def miss(x):
         return np.median(np.hypot(x[:, 0] + 0.5, x[:, 1]))
 
     assert miss(moded) < miss(plain) / 3
-    off = fit_generic("drop", data, seed=0, sharpen=1, mode=0.0).sample(f, 200, rng=np.random.default_rng(1))
-    assert np.array_equal(off, plain)  # mode 0 is the model without the stage, draw for draw
+    unshifted = fit_generic("drop", data, seed=0, sharpen=1, mode=0)._mixture_draws(
+        np.ones(1), 200, np.random.default_rng(1))
+    assert np.allclose(fit_generic("drop", data, seed=0, sharpen=1, mode=0).space.from_features(unshifted), plain)
     with pytest.raises(ValueError):
         fit_generic("drop", data, seed=0, mode=-1.0)
 

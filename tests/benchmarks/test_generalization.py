@@ -103,3 +103,18 @@ def test_the_mode_stage_keeps_the_options_before_it_and_counts_its_own_trials():
     assert model.mode == MODE_CANDIDATES[model.mode_selection["chosen"]]["mode"]
     rows = gen.selection_rows("leave-one-out", "plank", model, "mode")
     assert [r["candidate"] for r in rows] == ["mode=0", "mode=1", "mode=2"] and rows[0]["stage"] == "mode"
+
+
+def test_budget_rows_spend_k_interactions_on_the_object_and_the_adapted_one_keeps_its_prior():
+    name = gen.random_urdf_name(gen.UNSEEN_INDICES[0])
+    models = generic_models(_training(), "drop", seed=0, variants=("generic",))
+    rows = measure_cell("unseen", name, "drop", models, baselines=False, trials=3, seed=0,
+                        indices=gen.UNSEEN_INDICES[:1], budgets=(8,))
+    got = {r["sampler"]: r for r in rows}
+    assert list(got) == ["generic", "generic-adapt8", "own8", "learned8"]
+    prior = models["generic"].interactions
+    assert got["generic-adapt8"]["interactions"] == prior + 8 and got["own8"]["interactions"] == 8
+    assert int(got["learned8"]["interactions"]) >= 8 and all(r["trials"] == 3 for r in rows)
+    again = measure_cell("unseen", name, "drop", models, baselines=False, trials=3, seed=0,
+                         indices=gen.UNSEEN_INDICES[:1], budgets=(8,))
+    assert again == rows
