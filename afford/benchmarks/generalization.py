@@ -321,7 +321,7 @@ def type_table(rows: Sequence[dict]) -> str:
                 for n in names]
         ratio = "-"
         if "generic" in cell and "learned" in cell and int(cell["learned"]["successes"]):
-            ratio = f"{int(cell['generic']['successes']) / int(cell['learned']['successes']):.2f}"
+            ratio = f"{_rate(cell['generic']) / _rate(cell['learned']):.2f}"
         first = next((r for r in cell.values() if r["collection_successes"] != ""),
                      next(iter(cell.values())))
         lines.append(f"| {key[0]} | {key[1]} | {key[2]} | " + " | ".join(vals) + f" | {ratio} | "
@@ -333,11 +333,16 @@ SUMMARY_FIELDS = ("split", "action", "sampler", "types", "successes", "trials", 
                   "ratio_to_learned", "median_type_ratio", "types_above_careful", "types_below_careful")
 
 
+def _rate(row: dict) -> float:
+    return int(row["successes"]) / int(row["trials"])
+
+
 def summary(rows: Sequence[dict]) -> list[dict]:
     """Per (split, action, sampler): pooled successes over the types (each type has the same
     number of trials, so this is the mean rate), its ratio to the per-type model's pooled rate,
-    the median of the per-type ratios (types where learned > 0), and in how many types the sampler
-    is above / below careful beyond both 95% intervals."""
+    the median of the per-type ratios of rates (types where learned > 0; rates, so rows of
+    different trial counts compare), and in how many types the sampler is above / below careful
+    beyond both 95% intervals."""
     out = []
     for split, action in dict.fromkeys((r["split"], r["action"]) for r in rows):
         part = [r for r in rows if r["split"] == split and r["action"] == action]
@@ -347,8 +352,8 @@ def summary(rows: Sequence[dict]) -> list[dict]:
             mine = [by[(t, name)] for t in types if (t, name) in by]
             s, n = sum(int(r["successes"]) for r in mine), sum(int(r["trials"]) for r in mine)
             learned = [by[(t, "learned")] for t in types if (t, "learned") in by]
-            ls = sum(int(r["successes"]) for r in learned)
-            ratios = [int(by[(t, name)]["successes"]) / int(by[(t, "learned")]["successes"])
+            ls, ln = sum(int(r["successes"]) for r in learned), sum(int(r["trials"]) for r in learned)
+            ratios = [_rate(by[(t, name)]) / _rate(by[(t, "learned")])
                       for t in types if (t, name) in by and (t, "learned") in by
                       and int(by[(t, "learned")]["successes"]) > 0]
             above = below = 0
@@ -361,7 +366,7 @@ def summary(rows: Sequence[dict]) -> list[dict]:
             out.append({"split": split, "action": action, "sampler": name, "types": len(mine),
                         "successes": s, "trials": n, "rate": f"{s / n:.3f}" if n else "",
                         "low": f"{lo:.3f}", "high": f"{hi:.3f}",
-                        "ratio_to_learned": f"{s / ls:.3f}" if ls else "",
+                        "ratio_to_learned": f"{(s / n) / (ls / ln):.3f}" if ls and n else "",
                         "median_type_ratio": f"{np.median(ratios):.3f}" if ratios else "",
                         "types_above_careful": above, "types_below_careful": below})
     return out
