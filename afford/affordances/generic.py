@@ -14,7 +14,9 @@ c = `concentration` (both chosen by leave-one-type-out validation, :func:`select
 at random and adds its kernel's noise; angles are wrapped. Like the per-type model, each draw is
 the densest of `sharpen` such draws under the mixture's own density (DEFAULT_SHARPEN), and the
 mixture lives in the action space's feature frame (`space.to_features`, the drop's hand point;
-`frame="params"` keeps the first pass's agent-position frame). Files: ``generic/<action>.npz``
+`frame="params"` keeps the first pass's agent-position frame). Then each draw climbs the object's
+mixture density by mean shift (`mode`, :meth:`GenericModel.toward_mode`), as the per-type models'
+mode stage does. :func:`adapted` adds a new object's own attempts to the mixture. Files: ``generic/<action>.npz``
 (the successes, their type index and the types' features) + ``.json``; no pickle.
 """
 
@@ -504,8 +506,9 @@ model before selection (OLD_OPTIONS): it wins ties."""
 
 STAGES = {"selection": "selection", "mode": "mode_selection"}
 """The selection stages: budget key -> the model's field that records the stage's table. The
-options are chosen first (SELECTION_CANDIDATES), then the mean shift's kernel (MODE_CANDIDATES)
-on top of them, each by its own counted leave-one-type-out trials."""
+options are chosen first (SELECTION_CANDIDATES, their fits at the default mean-shift kernel), then
+the mean shift's kernel (MODE_CANDIDATES) on top of them, each by its own counted
+leave-one-type-out trials."""
 
 
 def selection_fits(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndarray]],
