@@ -16,6 +16,9 @@
    (afford.affordances.generic.SELECTION_CANDIDATES) leave-one-type-out validation on its own
    training types chose, M counted trials per candidate and type (nested in the leave-one-out
    split: the held-out type is neither trained nor validated on); OUT/selection.csv.
+5. **`--mode-trials M`** adds `generic-moded`: the same, for the mean-shift kernel of the draws
+   (afford.affordances.generic.MODE_CANDIDATES), on top of the defaults (or of generic-selected);
+   the variants `generic-m1` / `generic-m2` fix the kernel instead.
 
 Writes `OUT/generalization.csv` (one row per split, type, action and sampler, with the count of
 successes and trials), `OUT/summary.csv` (per split and action: pooled rates, the generic /
@@ -40,14 +43,14 @@ from pathlib import Path
 import numpy as np
 
 from afford.affordances.generic import (
+    MODE_CANDIDATES,
     OLD_OPTIONS,
     SELECTION_CANDIDATES,
     fit_generic,
     leave_one_out,
     perceived_features,
-    select_options,
-    selection_fits,
 )
+from afford.affordances.generic_selection import GENERIC_BATCH, run_stage
 from afford.affordances.learning import (
     DEFAULT_ATTEMPTS,
     DEFAULT_ENOUGH,
@@ -75,12 +78,18 @@ VARIANTS: dict[str, dict] = {
     "generic-fb025": {"feature_bandwidth": 0.25, "concentration": 0.0},
     "generic-fb1000": {"feature_bandwidth": 1000.0, "concentration": 0.0},  # every type weighted alike
     "generic-old": dict(OLD_OPTIONS),  # the defaults before 2026-12-20 (fb 0.5, no concentration)
+    **{f"generic-m{o['mode']:g}": dict(o) for o in MODE_CANDIDATES},  # a fixed mean-shift kernel
     **{f"generic-fb{o['feature_bandwidth']:g}-c{o['concentration']:g}-q{o['low_release']:g}": dict(o)
        for o in SELECTION_CANDIDATES},  # each candidate of the leave-one-type-out selection
 }
 SELECTED = "generic-selected"
 """The sampler row of the model whose options leave-one-type-out validation on its own training
 types chose (--select-trials): what `afford learn --generic` would ship with selection on."""
+MODED = "generic-moded"
+"""The sampler row of the model whose mean-shift kernel (MODE_CANDIDATES) leave-one-type-out
+validation on its own training types chose (--mode-trials), on top of the default options (or of
+the selected ones, with --select-trials): what `afford learn --generic --generic-select-trials`
+ships."""
 DEFAULT_VARIANTS = ("generic", "generic-plain")
 FIELDS = ("split", "object_type", "action", "sampler", "successes", "trials", "rate", "low", "high",
           "collection_successes", "attempts", "interactions", "training_types")
@@ -154,45 +163,25 @@ def generic_models(training: Sequence[Training], action: str, *, seed: int,
     return {v: fit_generic(action, per_type, seed=seed, budget=budget, **VARIANTS[v]) for v in variants}
 
 
-SELECT_PURPOSE = "select-generic"  # the stream of the generic options' validation trials
-GENERIC_BATCH = 1
-"""Draws per generic resample call in this benchmark's trials. A held-out trial uses the first
-draw only, and each draw is the densest of 32 scored under every training type: with the
-sampler's default 16 a trial spent 15 of 16 draws' scoring for nothing (0.15 s against the
-simulation's 0.01 s). 16 keeps the numbers of the runs before 2026-12-20 (same distribution,
-other draws)."""
-
-
-def _select_trial(args) -> tuple[tuple[int, str], tuple[int, int]]:
-    from afford.affordances.evaluation import held_out_success
-    from afford.affordances.learned import GenericSampler
-
-    c, held, action, model, trials, seed, batch = args
-    world = WorldConfig()
-    sampler = GenericSampler({}, world, generic={action: model}, batch=batch)
-    r = held_out_success(sampler, load_catalogue(), held, action, trials=trials, seed=seed,
-                         world=world, purpose=SELECT_PURPOSE)
-    return (c, held), (r.successes, r.trials)
-
-
 def selected_model(training: Sequence[Training], action: str, *, seed: int, pool, trials: int,
-                   batch: int = GENERIC_BATCH, leave_out: str | None = None):
-    """The generic `action` model over `training` (without `leave_out`) whose options were chosen
-    by leave-one-type-out validation on those training types only (`trials` counted trials per
-    candidate and type, stream SELECT_PURPOSE): `leave_out` is never trained on nor validated on."""
+                   batch: int = GENERIC_BATCH, leave_out: str | None = None, base=None,
+                   stage: str = "selection"):
+    """The generic `action` model over `training` (without `leave_out`) whose `stage` options (on
+    top of `base`'s) were chosen by leave-one-type-out validation on those training types only
+    (`trials` counted trials per candidate and type, generic_selection.run_stage): `leave_out` is
+    never trained on nor validated on."""
     per_type = {t.object_type: (t.features, t.successes) for t in training
                 if t.action == action and t.object_type != leave_out}
-    budget = {"collection": sum(t.attempts for t in training
-                                if t.action == action and t.object_type != leave_out)}
-    fits = selection_fits(action, per_type, seed=seed)
-    results = dict(pool.map(_select_trial, [(c, h, action, m, trials, seed, batch) for c, h, m in fits]))
-    return select_options(action, per_type, results, seed=seed, budget=budget)
+    budget = None if base is not None else {
+        "collection": sum(t.attempts for t in training if t.action == action and t.object_type != leave_out)}
+    return run_stage(action, per_type, seed=seed, trials=trials, stage=stage, base=base, budget=budget,
+                     batch=batch, mapper=pool.map)
 
 
-def selection_rows(split: str, held: str, model) -> list[dict]:
+def selection_rows(split: str, held: str, model, stage: str = "selection") -> list[dict]:
     """One row per candidate of a selected model's choice (what the validation measured)."""
-    sel = model.selection
-    return [{"split": split, "held_out": held, "action": model.action,
+    sel = model.selection if stage == "selection" else model.mode_selection
+    return [{"split": split, "held_out": held, "action": model.action, "stage": stage,
              "candidate": ",".join(f"{k}={v:g}" for k, v in o.items()),
              "successes": s, "trials": n, "rate": f"{s / n:.3f}" if n else "",
              "chosen": int(k == sel["chosen"])}
@@ -200,16 +189,70 @@ def selection_rows(split: str, held: str, model) -> list[dict]:
                                               strict=True))]
 
 
-SELECTION_FIELDS = ("split", "held_out", "action", "candidate", "successes", "trials", "rate", "chosen")
+SELECTION_FIELDS = ("split", "held_out", "action", "stage", "candidate", "successes", "trials", "rate", "chosen")
+
+
+@dataclass(frozen=True)
+class Spent:
+    """What a sampler that could not be fitted spent (its row still counts its interactions)."""
+
+    interactions: int
+
+
+def budget_samplers(catalogue, object_type: str, action: str, prior, *, budgets: Sequence[int],
+                    seed: int, batch: int = GENERIC_BATCH) -> dict:
+    """For each k of `budgets`, three samplers that spend k interactions on the object (name ->
+    (sampler, its model)):
+
+    - `generic-adapt{k}`: the generic `prior` adapted by k random attempts at the object, made
+      as `afford learn` collects (a resting landing is a success relative to where it came to
+      rest: the object's own topple offset), which join the mixture as one more type
+      (afford.affordances.generic.adapted);
+    - `own{k}`: the same mixture over those k attempts alone (no prior): the per-type density at
+      budget k, with the generic model's sharpening and kernels;
+    - `learned{k}`: the per-type pipeline on those k attempts with one validation trial per
+      candidate (its bandwidth, sharpening and mode stages: 10-12 trials more than k, counted in
+      its `interactions`). Where it cannot be fitted (fewer than d + 2 successes, or KDEError: a
+      few successes of one release height are a singular covariance for gaussian_kde) it cannot
+      drop, and its row is 0."""
+    from afford.affordances.collection import collect
+    from afford.affordances.generic import adapted
+    from afford.affordances.kde import KDEError
+    from afford.affordances.learned import GenericSampler, LearnedSampler
+    from afford.affordances.learning import learn_model
+    from afford.affordances.model import ModelError
+
+    world = WorldConfig()
+    features = perceived_features(perceived_type(catalogue, object_type, world))
+    out = {}
+    for k in budgets:
+        data = collect(catalogue, object_type, action, k, seed=seed, world=world)
+        model = adapted(prior, features, data.successes(), trials=data.attempts)
+        out[f"generic-adapt{k}"] = (GenericSampler({}, world, generic={action: model}, batch=batch), model)
+        try:
+            own = fit_generic(action, {object_type: (features, data.successes())}, seed=seed,
+                              budget={"collection": data.attempts})
+            out[f"own{k}"] = (GenericSampler({}, world, generic={action: own}, batch=batch), own)
+        except ModelError:
+            out[f"own{k}"] = (GenericSampler({}, world, generic={}), Spent(data.attempts))
+        try:
+            mine = learn_model(catalogue, object_type, action, attempts=k, seed=seed, world=world,
+                               select_trials=1, collection=data)
+            out[f"learned{k}"] = (LearnedSampler({(object_type, action): mine}, world), mine)
+        except KDEError:
+            out[f"learned{k}"] = (LearnedSampler({}, world), Spent(data.attempts))
+    return out
 
 
 def measure_cell(split: str, object_type: str, action: str, generic: Mapping[str, object], *,
                  trials: int, seed: int, indices: Sequence[int] = UNSEEN_INDICES,
                  attempts: int = DEFAULT_ATTEMPTS, select_trials: int = DEFAULT_SELECT_TRIALS,
-                 baselines: bool = True, batch: int = GENERIC_BATCH) -> list[dict]:
+                 baselines: bool = True, batch: int = GENERIC_BATCH, budgets: Sequence[int] = ()) -> list[dict]:
     """One row per sampler: held-out success of `object_type` at `action` for hand, careful, the
-    per-type model learned on it (the default budget unless `attempts` / `select_trials` say) and
-    each generic model in `generic` (`baselines` False: the generic models only, no learning)."""
+    per-type model learned on it (the default budget unless `attempts` / `select_trials` say),
+    each generic model in `generic` (`baselines` False: the generic models only, no learning) and,
+    for each k of `budgets`, the generic model adapted by k trials on the object and the per-type
+    model of k attempts (budget_samplers; the prior is `generic["generic"]`)."""
     from afford.affordances.careful import CarefulSampler
     from afford.affordances.collection import collect
     from afford.affordances.evaluation import held_out_success
@@ -229,19 +272,24 @@ def measure_cell(split: str, object_type: str, action: str, generic: Mapping[str
                     "learned": LearnedSampler({(object_type, action): model}, world)}
     for name, g in generic.items():
         samplers[name] = GenericSampler({}, world, generic={action: g}, batch=batch)
+    models = {**({"learned": model} if model is not None else {}), **generic}
+    extra = budget_samplers(catalogue, object_type, action, generic["generic"], budgets=budgets,
+                            seed=seed, batch=batch) if budgets else {}
+    for name, (sampler, m) in extra.items():
+        samplers[name], models[name] = sampler, m
     rows = []
     for name, sampler in samplers.items():
         r = held_out_success(sampler, catalogue, object_type, action, trials=trials, seed=seed,
                              world=world)
         lo, hi = wilson_interval(r.successes, r.trials)
-        g = generic.get(name)
+        m = models.get(name)
         rows.append({"split": split, "object_type": object_type, "action": action, "sampler": name,
                      "successes": r.successes, "trials": r.trials, "rate": f"{r.rate:.3f}",
                      "low": f"{lo:.3f}", "high": f"{hi:.3f}",
                      "collection_successes": int(data.success.sum()) if data is not None else "",
                      "attempts": data.attempts if data is not None else "",
-                     "interactions": g.interactions if g is not None else model.interactions,
-                     "training_types": len(g.types) if g is not None else ""})
+                     "interactions": m.interactions if m is not None else "",
+                     "training_types": len(m.types) if hasattr(m, "types") else ""})
     return rows
 
 
@@ -273,7 +321,7 @@ def type_table(rows: Sequence[dict]) -> str:
                 for n in names]
         ratio = "-"
         if "generic" in cell and "learned" in cell and int(cell["learned"]["successes"]):
-            ratio = f"{int(cell['generic']['successes']) / int(cell['learned']['successes']):.2f}"
+            ratio = f"{_rate(cell['generic']) / _rate(cell['learned']):.2f}"
         first = next((r for r in cell.values() if r["collection_successes"] != ""),
                      next(iter(cell.values())))
         lines.append(f"| {key[0]} | {key[1]} | {key[2]} | " + " | ".join(vals) + f" | {ratio} | "
@@ -285,11 +333,16 @@ SUMMARY_FIELDS = ("split", "action", "sampler", "types", "successes", "trials", 
                   "ratio_to_learned", "median_type_ratio", "types_above_careful", "types_below_careful")
 
 
+def _rate(row: dict) -> float:
+    return int(row["successes"]) / int(row["trials"])
+
+
 def summary(rows: Sequence[dict]) -> list[dict]:
     """Per (split, action, sampler): pooled successes over the types (each type has the same
     number of trials, so this is the mean rate), its ratio to the per-type model's pooled rate,
-    the median of the per-type ratios (types where learned > 0), and in how many types the sampler
-    is above / below careful beyond both 95% intervals."""
+    the median of the per-type ratios of rates (types where learned > 0; rates, so rows of
+    different trial counts compare), and in how many types the sampler is above / below careful
+    beyond both 95% intervals."""
     out = []
     for split, action in dict.fromkeys((r["split"], r["action"]) for r in rows):
         part = [r for r in rows if r["split"] == split and r["action"] == action]
@@ -299,8 +352,8 @@ def summary(rows: Sequence[dict]) -> list[dict]:
             mine = [by[(t, name)] for t in types if (t, name) in by]
             s, n = sum(int(r["successes"]) for r in mine), sum(int(r["trials"]) for r in mine)
             learned = [by[(t, "learned")] for t in types if (t, "learned") in by]
-            ls = sum(int(r["successes"]) for r in learned)
-            ratios = [int(by[(t, name)]["successes"]) / int(by[(t, "learned")]["successes"])
+            ls, ln = sum(int(r["successes"]) for r in learned), sum(int(r["trials"]) for r in learned)
+            ratios = [_rate(by[(t, name)]) / _rate(by[(t, "learned")])
                       for t in types if (t, name) in by and (t, "learned") in by
                       and int(by[(t, "learned")]["successes"]) > 0]
             above = below = 0
@@ -313,7 +366,7 @@ def summary(rows: Sequence[dict]) -> list[dict]:
             out.append({"split": split, "action": action, "sampler": name, "types": len(mine),
                         "successes": s, "trials": n, "rate": f"{s / n:.3f}" if n else "",
                         "low": f"{lo:.3f}", "high": f"{hi:.3f}",
-                        "ratio_to_learned": f"{s / ls:.3f}" if ls else "",
+                        "ratio_to_learned": f"{(s / n) / (ls / ln):.3f}" if ls and n else "",
                         "median_type_ratio": f"{np.median(ratios):.3f}" if ratios else "",
                         "types_above_careful": above, "types_below_careful": below})
     return out
@@ -362,15 +415,18 @@ def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: 
         splits: Sequence[str] = SPLITS, types: Sequence[str] | None = None,
         unseen: Sequence[int] = UNSEEN_INDICES, variants: Sequence[str] = DEFAULT_VARIANTS,
         cache: Path | None = None, baselines: bool = True, select_trials: int = 0,
-        batch: int = GENERIC_BATCH, echo=None) -> list[dict]:
+        mode_trials: int = 0, batch: int = GENERIC_BATCH, budgets: Sequence[int] = (),
+        echo=None) -> list[dict]:
     """Measure every cell (see the module's doc) and write the CSVs in `out`; returns the rows.
     `types` restricts both splits to those names (unseen ones are random_NNN of `unseen`).
     `select_trials` > 0 adds the SELECTED model (its options chosen by leave-one-type-out on its
-    own training types, that many trials per candidate and type; OUT/selection.csv)."""
+    own training types, that many trials per candidate and type; OUT/selection.csv); `mode_trials`
+    > 0 the MODED model (its mean-shift kernel chosen so, on top of the defaults or the SELECTED
+    model's options)."""
     unknown = sorted(set(variants) - set(VARIANTS))
     if unknown:
         raise ValueError(f"unknown generic variants {unknown} (choose from: {', '.join(VARIANTS)})")
-    if "generic" not in variants and baselines:
+    if "generic" not in variants and (baselines or budgets):
         variants = ("generic", *variants)
     catalogue = load_catalogue()
     train_types = list(catalogue.objects)
@@ -379,17 +435,27 @@ def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: 
     out.mkdir(parents=True, exist_ok=True)
     method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
     rows: list[dict] = []
-    kwargs = dict(trials=trials, seed=seed, indices=tuple(unseen), baselines=baselines, batch=batch)
+    kwargs = dict(trials=trials, seed=seed, indices=tuple(unseen), baselines=baselines, batch=batch,
+                  budgets=tuple(budgets))
     chosen: list[dict] = []
 
     def with_selected(models: dict, split: str, action: str, leave_out: str | None) -> dict:
-        if select_trials <= 0:
-            return models
-        m = selected_model(training, action, seed=seed, pool=pool, trials=select_trials, batch=batch,
-                           leave_out=leave_out)
-        chosen.extend(selection_rows(split, leave_out or "-", m))
-        _write(out / "selection.csv", SELECTION_FIELDS, chosen)
-        return {**models, SELECTED: m}
+        models = dict(models)
+        base = None
+        if select_trials > 0:
+            base = models[SELECTED] = selected_model(training, action, seed=seed, pool=pool,
+                                                     trials=select_trials, batch=batch, leave_out=leave_out)
+            chosen.extend(selection_rows(split, leave_out or "-", base))
+        if mode_trials > 0:
+            if base is None:
+                base = generic_models(training, action, seed=seed, variants=("generic",),
+                                      leave_out=leave_out)["generic"]
+            models[MODED] = selected_model(training, action, seed=seed, pool=pool, trials=mode_trials,
+                                           batch=batch, leave_out=leave_out, base=base, stage="mode")
+            chosen.extend(selection_rows(split, leave_out or "-", models[MODED], "mode"))
+        if chosen:
+            _write(out / "selection.csv", SELECTION_FIELDS, chosen)
+        return models
 
     with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context(method)) as pool:
         training = training_data(train_types, actions, seed=seed, pool=pool, cache=cache)
@@ -438,6 +504,12 @@ def main(argv=None) -> int:
     ap.add_argument("--select-trials", type=int, default=0,
                     help=f"also measure {SELECTED}: options chosen by leave-one-type-out on the "
                          "training types, this many counted trials per candidate and type (0: off)")
+    ap.add_argument("--mode-trials", type=int, default=0,
+                    help=f"also measure {MODED}: the mean-shift kernel chosen by leave-one-type-out on "
+                         "the training types, this many counted trials per candidate and type (0: off)")
+    ap.add_argument("--budgets", default="",
+                    help="comma-separated k: also measure generic-adapt{k} (the generic model adapted by "
+                         "k counted trials on the object) and learned{k} (the per-type model of k attempts)")
     ap.add_argument("--generic-batch", type=int, default=GENERIC_BATCH,
                     help="draws per generic resample call (16: the runs before 2026-12-20)")
     ap.add_argument("--generic-only", action="store_true",
@@ -461,7 +533,8 @@ def main(argv=None) -> int:
     rows = run(out=a.out, trials=a.trials, seed=a.seed, jobs=a.jobs, actions=tuple(a.actions.split(",")),
                splits=tuple(a.splits.split(",")), types=a.types.split(",") if a.types else None,
                unseen=UNSEEN_INDICES[: a.unseen], variants=tuple(a.variants.split(",")), cache=a.cache,
-               baselines=not a.generic_only, select_trials=a.select_trials, batch=a.generic_batch,
+               baselines=not a.generic_only, select_trials=a.select_trials, mode_trials=a.mode_trials,
+               batch=a.generic_batch, budgets=tuple(int(k) for k in a.budgets.split(",") if k.strip()),
                echo=lambda line: print(line, flush=True))
     print(type_table(rows))
     print()

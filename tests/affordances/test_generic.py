@@ -133,8 +133,8 @@ def test_sharpened_draws_gather_at_the_mixtures_densest_region():
     tight = rng.normal(size=(60, 4)) * 0.005 + [-0.5, 0.0, 0.0, 0.8]
     broad = rng.normal(size=(60, 4)) * [0.2, 0.2, 0.5, 0.1] + [-0.5, 0.0, 0.0, 0.8]
     data = {"a": (f, np.r_[tight, broad])}
-    plain = fit_generic("drop", data, seed=0, sharpen=1).sample(f, 300, rng=np.random.default_rng(1))
-    sharp = fit_generic("drop", data, seed=0, sharpen=32).sample(f, 300, rng=np.random.default_rng(1))
+    plain = fit_generic("drop", data, seed=0, sharpen=1, mode=0).sample(f, 300, rng=np.random.default_rng(1))
+    sharp = fit_generic("drop", data, seed=0, sharpen=32, mode=0).sample(f, 300, rng=np.random.default_rng(1))
 
     def near(x):
         return np.mean(np.hypot(x[:, 0] + 0.5, x[:, 1]) < 0.03)
@@ -250,3 +250,89 @@ def test_low_release_fits_only_each_types_lowest_releases():
     assert few.params.shape[0] >= generic.min_points(4)
     with pytest.raises(ValueError):
         fit_generic("drop", {"a": (f, x)}, seed=0, low_release=0.0)
+
+
+def _cluster(rng, centre, sd, n=80):
+    return rng.normal(size=(n, 4)) * [sd, sd, 0.05, 0.0] + [*centre, 0.0, 0.8]
+
+
+def test_the_mode_stage_pulls_draws_to_where_the_landings_centre():
+    # one type whose landings scatter about (-0.5, 0): shifted draws sit far nearer that centre
+    rng = np.random.default_rng(0)
+    f = perceived_features(_obj(pivot=(0.0, 0.0, 0.0)))
+    data = {"a": (f, _cluster(rng, (-0.5, 0.0), 0.05))}
+    plain = fit_generic("drop", data, seed=0, sharpen=1, mode=0).sample(f, 200, rng=np.random.default_rng(1))
+    moded = fit_generic("drop", data, seed=0, sharpen=1, mode=2.0).sample(f, 200, rng=np.random.default_rng(1))
+
+    def miss(x):
+        return np.median(np.hypot(x[:, 0] + 0.5, x[:, 1]))
+
+    assert miss(moded) < miss(plain) / 3
+    unshifted = fit_generic("drop", data, seed=0, sharpen=1, mode=0)._mixture_draws(
+        np.ones(1), 200, np.random.default_rng(1))
+    assert np.allclose(fit_generic("drop", data, seed=0, sharpen=1, mode=0).space.from_features(unshifted), plain)
+    with pytest.raises(ValueError):
+        fit_generic("drop", data, seed=0, mode=-1.0)
+
+
+def test_the_mode_follows_the_queried_objects_own_mixture_and_stays_local():
+    # two types with different features and landing centres: a narrow feature bandwidth sends an
+    # object like "near" to its centre, and a narrow kernel keeps each draw on its own mode
+    rng = np.random.default_rng(0)
+    near, far = perceived_features(_obj(pivot=(0.0, 0.0, 0.0))), perceived_features(_obj(half=(0.05, 0.05, 0.05), pivot=(0.0, 0.0, 0.0)))
+    data = {"near": (near, _cluster(rng, (-0.5, 0.0), 0.03)), "far": (far, _cluster(rng, (-0.8, 0.0), 0.03))}
+    model = fit_generic("drop", data, seed=0, sharpen=1, mode=1.0, feature_bandwidth=0.1, concentration=0.0)
+    space = model.space  # the model's frame is the hand point: map the rows in and out
+
+    def shifted(m, f, rows):
+        return space.from_features(m.toward_mode(f, space.to_features(np.array(rows))))
+
+    z = shifted(model, near, [[-0.48, 0.01, 0.0, 0.8]])
+    assert z[0, 0] == pytest.approx(-0.5, abs=0.01)
+    pooled = fit_generic("drop", data, seed=0, sharpen=1, mode=1.0, feature_bandwidth=100.0, concentration=0.0)
+    both = shifted(pooled, near, [[-0.52, 0.0, 0.0, 0.8], [-0.78, 0.0, 0.0, 0.8]])
+    assert both[0, 0] == pytest.approx(-0.5, abs=0.03) and both[1, 0] == pytest.approx(-0.8, abs=0.03)
+
+
+def test_the_mode_stage_is_chosen_on_top_of_the_options_counted_and_kept_in_the_file(tmp_path):
+    f, data = _two_landings()
+    base = {"feature_bandwidth": 4.0, "concentration": 1.0}
+    fits = generic.selection_fits("drop", data, generic.MODE_CANDIDATES, seed=0, base=base)
+    assert {(m.mode, m.feature_bandwidth) for _, _, m in fits} == {(0.0, 4.0), (1.0, 4.0), (2.0, 4.0)}
+    results = {(0, "tight"): (3, 10), (0, "wide"): (4, 10), (1, "tight"): (5, 10), (1, "wide"): (5, 10),
+               (2, "tight"): (6, 10), (2, "wide"): (4, 10)}
+    model = generic.select_options("drop", data, results, generic.MODE_CANDIDATES, seed=0,
+                                   budget={"collection": 300, "selection": 60}, base=base, stage="mode")
+    assert model.mode == 1.0 and (model.feature_bandwidth, model.concentration) == (4.0, 1.0)
+    assert model.budget == {"collection": 300, "selection": 60, "mode": 60}
+    assert model.mode_selection["successes"] == [7, 10, 10] and model.selection is None
+    save_generic(model, tmp_path)
+    back = load_generic(tmp_path, ["drop"])["drop"]
+    assert back.mode == 1.0 and back.mode_selection == model.mode_selection
+    meta = json.loads((tmp_path / "generic/drop.json").read_text())
+    del meta["mode"]  # a file from before the stage: its draws are used as drawn
+    (tmp_path / "generic/drop.json").write_text(json.dumps(meta))
+    assert load_generic(tmp_path, ["drop"])["drop"].mode == 0.0
+    with pytest.raises(ValueError):
+        generic.select_options("drop", data, results, generic.MODE_CANDIDATES, seed=0, stage="other")
+
+
+def test_an_adapted_model_leans_on_the_objects_own_successes_as_they_accumulate():
+    rng = np.random.default_rng(0)
+    f = perceived_features(_obj(pivot=(0.0, 0.0, 0.0)))
+    prior = fit_generic("drop", {"a": (f, _cluster(rng, (-0.5, 0.0), 0.02)),
+                                 "b": (f, _cluster(rng, (-0.5, 0.02), 0.02))}, seed=0,
+                        budget={"collection": 300}, sharpen=1)  # plain draws: shares show as rates
+    own = _cluster(rng, (-0.5, 0.15), 0.01, n=20)  # this object topples 15 cm to one side
+    few, many = generic.adapted(prior, f, own[:3], trials=10), generic.adapted(prior, f, own, trials=50)
+    assert few.weights(f)[-1] == pytest.approx(3 / 8) and many.weights(f)[-1] == pytest.approx(20 / 25)
+    assert many.types[-1] == generic.OWN and many.budget == {"collection": 300, "adapt": 50}
+
+    def sideways(m):
+        return np.mean(m.sample(f, 200, rng=np.random.default_rng(1))[:, 1] > 0.1)
+
+    assert sideways(prior) < 0.05 < sideways(few) < sideways(many)
+    none = generic.adapted(prior, f, np.empty((0, 4)), trials=10)
+    assert none.types == prior.types and none.budget["adapt"] == 10
+    assert np.array_equal(none.sample(f, 20, rng=np.random.default_rng(2)),
+                          prior.sample(f, 20, rng=np.random.default_rng(2)))
