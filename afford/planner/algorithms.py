@@ -120,6 +120,8 @@ class Focused:
 
     widen_back: bool = True
     retries: int = 3
+    blame_unseen: bool = True
+    resample_real: bool = True
 
     def __init__(self, engine: Engine, *, max_iterations: int | None = None, max_level: int = 64):
         self.engine = engine
@@ -240,7 +242,8 @@ class Focused:
                   bound[check.failed_step][0] if check.failed_step < len(bound) else "goal",
                   [f.pddl() for f in check.culprits])  # fmt: skip
         culprits = {r for f in check.culprits for a in f.args for r in engine.roots.get(a, frozenset())}
-        if self.focus is not None and not culprits <= self.focus:
+        unseen = self.focus is not None and not culprits <= self.focus
+        if unseen:
             # with each culprit, the values it shares init facts with (its pose, its regions)
             added = culprits.union(*(g for g in self._groups if g & culprits)) - self.focus
             log.debug("focused: plan blocked by values outside the focus; adding %d", len(added))
@@ -248,7 +251,10 @@ class Focused:
         if check.failed_step is not None and check.failed_step < len(bound):
             args = bound[check.failed_step][1]
             blamed = {a for f in check.culprits for a in f.args}
-            self.disable_makers(tuple(a for a in args if a in blamed) or args)
+            if unseen and self.blame_unseen:  # every value of the step was chosen blind to them
+                self.disable_makers(args)
+            else:
+                self.disable_makers(tuple(a for a in args if a in blamed) or args)
         return None
 
     def disable_makers(self, args: tuple[str, ...]) -> None:
@@ -370,21 +376,30 @@ class Focused:
         ``order[i]`` on its new outputs, at most :attr:`retries` times; the new outputs, or []."""
         engine = self.engine
         node = order[i]
-        ups = {made[x] for x in node.inputs if x in made}
-        if node.spec.fluents or len(ups) != 1:
+        if node.spec.fluents:
             return []
-        j = ups.pop()
-        up = order[j]
-        if up.spec.fluents or any(set(up.outputs) & set(n.inputs) for n in order[j + 1 : i]):
-            return []  # the upstream values already feed another node: they stay
-        up_inst = engine.instance(up.spec, tuple(mapping.get(x, x) for x in up.inputs))
+        ups = {made[x] for x in node.inputs if x in made}
+        if len(ups) == 1:
+            j = ups.pop()
+            up = order[j]
+            if up.spec.fluents or any(set(up.outputs) & set(n.inputs) for n in order[j + 1 : i]):
+                return []  # the upstream values already feed another node: they stay
+            up_inst = engine.instance(up.spec, tuple(mapping.get(x, x) for x in up.inputs))
+            outputs = up.outputs
+        elif not ups and self.resample_real:
+            found = self._earlier_maker(i, order, mapping)
+            if found is None:
+                return []
+            up_inst, outputs = found
+        else:
+            return []
         for _ in range(self.retries):
             if up_inst.exhausted:
                 return []
             new_up = engine.call(up_inst)
             if not new_up:
                 return []
-            mapping.update(zip(up.outputs, new_up[0], strict=True))
+            mapping.update(zip(outputs, new_up[0], strict=True))
             inputs = tuple(mapping.get(x, x) for x in node.inputs)
             dom = [Fact(f.predicate, tuple(mapping.get(x, x) for x in f.args)) for f in node.domain]
             if not all(f in engine.real for f in dom):
@@ -392,10 +407,35 @@ class Focused:
             inst = engine.instance(node.spec, inputs)
             new = engine.call(inst)
             if new:
-                log.debug("focused: %s gave values after %s was sampled again", node.spec.name, up.spec.name)
+                log.debug("focused: %s gave values after %s was sampled again", node.spec.name, up_inst.spec.name)
                 return new
             self.disabled.add(inst.key)
         return []
+
+    def _earlier_maker(self, i: int, order: list[OptNode], mapping: dict[str, str]):
+        """For :meth:`_resample`, when ``order[i]``'s inputs are all real and none was made in
+        this evaluation: the instance (not ``:fluents``) of an earlier refinement that made one
+        of them, with the names of that call's outputs (mapped to the new ones); None if no
+        input was made by a stream, if more than one stream call made them, or if a node
+        evaluated before ``order[i]`` (or the plan's other inputs) already takes them. Task 2:
+        the optimistic plan drops the blocker at a pose an earlier refinement sampled and that
+        no drop position suited; each such plan cost one search, as many as the pose had
+        been proposed before (learned, seed 22 of 20 extra objects: 26 searches)."""
+        engine = self.engine
+        node = order[i]
+        inputs = [mapping.get(x, x) for x in node.inputs]
+        keys = {engine.made_by[x] for x in inputs if x in engine.made_by}
+        if len(keys) != 1:
+            return None
+        name, up_inputs = keys.pop()
+        spec = engine.task.streams[name]
+        if spec.fluents:
+            return None
+        inst = engine.instance(spec, up_inputs)
+        call = next((r for r in inst.results if set(r) & set(inputs)), None)
+        if call is None or any(set(call) & {mapping.get(x, x) for x in n.inputs} for n in order[:i]):
+            return None
+        return inst, call
 
     def closure(self, level: int) -> Closure:
         """Real facts in focus, eager test results, and optimistic results up to ``level``."""
