@@ -116,7 +116,21 @@ class Focused:
     of the same refinement has just made has that value sampled again, up to this many times,
     before the plan is given up (:meth:`_resample`): Task 2's drop position for a blocker's pose
     that no position suits cost one search per pose (30 seeds, learned: 8 searches median, 4
-    with retries). ``Focused.retries = 0`` is the behaviour before (docs/planner_speed.md)."""
+    with retries). ``Focused.retries = 0`` is the behaviour before (docs/planner_speed.md).
+
+    ``resample_real`` (default True): the same when the value was made by a stream call of an
+    earlier refinement (the blocker's pose a failed plan sampled, proposed again by a later
+    search): that call's instance is called again and the value mapped to the new one in the
+    plan (:meth:`_earlier_maker`). ``False`` is the behaviour before (2026-12-20).
+
+    ``blame_unseen`` (default True): a bound step that fails because of a value outside the
+    focus (Task 2: the first plan walks through the blocker, which the search did not see)
+    disables the makers of every value of the step, not only of the blamed ones: they were all
+    chosen blind to it, and the target's next pick position lies behind the blocker as well
+    (one search a seed: Task 2, 20 extra objects, 5 -> 4 searches median). ``False`` is the
+    behaviour before (2026-12-20); disabling every value's maker on any failed step made the
+    afford toy's blocked holding problem worse (seed 1: 7 -> 11 searches), so it is kept to
+    values the search could not see."""
 
     widen_back: bool = True
     retries: int = 3

@@ -9,9 +9,9 @@ import pytest
 from afford.planner import Status, solve
 from afford.planner.algorithms import Focused, OptNode
 from afford.planner.backend import FastDownward
-from afford.planner.problem import compile_problem
 from afford.planner.engine import Engine
 from afford.planner.logic import Fact
+from afford.planner.problem import compile_problem
 from afford.planner.solution import Stats
 from tests.planner.test_speed_focus import _put_problem
 
