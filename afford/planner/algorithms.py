@@ -430,11 +430,12 @@ class Focused:
         """For :meth:`_resample`, when ``order[i]``'s inputs are all real and none was made in
         this evaluation: the instance (not ``:fluents``) of an earlier refinement that made one
         of them, with the names of that call's outputs (mapped to the new ones); None if no
-        input was made by a stream, if more than one stream call made them, or if a node
-        evaluated before ``order[i]`` (or the plan's other inputs) already takes them. Task 2:
-        the optimistic plan drops the blocker at a pose an earlier refinement sampled and that
-        no drop position suited; each such plan cost one search, as many as the pose had
-        been proposed before (learned, seed 22 of 20 extra objects: 26 searches)."""
+        input was made by a stream, if more than one stream instance made them, or if a node
+        evaluated before ``order[i]`` already takes them (the bound plan is checked on the real
+        facts afterwards, as always). Task 2: the optimistic plan drops the blocker at a pose an
+        earlier refinement sampled and that no drop position suited; each such plan cost one
+        search (learned, seed 22 of 20 extra objects: 29 searches on main, 12 with this and
+        :attr:`blame_unseen`)."""
         engine = self.engine
         node = order[i]
         inputs = [mapping.get(x, x) for x in node.inputs]
