@@ -138,11 +138,20 @@ class AffordanceKDE:
         self.centre = np.zeros(d)
         for i in np.flatnonzero(self.angular):
             self.centre[i] = circular_mean(data[:, i])
+        linear = self._to_linear(data)
+        # A component with exactly one value (dz when every drop was released at one height)
+        # has no spread: left in, it makes the covariance singular and the fit worked only when
+        # float rounding in the mean happened to leave a tiny variance. It is held constant
+        # instead: the kernel spans the other components and every draw takes that value.
+        self.constant = np.all(linear == linear[:1], axis=0)
+        self.value = np.where(self.constant, linear[0], 0.0)
+        if self.constant.all():
+            raise KDEError("every component of the data is constant")
         try:
-            self._kde = gaussian_kde(self._to_linear(data).T, bw_method=self.factor)
+            self._kde = gaussian_kde(linear[:, ~self.constant].T, bw_method=self.factor)
         except np.linalg.LinAlgError as exc:
             raise KDEError(f"the data's covariance is singular ({exc})") from None
-        images = [(-TWO_PI, 0.0, TWO_PI) if a else (0.0,) for a in self.angular]
+        images = [(-TWO_PI, 0.0, TWO_PI) if a else (0.0,) for a in self.angular[~self.constant]]
         self._shifts = np.array(list(itertools.product(*images)))  # (m, d)
         self._modes: dict = {}  # (factor, steps) -> _data_modes(...)
         # The kernel's Cholesky factor and the data whitened by it, about the data's mean (so a
@@ -152,7 +161,7 @@ class AffordanceKDE:
         self._mean = self._kde.dataset.mean(axis=1)
         self._white = self._whiten(self._kde.dataset.T)
         self._white2 = (self._white ** 2).sum(axis=1)
-        self._lognorm = (-math.log(n) - 0.5 * d * math.log(TWO_PI)
+        self._lognorm = (-math.log(n) - 0.5 * self._kde.d * math.log(TWO_PI)
                          - float(np.sum(np.log(np.diag(self._chol)))))
 
     @property
@@ -167,9 +176,15 @@ class AffordanceKDE:
 
     def sample(self, n: int, *, rng: np.random.Generator) -> np.ndarray:
         """n draws, shape (n, d), angles wrapped to [-pi, pi)."""
-        u = self._kde.resample(n, seed=rng).T
+        u = self._full(self._kde.resample(n, seed=rng).T)
         a = self.angular
         u[:, a] = wrap_angle(u[:, a] + self.centre[a])
+        return u
+
+    def _full(self, live: np.ndarray) -> np.ndarray:
+        """Rows of the varying components -> full rows, the constant components at their value."""
+        u = np.repeat(self.value[None, :], live.shape[0], axis=0)
+        u[:, ~self.constant] = live
         return u
 
     def _whiten(self, u: np.ndarray) -> np.ndarray:
@@ -181,7 +196,7 @@ class AffordanceKDE:
         Computed here, not by gaussian_kde.logpdf, which whitens every (point, data point)
         difference separately: sharpening asks for the density of 32 x 16 draws per sample call,
         and that cost 0.15 s of CPU per call under load; this whitens each row once."""
-        u = self._to_linear(np.atleast_2d(np.asarray(x, dtype=float)))
+        u = self._to_linear(np.atleast_2d(np.asarray(x, dtype=float)))[:, ~self.constant]
         logs = []
         for s in self._shifts:
             z = self._whiten(u + s)
@@ -216,11 +231,11 @@ class AffordanceKDE:
             self._modes[key] = self._shared_modes(float(factor), int(steps))
         whiten, white, modes = self._modes[key]
         if whiten is None:  # every point the same: that point is the mode
-            u = np.repeat(modes[:1], x.shape[0], axis=0)
+            u = self._full(np.repeat(modes[:1], x.shape[0], axis=0))
         else:
-            z = whiten(self._to_linear(x))
+            z = whiten(self._to_linear(x)[:, ~self.constant])
             nearest = np.argmin(((z[:, None, :] - white[None, :, :]) ** 2).sum(axis=-1), axis=1)
-            u = modes[nearest].copy()
+            u = self._full(modes[nearest])
         a = self.angular
         u[:, a] = wrap_angle(u[:, a] + self.centre[a])
         return u

@@ -55,3 +55,25 @@ def test_success_criterion_picks_the_best_measured_rate():
                            success=lambda f: 1.0 if math.isclose(f, 0.5 * scott) else 0.3)
     assert sel.multiplier == 0.5 and sel.scores == (0.3, 1.0, 0.3)
     assert len(sel.loglik) == 3
+
+
+def test_an_exactly_constant_component_is_held_constant_not_left_to_float_luck():
+    # dz when every drop is released at one height: one value, repeated. Values like 0.1 make
+    # the column's mean differ from it in the last bit, which is what used to let the fit pass.
+    rng = np.random.default_rng(3)
+    for value in (0.1, 0.5, 0.3 + 0.45):
+        data = rng.normal(size=(40, 4))
+        data[:, 3] = value
+        kde = AffordanceKDE(data, (False, False, True, False), 0.3)
+        draws = kde.sample(200, rng=np.random.default_rng(1))
+        assert np.all(draws[:, 3] == value)
+        assert np.std(draws[:, 0]) > 0.1  # the other components still spread
+        assert np.all(np.isfinite(kde.logpdf(draws[:5])))
+        assert np.all(kde.toward_mode(draws[:5], factor=1.0)[:, 3] == value)
+
+
+def test_a_constant_angle_is_held_at_its_value_too():
+    data = np.random.default_rng(4).normal(size=(30, 3))
+    data[:, 2] = 3.0
+    draws = AffordanceKDE(data, (False, False, True), 0.5).sample(50, rng=np.random.default_rng(0))
+    assert np.allclose(draws[:, 2], 3.0, atol=1e-12)
