@@ -94,11 +94,14 @@ def rest_heading(rest: Pose) -> float:
     return float(math.atan2(twist[1, 0], twist[0, 0]))
 
 
-HEIGHT_SPANS = ("object", "lowest")
+HEIGHT_SPANS = ("object", "lowest", "chosen")
 """Where the collection's hand heights end: "object", DROP_SPAN above the object's perceivable
 height (the first passes'; in the default world, 0.75-1.35 m, every catalogue type's interval is
 empty, so every drop is released at 0.75 m); "lowest", DROP_SPAN above the lowest release the hand
-allows (so the learned density can find a height where the landings are more consistent)."""
+allows (so the learned density can find a height where the landings are more consistent);
+"chosen", one of HEIGHT_BANDS equal bands of the "lowest" span, chosen per type by a counted probe
+of its landings (afford.affordances.collection.probe_heights; ``DropLearning.band``)."""
+HEIGHT_BANDS = 4
 
 
 def drop_height_range(height: float, world, span: str = "object") -> tuple[float, float]:
@@ -107,6 +110,13 @@ def drop_height_range(height: float, world, span: str = "object") -> tuple[float
     lo = world.min_hand_height
     top = height + DROP_SPAN if span == "object" else lo + DROP_SPAN
     return lo, max(lo, min(world.max_hand_height, top))
+
+
+def height_bands(world, bands: int = HEIGHT_BANDS) -> list[tuple[float, float]]:
+    """The "lowest" span cut into `bands` equal (lo, hi) bands, lowest first."""
+    lo, hi = drop_height_range(0.0, world, "lowest")
+    edges = np.linspace(lo, hi, bands + 1)
+    return [(float(a), float(b)) for a, b in zip(edges[:-1], edges[1:], strict=True)]
 
 
 HAND_REACH = WorldConfig().hand_reach
@@ -201,6 +211,11 @@ LEGACY_RULE = DropRule.UPRIGHT_ON_TARGET
 class DropLearning:
     rule: DropRule = DropRule.ON_TARGET
     heights: str = "object"  # the collection's hand heights (HEIGHT_SPANS)
+    band: tuple[float, float] | None = None
+    """The hand heights' (lo, hi) when set (a chosen band, or one band of the height probe);
+    it replaces `heights`'s span."""
+    probe: tuple = ()
+    """The height probe that chose `band` (its JSON items, recorded in the proposal)."""
     affordance: str = "drop"
     space: ActionSpace = SPACE
     legacy_rule: str = LEGACY_RULE.value
@@ -211,9 +226,17 @@ class DropLearning:
 
     def proposal(self, room: LearningRoom) -> dict:
         b = central_half_width(room.world, WALL_MARGIN - 1.0)
-        lo, hi = drop_height_range(room.kind.size[2], room.world, self.heights)
-        return {"agent_xy": f"uniform in [-{b:g}, {b:g}]^2", "agent_yaw": "uniform",
-                "hand_height": f"uniform in [{lo:g}, {hi:g}] m"}
+        lo, hi = self.height_range(room)
+        out = {"agent_xy": f"uniform in [-{b:g}, {b:g}]^2", "agent_yaw": "uniform",
+               "hand_height": f"uniform in [{lo:g}, {hi:g}] m"}
+        if self.probe:
+            out["height_probe"] = dict(self.probe)
+        return out
+
+    def height_range(self, room: LearningRoom) -> tuple[float, float]:
+        if self.band is not None:
+            return self.band
+        return drop_height_range(room.kind.size[2], room.world, self.heights)
 
     @staticmethod
     def _rested(room: LearningRoom) -> bool:
@@ -222,7 +245,7 @@ class DropLearning:
 
     def attempt(self, room: LearningRoom, *, rng: np.random.Generator) -> tuple[tuple | None, bool]:
         b = central_half_width(room.world, WALL_MARGIN - 1.0)
-        lo, hi = drop_height_range(room.kind.size[2], room.world, self.heights)
+        lo, hi = self.height_range(room)
         x, y = rng.uniform(-b, b, size=2)
         yaw = rng.uniform(-math.pi, math.pi)
         height = rng.uniform(lo, hi)

@@ -25,7 +25,8 @@ from afford.config import Catalogue, WorldConfig
 from afford.geometry.poses import AgentPose, Pose
 from afford.seeding import Stream, rng
 
-__all__ = ["OBJECT", "Collection", "collect", "collection_part", "empty_room", "generator_for"]
+__all__ = ["OBJECT", "Collection", "collect", "collection_part", "empty_room", "generator_for", "probe_budget",
+           "probe_heights"]
 
 
 def generator_for(seed: int, object_type: str, action: str, purpose: str) -> np.random.Generator:
@@ -60,14 +61,121 @@ class Collection:
                           self.proposal, self.held_offset)
 
 
-def collection_part(action: str, drop_heights: str):
+HEIGHT_PROBE_ATTEMPTS = 50
+"""Drop attempts per band of the height probe (HEIGHT_BANDS bands: 200 trials a type). 25 a band
+left the tall box's better band 2 landings ahead of its lowest (within noise); at 50 it is 6
+ahead, and at 100 13 (the probe's scores, seed 0; no held-out result was looked at to choose)."""
+HEIGHT_MARGIN = 0.08
+"""A band above the lowest is chosen only if its score beats every lower band's by more than this
+(4 of 50 landings): a difference of a landing or two is noise, and ties go to the lowest band
+(careful's release, and the first passes' collection)."""
+
+
+def collection_part(action: str, drop_heights: str, *, catalogue: Catalogue | None = None,
+                    object_type: str | None = None, seed: int = 0, world: WorldConfig | None = None,
+                    rule=None):
     """The learning part a collection of `action` runs: drop's with its hand heights spanning
-    `drop_heights` (afford.actions.drop.HEIGHT_SPANS); None (the action's own) for the others."""
+    `drop_heights` (afford.actions.drop.HEIGHT_SPANS; "chosen": the band :func:`probe_heights`
+    chooses for `object_type`, which costs its trials); None (the action's own) for the others."""
     if action != "drop":
         return None
-    from afford.actions.drop import DropLearning
+    from afford.actions.drop import DropLearning, DropRule
 
-    return DropLearning(heights=drop_heights)
+    rule = rule if rule is not None else DropRule.ON_TARGET
+    if drop_heights != "chosen":
+        return DropLearning(rule, heights=drop_heights)
+    if catalogue is None or object_type is None:
+        raise ValueError('drop heights "chosen" need the catalogue and the object type (a probe)')
+    return probe_heights(catalogue, object_type, seed=seed, world=world, rule=rule)
+
+
+def probe_budget(data: Collection) -> dict[str, int]:
+    """The budget entry of the height probe that chose `data`'s heights ({"heights": trials}),
+    read from its proposal's record; {} when no probe ran."""
+    probe = data.proposal.get("height_probe")
+    return {"heights": int(probe["trials"])} if probe else {}
+
+
+def landing_offsets(params: np.ndarray) -> np.ndarray:
+    """(n, 2): where each drop came to rest relative to the hand point, in the agent's frame
+    (the held object's: the hold is canonical), from drop parameters (dx, dy, dyaw, dz) in the
+    rest pose's frame. A sampler can aim away any constant offset; what it cannot remove is the
+    offsets' scatter, so their concentration is what a band of heights is scored by."""
+    from afford.actions.drop import hand_features
+
+    h = hand_features(params)
+    c, s = np.cos(h[:, 2]), np.sin(h[:, 2])
+    return -np.stack((c * h[:, 0] + s * h[:, 1], -s * h[:, 0] + c * h[:, 1]), axis=1)
+
+
+def concentration(offsets: np.ndarray, radius: float, steps: int = 20) -> int:
+    """How many landing offsets lie within `radius` of the offsets' densest mean-shift mode (flat
+    kernel of that radius, climbed from every offset): what a draw moved to that mode would hit
+    (a band's refused or unsettled drops are not among them: misses). Deterministic; a count, so
+    comparing bands needs no float tolerance."""
+    if len(offsets) == 0:
+        return 0
+    centres = offsets.copy()
+    for _ in range(steps):
+        near = np.linalg.norm(centres[:, None, :] - offsets[None, :, :], axis=-1) <= radius
+        centres = (near @ offsets) / near.sum(axis=1, keepdims=True)
+    hits = (np.linalg.norm(centres[:, None, :] - offsets[None, :, :], axis=-1) <= radius).sum(axis=1)
+    return int(hits.max())
+
+
+def chosen_band(hits, margin: int) -> int:
+    """The index of the band chosen by its hits, lowest first: a band replaces the one chosen
+    below it only with more than `margin` more hits (so ties, and near ties, go low)."""
+    best = 0
+    for k in range(1, len(hits)):
+        if hits[k] > hits[best] + margin:
+            best = k
+    return best
+
+
+def probe_heights(catalogue: Catalogue, object_type: str, *, seed: int, world: WorldConfig | None = None,
+                  rule=None, bands: int | None = None, attempts: int = HEIGHT_PROBE_ATTEMPTS):
+    """The drop learning part restricted to the band of hand heights whose landings were most
+    concentrated (:func:`concentration`, LANDING_TOLERANCE) in a probe of `attempts` drops per
+    band (the "object" span, then the higher afford.actions.drop.height_bands), each band on a stream of its own ("heights-<k>");
+    ties, within HEIGHT_MARGIN, go to the lower band. Why: in the default world every type's
+    collection released at 0.75 m, which topples the tall box (0.65 on target, 0.91-0.96 from
+    0.85-0.95 m), while spreading the collection over all heights cost the types that land best
+    from low (docs/learning.md, fifth pass). Its trials (bands x attempts) are recorded in the
+    proposal's "height_probe" with every band's score, and counted in the model's budget."""
+    from afford.actions.drop import (
+        HEIGHT_BANDS,
+        DropLearning,
+        DropRule,
+        drop_height_range,
+        height_bands,
+    )
+    from afford.geometry.landing import LANDING_TOLERANCE
+
+    world = world or WorldConfig()
+    rule = rule if rule is not None else DropRule.ON_TARGET
+    # The first candidate is the "object" collection's own span (0.75 m in the default world):
+    # when it wins, the collection is exactly that one (same part, same stream), so the model
+    # draws as the "object" model does; the others are the higher bands of the "lowest" span.
+    first = drop_height_range(subject_kind(catalogue, object_type).size[2], world, "object")
+    spans = [first, *height_bands(world, bands or HEIGHT_BANDS)[1:]]
+    hits, landed = [], []
+    for k, band in enumerate(spans):
+        data = collect(catalogue, object_type, "drop", attempts, seed=seed, world=world,
+                       part=DropLearning(rule, heights="chosen", band=band), purpose=f"heights-{k}")
+        ok = data.params[data.success]
+        hits.append(concentration(landing_offsets(ok), LANDING_TOLERANCE))
+        landed.append(int(data.success.sum()))
+    margin = round(HEIGHT_MARGIN * attempts)
+    best = chosen_band(hits, margin)
+    probe = (("bands", tuple(spans)), ("attempts", attempts), ("trials", attempts * len(spans)),
+             ("landed", tuple(landed)), ("hits", tuple(hits)),
+             ("scores", tuple(h / attempts for h in hits)), ("chosen", spans[best]),
+             ("score", f"share of a band's attempts within {LANDING_TOLERANCE:g} m of its landings' "
+                       f"mean-shift mode (agent frame); a higher band must beat the one chosen below it by > {margin} hits"))
+    if best == 0:
+        return DropLearning(rule, heights="object", probe=probe)
+    return DropLearning(rule, heights="chosen", band=spans[best], probe=probe)
 
 
 def perceived_held_offset(room: LearningRoom) -> HeldOffset:
@@ -95,11 +203,13 @@ def collect(
     on_attempt: Callable[[], None] | None = None,
     enough: int | None = None,
     part=None,
+    purpose: str = "collect",
 ) -> Collection:
     """Try `action` on `object_type` up to `attempts` times in an empty room, stopping early once
     `enough` attempts succeeded (None: never). Attempts are sequential draws, so a collection that
     stopped after n attempts is exactly the first n of a full one. `part` replaces the action's
-    learning part (e.g. drop's under another success rule, for a measurement)."""
+    learning part (e.g. drop's under another success rule, for a measurement); `purpose` names
+    the stream (a probe's attempts are not the collection's)."""
     from afford.sim import World  # pybullet only here
 
     world = world or WorldConfig()
@@ -109,7 +219,7 @@ def collect(
     if enough is not None and enough <= 0:
         raise ValueError(f"enough must be positive, got {enough}")
     kind = subject_kind(catalogue, object_type)
-    world_rng, proposal_rng = generator_for(seed, object_type, action, "collect").spawn(2)
+    world_rng, proposal_rng = generator_for(seed, object_type, action, purpose).spawn(2)
     params = np.full((attempts, part.space.dimension), np.nan)
     success = np.zeros(attempts, dtype=bool)
     with World(empty_room(catalogue, object_type, world), catalogue, world, rng=world_rng) as w:

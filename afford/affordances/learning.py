@@ -50,7 +50,10 @@ held object is at release, through the perceived held offset; AffordanceModel.he
 0.84), plank 0.89 / 0.88, slab 0.92 / 0.92, cube 0.73 / 0.73 (docs/learning.md, third pass)."""
 DEFAULT_DROP_HEIGHTS = "object"
 """The drop collection's hand heights (afford.actions.drop.HEIGHT_SPANS): "object" (the first four
-passes': every default-world drop released at 0.75 m) or "lowest" (up to DROP_SPAN above the
+passes': every default-world drop released at 0.75 m), "chosen" (a counted probe of 4 bands x 50
+drops per type picks the band whose landings are most concentrated, ties to "object":
+afford.affordances.collection.probe_heights; measured in docs/learning.md, sixth pass) or
+"lowest" (up to DROP_SPAN above the
 lowest release; no extra trial: the densest draws go to the height whose landings were most
 consistent). "lowest" measured held out (docs/learning.md, fifth pass): tall box 0.63 -> 0.95 and
 cube 0.90 -> 0.95, but plank 0.93 -> 0.88, crate 0.91 -> 0.86, random_000 0.96 -> 0.88 and jenga
@@ -229,7 +232,8 @@ def _learn_type(catalogue, object_type, actions, *, attempts, seed, world, crite
             on_stage(object_type, action, "collecting")
         data = collect(catalogue, object_type, action, attempts, seed=seed, world=world,
                        on_attempt=on_attempt, enough=enough,
-                       part=collection_part(action, drop_heights))
+                       part=collection_part(action, drop_heights, catalogue=catalogue,
+                                            object_type=object_type, seed=seed, world=world))
         if on_stage is not None:
             on_stage(object_type, action, "fitting")
         model = learn_model(catalogue, object_type, action, attempts=data.attempts, seed=seed,
@@ -264,7 +268,11 @@ def learn_model(
     The model's `budget` counts every simulated trial: the collection's attempts, the
     validation trials of the bandwidth selection (which refinement reuses at no extra cost) and
     those of the sharpening and mean-shift choices (`mode_candidates`, see MODE_CANDIDATES)."""
-    from afford.affordances.collection import collect, collection_part  # pybullet: learning only
+    from afford.affordances.collection import (  # pybullet: learning only
+        collect,
+        collection_part,
+        probe_budget,
+    )
     from afford.affordances.evaluation import success_scorer
 
     world = world or WorldConfig()
@@ -278,7 +286,8 @@ def learn_model(
         raise ValueError(f"unknown drop heights {drop_heights!r} (choose from: {', '.join(HEIGHT_SPANS)})")
     data = collection if collection is not None else collect(
         catalogue, object_type, action, attempts, seed=seed, world=world, on_attempt=on_attempt,
-        part=collection_part(action, drop_heights),
+        part=collection_part(action, drop_heights, catalogue=catalogue, object_type=object_type,
+                             seed=seed, world=world),
     )
     scorer = None
     if criterion == "success":
@@ -289,7 +298,7 @@ def learn_model(
         scorer_name=f"validation success rate ({select_trials} simulated trials per candidate)",
         multipliers=SUCCESS_MULTIPLIERS if scorer is not None else None,
         held_offset=data.held_offset if drop_frame == "object" else None, core=core,
-    )
+    ).with_budget(**probe_budget(data))
     if scorer is None:
         return model
     model = model.with_budget(selection=scorer.simulated)

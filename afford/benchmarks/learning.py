@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from afford.actions.drop import HEIGHT_SPANS, DropLearning, DropRule
+from afford.actions.drop import HEIGHT_SPANS, DropRule
 from afford.affordances.learning import (
     ATTEMPT_RANK_ACTIONS,
     CLASSIFIER_CANDIDATES,
@@ -91,7 +91,7 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
     (learning.attempt_ranked, k = `attempt_rank`; 0: off)."""
     from afford.affordances.careful import CarefulSampler
     from afford.affordances.classifier import fit_classifier
-    from afford.affordances.collection import collect
+    from afford.affordances.collection import collect, collection_part
     from afford.affordances.evaluation import held_out_success
     from afford.affordances.hand import HandSampler
     from afford.affordances.learned import LearnedSampler
@@ -99,7 +99,8 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
     catalogue, world = load_catalogue(), WorldConfig()
     rows = []
     for action in actions:
-        part = DropLearning(DropRule(rule), heights) if action == "drop" else None
+        part = collection_part(action, heights, catalogue=catalogue, object_type=object_type,
+                               seed=seed, world=world, rule=DropRule(rule))
         data = collect(catalogue, object_type, action, attempts, seed=seed, world=world, enough=enough,
                        part=part)
         model, scorer = _fit(catalogue, data, object_type, action, seed=seed, world=world, part=part,
@@ -144,7 +145,7 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
             lo, hi = wilson_interval(r.successes, r.trials)
             rows.append({"rule": rule if action == "drop" else "",
                          "drop_frame": drop_frame if action == "drop" else "",
-                         "heights": heights if action == "drop" else "", "object_type": object_type, "action": action, "sampler": name,
+                         "heights": _heights_label(heights, data) if action == "drop" else "", "object_type": object_type, "action": action, "sampler": name,
                          "successes": r.successes, "trials": r.trials, "rate": f"{r.rate:.3f}",
                          "low": f"{lo:.3f}", "high": f"{hi:.3f}",
                          "collection_successes": int(data.success.sum()),
@@ -154,10 +155,16 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
     return rows
 
 
+def _heights_label(heights: str, data) -> str:
+    """`heights`, with the hand heights the probe chose for "chosen" (the collection's proposal)."""
+    return f"chosen: {data.proposal['hand_height']}" if heights == "chosen" else heights
+
+
 def _fit(catalogue, data, object_type, action, *, seed, world, part, select_trials, drop_frame,
          core: float = 0.0):
     """The model `afford learn` fits on `data`'s successes (their dense core if `core` > 0),
     bandwidth chosen by success on its own validation trials, and the scorer that chose it."""
+    from afford.affordances.collection import probe_budget
     from afford.affordances.evaluation import success_scorer
     from afford.affordances.model import fit_model
 
@@ -167,7 +174,8 @@ def _fit(catalogue, data, object_type, action, *, seed, world, part, select_tria
                       catalogue=catalogue, world=world, proposal=data.proposal, scorer=scorer,
                       multipliers=SUCCESS_MULTIPLIERS,
                       rule=part.success_rule if part is not None else None,
-                      held_offset=data.held_offset if drop_frame == "object" else None, core=core)
+                      held_offset=data.held_offset if drop_frame == "object" else None,
+                      core=core).with_budget(**probe_budget(data))
     return model, scorer
 
 
@@ -244,7 +252,8 @@ def main(argv=None) -> int:
                     help="the drop's success rule (collection, selection and held-out verdict)")
     ap.add_argument("--heights", default=DEFAULT_DROP_HEIGHTS, choices=list(HEIGHT_SPANS),
                     help="the drop collection's hand heights: up to DROP_SPAN above the object's "
-                         "height (the old) or above the lowest release")
+                         "height (the old), above the lowest release, or 'chosen': a band picked per "
+                         "type by a counted height probe")
     ap.add_argument("--attempt-rank", type=int, default=DEFAULT_ATTEMPT_RANK,
                     help="pickup: the most likely of K draws by the attempts' classifier (0: off)")
     a = ap.parse_args(argv)

@@ -4,8 +4,16 @@
 import numpy as np
 import pytest
 
-from afford.actions.drop import DROP_SPAN, drop_height_range
-from afford.affordances.collection import collect, collection_part
+from afford.actions.drop import DROP_SPAN, DropLearning, drop_height_range, height_bands
+from afford.affordances.collection import (
+    HEIGHT_PROBE_ATTEMPTS,
+    chosen_band,
+    collect,
+    collection_part,
+    concentration,
+    landing_offsets,
+    probe_budget,
+)
 from afford.config import WorldConfig
 
 
@@ -39,3 +47,64 @@ def test_a_lowest_span_collection_releases_from_many_heights_and_the_old_from_on
         dz = data.params[np.isfinite(data.params[:, 3]), 3]
         spread[span] = float(np.ptp(dz))
     assert spread["object"] < 1e-9 < 0.1 < spread["lowest"] <= DROP_SPAN + 1e-9
+
+
+def test_the_height_bands_cut_the_lowest_span_into_equal_bands_lowest_first():
+    world = WorldConfig()
+    bands = height_bands(world, 4)
+    assert bands[0][0] == world.min_hand_height
+    assert bands[-1][1] == pytest.approx(world.min_hand_height + DROP_SPAN)
+    assert all(a[1] == b[0] for a, b in zip(bands[:-1], bands[1:], strict=True))
+
+
+def test_concentration_counts_the_landings_around_the_densest_mode_only():
+    rng = np.random.default_rng(0)
+    tight = rng.normal(0.0, 0.005, size=(20, 2))
+    far = rng.normal(0.0, 0.005, size=(8, 2)) + (0.3, 0.0)
+    assert concentration(np.vstack([tight, far]), 0.05) == 20
+    assert concentration(rng.uniform(-1, 1, size=(20, 2)), 0.05) < 5
+    assert concentration(np.zeros((0, 2)), 0.05) == 0
+
+
+def test_a_higher_band_is_chosen_only_with_more_than_the_margin_more_hits():
+    assert chosen_band((40, 44, 43, 44), 4) == 0  # a tie within the margin stays low
+    assert chosen_band((36, 42, 33, 42), 4) == 1
+    assert chosen_band((30, 36, 41, 30), 4) == 2  # beats band 1, which beat band 0
+    assert chosen_band((30, 33, 50, 30), 4) == 2
+
+
+def test_landing_offsets_are_in_the_agents_frame_whatever_the_rest_heading():
+    # an agent 0.5 m behind the rest point, facing it, in rest frames turned by any angle:
+    # the hand point is HAND_REACH ahead of the agent, so the landing is 0.5 - r ahead of it
+    from afford.actions.drop import HAND_REACH
+
+    rows = []
+    for turn in (0.0, 1.0, -2.5):
+        c, s = np.cos(turn), np.sin(turn)
+        rows.append((-0.5 * c, -0.5 * s, turn, 0.1))
+    assert np.allclose(landing_offsets(np.array(rows)), [(0.5 - HAND_REACH, 0.0)] * 3)
+
+
+def test_the_chosen_heights_are_probed_on_their_own_streams_recorded_and_counted(catalogue):
+    world = WorldConfig()
+    part = collection_part("drop", "chosen", catalogue=catalogue, object_type="cube", seed=0, world=world)
+    probe = dict(part.probe)
+    assert probe["trials"] == 4 * HEIGHT_PROBE_ATTEMPTS and len(probe["scores"]) == 4
+    data = collect(catalogue, "cube", "drop", 12, seed=0, world=world, part=part)
+    assert probe_budget(data) == {"heights": 4 * HEIGHT_PROBE_ATTEMPTS}
+    assert data.proposal["height_probe"]["hits"] == probe["hits"]
+    if part.band is None:  # the lowest won: exactly the old collection
+        old = collect(catalogue, "cube", "drop", 12, seed=0, world=world, part=collection_part("drop", "object"))
+        assert np.array_equal(data.params, old.params, equal_nan=True)
+    with pytest.raises(ValueError, match="probe"):
+        collection_part("drop", "chosen")
+
+
+def test_a_chosen_band_restricts_the_collection_to_it(catalogue):
+    world = WorldConfig()
+    band = height_bands(world, 4)[2]
+    data = collect(catalogue, "cube", "drop", 12, seed=0, world=world,
+                   part=DropLearning(heights="chosen", band=band))
+    heights = data.params[np.isfinite(data.params[:, 3]), 3] + catalogue.objects["cube"].size[2] / 2
+    assert np.all((heights >= band[0] - 1e-9) & (heights <= band[1] + 1e-9))
+    assert f"[{band[0]:g}, {band[1]:g}]" in data.proposal["hand_height"]
