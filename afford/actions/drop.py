@@ -23,7 +23,8 @@ old one is kept to measure both (docs/learning.md, "Third pass"). Model files na
 Collection: the object is held by an agent at a random pose, with the hand at a height drawn
 uniformly from [min_hand_height, min(max_hand_height, object height + DROP_SPAN)] (a span relative
 to the object's perceivable size, never its grip; ``DropLearning(heights="lowest")``: up to
-min_hand_height + DROP_SPAN, see HEIGHT_SPANS) and dropped. A drop the world refuses (the held
+min_hand_height + DROP_SPAN; "chosen", what ``afford learn`` does: a band chosen by a counted
+probe, see HEIGHT_SPANS) and dropped. A drop the world refuses (the held
 object would hit the floor: hand too low for the grip) fails. Held-out trial: a target rest pose on
 the floor; the object is held (at the default hand height) and perceived in the hand; the sampler
 proposes one (agent pose, hand height) from that Observation.
@@ -99,8 +100,9 @@ HEIGHT_SPANS = ("object", "lowest", "chosen")
 height (the first passes'; in the default world, 0.75-1.35 m, every catalogue type's interval is
 empty, so every drop is released at 0.75 m); "lowest", DROP_SPAN above the lowest release the hand
 allows (so the learned density can find a height where the landings are more consistent);
-"chosen", one of HEIGHT_BANDS equal bands of the "lowest" span, chosen per type by a counted probe
-of its landings (afford.affordances.collection.probe_heights; ``DropLearning.band``)."""
+"chosen" (the learning default), the "object" span or one of the higher of HEIGHT_BANDS equal
+bands of the "lowest" span, chosen per type by a counted probe of its landings
+(afford.affordances.collection.probe_heights; ``DropLearning.band``)."""
 HEIGHT_BANDS = 4
 
 

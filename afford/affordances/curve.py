@@ -108,7 +108,8 @@ def _curve_of_type(object_type, *, catalogue, actions, sizes, seed, eval_trials,
         if object_type not in subjects(catalogue, action):  # open/close: cabinet types only
             continue
         full = collect(catalogue, object_type, action, max(sizes), seed=seed, world=world,
-                       part=collection_part(action, drop_heights))
+                       part=collection_part(action, drop_heights, catalogue=catalogue,
+                                            object_type=object_type, seed=seed, world=world))
         hand_rate = held_out_success(hand, catalogue, object_type, action, trials=eval_trials,
                                      seed=seed, world=world)
         careful_rate = held_out_success(careful, catalogue, object_type, action,

@@ -48,17 +48,16 @@ DEFAULT_DROP_FRAME = "object"
 held object is at release, through the perceived held offset; AffordanceModel.held_offset).
 "object" measured >= "hand" held out (n = 300, on-target rule): icebox 0.77 -> 0.85 (careful
 0.84), plank 0.89 / 0.88, slab 0.92 / 0.92, cube 0.73 / 0.73 (docs/learning.md, third pass)."""
-DEFAULT_DROP_HEIGHTS = "object"
-"""The drop collection's hand heights (afford.actions.drop.HEIGHT_SPANS): "object" (the first four
-passes': every default-world drop released at 0.75 m), "chosen" (a counted probe of 4 bands x 50
-drops per type picks the band whose landings are most concentrated, ties to "object":
-afford.affordances.collection.probe_heights; measured in docs/learning.md, sixth pass) or
-"lowest" (up to DROP_SPAN above the
-lowest release; no extra trial: the densest draws go to the height whose landings were most
-consistent). "lowest" measured held out (docs/learning.md, fifth pass): tall box 0.63 -> 0.95 and
-cube 0.90 -> 0.95, but plank 0.93 -> 0.88, crate 0.91 -> 0.86, random_000 0.96 -> 0.88 and jenga
-0.18 -> 0.09 (the same 150 landings spread over the heights), so it is an option, not the
-default."""
+DEFAULT_DROP_HEIGHTS = "chosen"
+"""The drop collection's hand heights (afford.actions.drop.HEIGHT_SPANS). "chosen" (default,
+sixth pass): a counted probe of 4 bands x 50 drops per type (budget "heights", 200 trials)
+picks the band whose landings are most concentrated, ties going to the old "object" collection
+(afford.affordances.collection.probe_heights). Measured held out (docs/learning.md, sixth pass,
+n = 300, all 18 types): it picks 0.85-0.95 m for the tall box alone, 0.65 -> 0.87 (careful 0.65),
+and the old collection, hence the same model and rate, for the other 17. "object" (the first five
+passes': every default-world drop released at 0.75 m) is kept as an option, and "lowest" (up to
+DROP_SPAN above the lowest release, fifth pass: tall box 0.63 -> 0.95 and cube 0.90 -> 0.95, but
+plank 0.93 -> 0.88, crate 0.91 -> 0.86, random_000 0.96 -> 0.88, jenga 0.18 -> 0.09)."""
 DEFAULT_ATTEMPT_RANK = 8
 """k of the attempts-classifier ranking (attempt_ranked) for the actions of ATTEMPT_RANK_ACTIONS;
 0: off (the densest of SHARPEN_CANDIDATES, the first four passes'). Measured held out (pickup,

@@ -173,10 +173,16 @@ def test_the_budget_counts_every_simulated_trial_and_survives_the_files(tmp_path
     selection = 7 * len(SUCCESS_MULTIPLIERS)
     sharpen = 7 * len(SHARPEN_CANDIDATES) if len(SHARPEN_CANDIDATES) > 1 else 0
     mode = 7 * len(MODE_CANDIDATES)
+    # and the height probe's drops (HEIGHT_BANDS bands), when the default heights are chosen
+    from afford.actions.drop import HEIGHT_BANDS
+    from afford.affordances.collection import HEIGHT_PROBE_ATTEMPTS
+    from afford.affordances.learning import DEFAULT_DROP_HEIGHTS
+
+    heights = HEIGHT_BANDS * HEIGHT_PROBE_ATTEMPTS if DEFAULT_DROP_HEIGHTS == "chosen" else 0
     expected = {"collection": 30, "selection": selection, "mode": mode,
-                **({"sharpen": sharpen} if sharpen else {})}
+                **({"sharpen": sharpen} if sharpen else {}), **({"heights": heights} if heights else {})}
     assert dict(model.budget) == expected
-    assert model.interactions == 30 + selection + sharpen + mode
+    assert model.interactions == 30 + selection + sharpen + mode + heights
     save_model(model, tmp_path)
     info = json.loads(model_paths(tmp_path, "cube", "drop")[1].read_text())
     assert info["interactions"] == model.interactions and info["budget"] == dict(model.budget)
@@ -188,8 +194,12 @@ def test_the_budget_counts_every_simulated_trial_and_survives_the_files(tmp_path
 def test_a_loglik_bandwidth_costs_only_the_collection(catalogue, world):
     from afford.affordances.models import learn_model
 
-    model = learn_model(catalogue, "cube", "drop", attempts=30, seed=0, world=world, criterion="loglik")
+    model = learn_model(catalogue, "cube", "drop", attempts=30, seed=0, world=world, criterion="loglik",
+                        drop_heights="object")  # no height probe: its trials are counted apart
     assert dict(model.budget) == {"collection": 30} and model.interactions == 30
+    probed = learn_model(catalogue, "cube", "drop", attempts=30, seed=0, world=world, criterion="loglik",
+                         drop_heights="chosen")
+    assert dict(probed.budget) == {"collection": 30, "heights": probed.proposal["height_probe"]["trials"]}
 
 
 def test_sharpened_draws_concentrate_on_the_density_mode(catalogue, world):
