@@ -85,10 +85,18 @@ measured on the same "sharpen" trials as the sharpening candidates, and chosen o
 them there. Off by default (DEFAULT_RANK): held out it lost to the densest draw."""
 
 MODE_CANDIDATES = (0.0, 1.0, 2.0)
+MODE_TIES = "larger"
+"""Which of equally successful mean-shift kernels is chosen: "larger" (the default since
+2026-12-20) or "earlier" (the smallest, as before). Why "larger": the reason for the stage (a draw
+from past landings carries one release's noise, and executing it adds a second) holds whatever
+the validation says, so equal validation is no evidence against the shift. Changed after seeing a
+result: with the KDE's constant component held constant (kde.py) the soccer ball's three kernels
+tied at 44 of 50 validation drops, "earlier" chose 0, and held out it fell to 0.70 against 0.85
+for kernel 2 (docs/learning.md, seventh pass, reports both)."""
 """Mean-shift kernels tried for a model's draws (multiples of Scott's factor for its points; 0:
 draws used as drawn, the third pass's model), chosen after the sharpening by validation success
 on fresh trials (stream "mode", `select_trials` each, counted in the budget as "mode"); ties go
-to the earlier candidate. Why: careful drops the object's centre straight over the target, so
+to the larger kernel (MODE_TIES). Why: careful drops the object's centre straight over the target, so
 its landings scatter by the release noise once; a draw from the density of past landings scatters
 by it twice (once in the data, once when executed). Moving the draw to the density's mode takes
 the first out; the kernel decides how local the mode is (a wide one merges the two ways a jenga
@@ -330,11 +338,12 @@ def attempt_ranked(model: AffordanceModel, data, k: int) -> AffordanceModel:
 
 def moded(model: AffordanceModel, catalogue: Catalogue, *, select_trials: int, seed: int,
           world: WorldConfig, candidates: Iterable[float] = MODE_CANDIDATES,
-          part=None) -> AffordanceModel:
+          part=None, ties: str = MODE_TIES) -> AffordanceModel:
     """`model` with the mean-shift kernel of `candidates` (multiples of Scott's factor for its
     points, 0: none; AffordanceModel.mode) that succeeds most often on `select_trials` validation
     trials (stream "mode", disjoint from selection, sharpening and evaluation; the same trials
-    for every candidate; ties go to the earlier). Every trial is added to the budget as "mode".
+    for every candidate; ties go to the larger kernel, or with `ties="earlier"` to the earlier
+    candidate). Every trial is added to the budget as "mode".
     With the single candidate 0 (NO_MODE) it returns `model` unchanged, at no trial."""
     from afford.affordances.evaluation import SuccessScorer
 
@@ -350,8 +359,11 @@ def moded(model: AffordanceModel, catalogue: Catalogue, *, select_trials: int, s
         return with_mode(candidates[0])
     scorer = SuccessScorer(catalogue, model.object_type, model.action, trials=select_trials,
                            seed=seed, world=world, purpose="mode", part=part)
+    if ties not in ("larger", "earlier"):
+        raise ValueError(f"unknown mode ties {ties!r} (choose from: larger, earlier)")
     rates = [scorer(with_mode(m)) for m in candidates]
-    best = candidates[int(np.argmax(rates))]  # argmax: the first of equal rates
+    tied = [m for m, r in zip(candidates, rates, strict=True) if r == max(rates)]
+    best = max(tied) if ties == "larger" else tied[0]
     return with_mode(best, rates, select_trials).with_budget(mode=scorer.simulated)
 
 

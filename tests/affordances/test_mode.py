@@ -94,7 +94,9 @@ def test_moded_counts_every_candidates_trials_and_records_its_choice(catalogue, 
     assert chosen.interactions == model.interactions + 6 * len(MODE_CANDIDATES)
     m = chosen.mode
     assert m.multipliers == MODE_CANDIDATES and len(m.scores) == len(MODE_CANDIDATES)
-    assert m.multiplier == MODE_CANDIDATES[int(np.argmax(m.scores))] and m.trials == 6
+    best = max(m.scores)
+    assert m.multiplier == max(c for c, r in zip(MODE_CANDIDATES, m.scores, strict=True) if r == best)
+    assert m.trials == 6
     assert m.factor == pytest.approx(m.multiplier * scott_factor(model.n_successes, 4))
     again = moded(model, catalogue, select_trials=6, seed=0, world=world)
     assert again.mode == chosen.mode  # the same seed, the same trials, the same choice
@@ -102,6 +104,34 @@ def test_moded_counts_every_candidates_trials_and_records_its_choice(catalogue, 
     info = json.loads(model_paths(tmp_path, "cube", "drop")[1].read_text())
     assert info["mode"] == m.to_json() and info["budget"]["mode"] == 6 * len(MODE_CANDIDATES)
     assert read_model(tmp_path, "cube", "drop").mode == m
+
+
+class _EqualScorer:
+    """Every candidate succeeds equally often (a tie), without running a trial."""
+
+    def __init__(self, *args, trials, **kwargs):
+        self.simulated = 0
+        self.trials = trials
+
+    def __call__(self, model):
+        self.simulated += self.trials
+        return 0.5
+
+
+@pytest.mark.parametrize(("ties", "expected"), [("larger", max(MODE_CANDIDATES)), ("earlier", MODE_CANDIDATES[0])])
+def test_equally_successful_mean_shift_kernels_go_to_the_tie_rule(catalogue, world, monkeypatch, ties, expected):
+    import afford.affordances.evaluation as evaluation
+
+    monkeypatch.setattr(evaluation, "SuccessScorer", _EqualScorer)
+    model = _cube_model(catalogue, world)
+    chosen = moded(model, catalogue, select_trials=4, seed=0, world=world, ties=ties)
+    assert chosen.mode.multiplier == expected
+    assert chosen.budget["mode"] == 4 * len(MODE_CANDIDATES)
+
+
+def test_an_unknown_tie_rule_is_refused(catalogue, world):
+    with pytest.raises(ValueError, match="unknown mode ties"):
+        moded(_cube_model(catalogue, world), catalogue, select_trials=4, seed=0, world=world, ties="random")
 
 
 def test_no_mode_candidates_cost_no_trial_and_change_nothing(catalogue, world):
