@@ -37,7 +37,6 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections import OrderedDict
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -47,6 +46,7 @@ from scipy.special import logsumexp as scipy_logsumexp
 from scipy.stats import gaussian_kde
 
 from afford.geometry.poses import wrap_angle
+from afford.lru import LRUCache
 
 DEFAULT_MULTIPLIERS: tuple[float, ...] = (
     0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.7, 0.85, 1.0, 1.25, 1.5,
@@ -56,7 +56,7 @@ TWO_PI = 2.0 * math.pi
 MODE_STEPS = 30  # mean-shift iterations: from a draw inside the data, the mode is reached in ~10-20
 SPREAD_FLOOR = 1e-9  # m or rad: a data component whose sd is below this is constant (float noise)
 MODES_CACHED = 256  # data-mode tables kept across KDE objects (see _shared_modes)
-_MODES: OrderedDict[tuple, tuple] = OrderedDict()
+_MODES: LRUCache[tuple] = LRUCache(MODES_CACHED)
 
 
 def _logsumexp_steps(a: np.ndarray, axis: int) -> np.ndarray:
@@ -249,18 +249,15 @@ class AffordanceKDE:
         and the kernel), so sharing it changes no draw."""
         key = (self._kde.dataset.shape, self._kde.dataset.tobytes(),
                np.asarray(self._kde.covariance).tobytes(), self.factor, factor, steps)  # fmt: skip
-        hit = _MODES.get(key)
-        if hit is None:
-            hit = self._data_modes(factor, steps)
-            for array in hit[1:]:
+
+        def make():
+            table = self._data_modes(factor, steps)
+            for array in table[1:]:
                 if array is not None:
                     array.setflags(write=False)
-            _MODES[key] = hit
-            if len(_MODES) > MODES_CACHED:
-                _MODES.popitem(last=False)
-        else:
-            _MODES.move_to_end(key)
-        return hit
+            return table
+
+        return _MODES.get(key, make)
 
     def _data_modes(self, factor: float, steps: int):
         """(whiten, the data whitened, each data point's mode after `steps` mean-shift

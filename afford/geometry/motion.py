@@ -31,6 +31,7 @@ from afford.geometry.collision import (
     interpolate_path,
 )
 from afford.geometry.poses import AgentPose
+from afford.lru import LRUCache
 from afford.scene import ObjectState
 
 log = logging.getLogger(__name__)
@@ -418,8 +419,8 @@ def _corners_of(centers: np.ndarray) -> list[np.ndarray]:
     return list(centers[keep])
 
 
-_GRIDS: OrderedDict = OrderedDict()
 _GRID_CACHE = 16
+_GRIDS: LRUCache[OccupancyGrid] = LRUCache(_GRID_CACHE)
 
 
 def _obstacle_key(obstacles: Sequence[ObjectState]) -> tuple:
@@ -452,15 +453,7 @@ def occupancy_grid(
         float(resolution),
         float(margin),
     )
-    grid = _GRIDS.get(key)
-    if grid is None:
-        grid = OccupancyGrid(obstacles, room_size, radius, resolution, margin)
-        _GRIDS[key] = grid
-        if len(_GRIDS) > _GRID_CACHE:
-            _GRIDS.popitem(last=False)
-    else:
-        _GRIDS.move_to_end(key)
-    return grid
+    return _GRIDS.get(key, lambda: OccupancyGrid(obstacles, room_size, radius, resolution, margin))
 
 
 def plan_path(

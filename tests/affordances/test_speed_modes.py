@@ -6,6 +6,7 @@ import numpy as np
 
 from afford.affordances import kde as kde_module
 from afford.affordances.kde import AffordanceKDE, scott_factor
+from afford.lru import LRUCache
 
 ANGULAR = [False, False, True]
 
@@ -38,8 +39,7 @@ def test_a_fresh_kde_on_the_same_data_reuses_the_modes_and_moves_draws_identical
 
 
 def test_the_shared_modes_are_bounded(monkeypatch):
-    monkeypatch.setattr(kde_module, "MODES_CACHED", 2)
-    monkeypatch.setattr(kde_module, "_MODES", type(kde_module._MODES)())
+    monkeypatch.setattr(kde_module, "_MODES", LRUCache(2))
     for seed in range(4):
         kde = AffordanceKDE(_data(seed), ANGULAR, 0.3)
         kde.toward_mode(_data(seed)[:3], factor=0.5)
