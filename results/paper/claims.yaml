@@ -13,8 +13,9 @@ claims:
   - {task: 4, distractors: 20, better: careful, worse: hand, significant: true}
   - {task: 5, distractors: 0, better: careful, worse: hand, significant: true}
   - {task: 5, distractors: 20, better: careful, worse: hand, significant: true}
-  # careful beats learned: Task 2 with no extra objects, Task 3, Task 5
-  - {task: 2, distractors: 0, better: careful, worse: learned, significant: true}
+  # learned beats careful: Task 1 with no extra objects
+  - {task: 1, distractors: 0, better: learned, worse: careful, significant: true}
+  # careful beats learned: Task 3, Task 5
   - {task: 3, distractors: 0, better: careful, worse: learned, significant: true}
   - {task: 3, distractors: 20, better: careful, worse: learned, significant: true}
   - {task: 5, distractors: 0, better: careful, worse: learned, significant: true}
