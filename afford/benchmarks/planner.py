@@ -333,6 +333,10 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--incremental-max", type=int, default=10)
     parser.add_argument("--problems", default=",".join(PROBLEMS))
     args = parser.parse_args(argv)
+    for name in ("baseline", "report"):
+        path = getattr(args, name)
+        if path is not None and not Path(path).is_file():
+            parser.error(f"--{name} {path}: no such file (a --csv file of an earlier run)")
     rows: list[Row] = []
     baseline = baseline_times(read_rows(args.baseline)) if args.baseline else {}
     if args.report is not None:
