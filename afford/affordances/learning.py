@@ -85,14 +85,6 @@ measured on the same "sharpen" trials as the sharpening candidates, and chosen o
 them there. Off by default (DEFAULT_RANK): held out it lost to the densest draw."""
 
 MODE_CANDIDATES = (0.0, 1.0, 2.0)
-MODE_TIES = "larger"
-"""Which of equally successful mean-shift kernels is chosen: "larger" (the default since
-2026-12-20) or "earlier" (the smallest, as before). Why "larger": the reason for the stage (a draw
-from past landings carries one release's noise, and executing it adds a second) holds whatever
-the validation says, so equal validation is no evidence against the shift. Changed after seeing a
-result: with the KDE's constant component held constant (kde.py) the soccer ball's three kernels
-tied at 44 of 50 validation drops, "earlier" chose 0, and held out it fell to 0.70 against 0.85
-for kernel 2 (docs/learning.md, seventh pass, reports both)."""
 """Mean-shift kernels tried for a model's draws (multiples of Scott's factor for its points; 0:
 draws used as drawn, the third pass's model), chosen after the sharpening by validation success
 on fresh trials (stream "mode", `select_trials` each, counted in the budget as "mode"); ties go
@@ -102,6 +94,14 @@ by it twice (once in the data, once when executed). Moving the draw to the densi
 the first out; the kernel decides how local the mode is (a wide one merges the two ways a jenga
 block falls into a pose between them, so it is chosen, not fixed). NO_MODE = (0.0,) is the old
 model, which spends no trial."""
+MODE_TIES = "larger"
+"""Which of equally successful mean-shift kernels is chosen: "larger" (the default since
+2026-12-20) or "earlier" (the smallest, as before). Why "larger": the reason for the stage (a draw
+from past landings carries one release's noise, and executing it adds a second) holds whatever
+the validation says, so equal validation is no evidence against the shift. Changed after seeing a
+result: with the KDE's constant component held constant (kde.py) the soccer ball's three kernels
+tied at 44 of 50 validation drops, "earlier" chose 0, and held out it fell to 0.70 against 0.85
+for kernel 2 (docs/learning.md, seventh pass, reports both)."""
 NO_MODE = (0.0,)
 MODE_ACTIONS = ("drop",)
 """The actions whose models get the mean-shift stage: a drop's landing is what the release noise

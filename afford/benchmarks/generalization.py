@@ -132,7 +132,10 @@ def _cache_path(cache: Path, object_type: str, action: str, seed: int) -> Path:
 
 def training_data(types: Sequence[str], actions: Sequence[str], *, seed: int, pool,
                   cache: Path | None = None) -> list[Training]:
-    """Every catalogue type's training data, as `afford learn` collects it by default. `cache`
+    """Every catalogue type's training data, as `afford learn` collects it by default except for
+    the drop's release heights: the collection's own "object" span, without the height probe
+    (`learning.DEFAULT_DROP_HEIGHTS`; of the catalogue only the tall box's probe chooses another
+    band, so its rows here are not the shipped model's). `cache`
     (a folder) keeps it between runs: delete it whenever the collection code changes."""
     found: dict[tuple[str, str], Training] = {}
     if cache is not None:
@@ -205,7 +208,8 @@ def budget_samplers(catalogue, object_type: str, action: str, prior, *, budgets:
     (sampler, its model)):
 
     - `generic-adapt{k}`: the generic `prior` adapted by k random attempts at the object, made
-      as `afford learn` collects (a resting landing is a success relative to where it came to
+      as `afford learn` collects, at the "object" release heights with no height probe (a
+      resting landing is a success relative to where it came to
       rest: the object's own topple offset), which join the mixture as one more type
       (afford.affordances.generic.adapted);
     - `own{k}`: the same mixture over those k attempts alone (no prior): the per-type density at
@@ -225,8 +229,9 @@ def budget_samplers(catalogue, object_type: str, action: str, prior, *, budgets:
     world = WorldConfig()
     features = perceived_features(perceived_type(catalogue, object_type, world))
     out = {}
+    full = collect(catalogue, object_type, action, max(budgets), seed=seed, world=world)
     for k in budgets:
-        data = collect(catalogue, object_type, action, k, seed=seed, world=world)
+        data = full.prefix(k)  # a collection stopped at k attempts is the first k of a longer one
         model = adapted(prior, features, data.successes(), trials=data.attempts)
         out[f"generic-adapt{k}"] = (GenericSampler({}, world, generic={action: model}, batch=batch), model)
         try:

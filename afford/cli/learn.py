@@ -159,7 +159,7 @@ def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials,
                   f"(seed {seed}, bandwidth by {criterion})", highlight=False)
     if sizes:
         loo = _leave_one_out_generic(cat, types, collections, attempts, seed) if generic else None
-        _curve(cat, types, sizes, out, seed, eval_trials or 200, criterion, select_trials, loo)
+        _curve(cat, types, sizes, out, seed, eval_trials or 200, criterion, select_trials, loo, jobs=jobs)
 
 
 def _select_generic(cat, fitted: dict, collections: dict, out, seed: int, jobs: int, trials: int,
@@ -297,7 +297,7 @@ def _leave_one_out_generic(cat, types, collections, attempts, seed) -> dict:
                                                collections=collections).items()}
 
 
-def _curve(cat, types, sizes, out, seed, trials, criterion, select_trials, generic=None) -> None:
+def _curve(cat, types, sizes, out, seed, trials, criterion, select_trials, generic=None, jobs=1) -> None:
     from afford.affordances.curve import learning_curve, plot_curve, write_curve_csv
 
     start = time.perf_counter()
@@ -307,7 +307,7 @@ def _curve(cat, types, sizes, out, seed, trials, criterion, select_trials, gener
         task = progress.add_task("curve", total=pairs * len(sizes))
         points = learning_curve(cat, types, sizes=sizes, seed=seed, eval_trials=trials,
                                 criterion=criterion, select_trials=select_trials,
-                                on_step=lambda: progress.advance(task), generic=generic)
+                                on_step=lambda: progress.advance(task), generic=generic, jobs=jobs)
     csv_path = write_curve_csv(points, out / "learning_curve.csv")
     png = plot_curve(points, out / "learning_curve.png")
     console.print(f"learning curve written to {png} and {csv_path.name} "

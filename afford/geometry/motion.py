@@ -39,8 +39,8 @@ log = logging.getLogger(__name__)
 _TREE_CACHE = 16  # shortest-path trees kept per grid
 _CONNECT_CELLS = 8  # at most this many nearby free cells are tried to connect start or goal
 _CONNECT_WINDOW = 0.6  # metres searched around start or goal for a free cell
-_DISTANCES: OrderedDict = OrderedDict()  # footprint distance blocks shared by grids (see below)
 _DISTANCE_CACHE = 1024
+_DISTANCES: LRUCache = LRUCache(_DISTANCE_CACHE)  # footprint distance blocks shared by grids (see below)
 
 
 @dataclass(frozen=True, eq=False)
@@ -127,27 +127,22 @@ class OccupancyGrid:
         by the footprint and the grid's geometry; the cached block is the one computed here."""
         res = self.resolution
         key = (poly.tobytes(), n, res, self.origin, cap)
-        hit = _DISTANCES.get(key)
-        if hit is not None:
-            _DISTANCES.move_to_end(key)
-            return hit
-        lo = np.floor((poly.min(axis=0) - cap - self.origin) / res).astype(int)
-        hi = np.ceil((poly.max(axis=0) + cap - self.origin) / res).astype(int)
-        lo, hi = np.clip(lo, 0, n), np.clip(hi, 0, n)
-        if np.any(hi <= lo):
-            found = None
-        else:
+
+        def compute():
+            lo = np.floor((poly.min(axis=0) - cap - self.origin) / res).astype(int)
+            hi = np.ceil((poly.max(axis=0) + cap - self.origin) / res).astype(int)
+            lo, hi = np.clip(lo, 0, n), np.clip(hi, 0, n)
+            if np.any(hi <= lo):
+                return None  # the footprint's window misses the grid (kept too: it is an answer)
             ix, iy = np.meshgrid(np.arange(lo[0], hi[0]), np.arange(lo[1], hi[1]), indexing="ij")
             pts = self.cell_centers(ix.ravel(), iy.ravel())
             dist = np.sqrt(_segment_distances_sq(pts, poly).min(axis=1))
             dist[_points_in_polygon(pts, poly)] = 0.0
             dist = dist.reshape(hi[0] - lo[0], hi[1] - lo[1])
             dist.flags.writeable = False
-            found = (lo, hi, dist)
-        _DISTANCES[key] = found
-        if len(_DISTANCES) > _DISTANCE_CACHE:
-            _DISTANCES.popitem(last=False)
-        return found
+            return (lo, hi, dist)
+
+        return _DISTANCES.get(key, compute)
 
     @property
     def graph(self) -> csr_matrix:

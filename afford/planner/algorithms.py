@@ -322,7 +322,7 @@ class Focused:
         if node.outputs:
             return bool(set(args) & set(node.outputs))
         schema = self.engine.task.domain.actions[name]
-        binding = step_binding(schema, args)
+        binding = schema.bind(args)
         inputs = dict(zip(node.spec.inputs, node.inputs, strict=True))
         certified = {Fact(a.predicate, tuple(inputs.get(x, x) for x in a.args)) for a in node.spec.certified}
         return any(Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)) in certified
@@ -597,11 +597,6 @@ def atoms_of(formula: Formula) -> list[Atom]:
     return []
 
 
-def step_binding(schema, args: tuple[str, ...]) -> dict[str, str]:
-    """An action schema's parameters bound to a plan step's arguments."""
-    return {p: a for (p, _), a in zip(schema.parameters, args, strict=True)}
-
-
 def states_before(task, plan: GroundPlan) -> list[tuple[Fact, ...]]:
     """The fluent facts before each step of ``plan`` from the initial state, and after its last."""
     domain = task.domain
@@ -610,11 +605,11 @@ def states_before(task, plan: GroundPlan) -> list[tuple[Fact, ...]]:
     for name, args in plan:
         out.append(tuple(state))
         schema = domain.actions[name]
-        binding = step_binding(schema, args)
-        for a in schema.delete:
-            state.pop(Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)), None)
-        for a in schema.add:
-            state[Fact(a.predicate, tuple(binding.get(x, x) for x in a.args))] = None
+        deleted, added = schema.effects(schema.bind(args))
+        for f in deleted:
+            state.pop(f, None)
+        for f in added:
+            state[f] = None
     out.append(tuple(state))
     return out
 
@@ -631,7 +626,7 @@ def fluent_tests_hold(engine: Engine, plan: GroundPlan) -> bool:
         return True
     for step, ((name, args), state) in enumerate(zip(plan, states_before(engine.task, plan), strict=False)):
         schema = domain.actions[name]
-        binding = step_binding(schema, args)
+        binding = schema.bind(args)
         for atom in atoms_of(schema.precondition):
             if atom.predicate not in tests:
                 continue

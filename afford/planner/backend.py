@@ -26,12 +26,12 @@ import sys
 import tempfile
 import threading
 import time
-from collections import OrderedDict
 from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
 from typing import Protocol
 
+from afford.lru import LRUCache
 from afford.planner.errors import BackendError
 
 log = logging.getLogger(__name__)
@@ -315,7 +315,7 @@ def translate(domain_pddl: str, problem_pddl: str, *, time_limit: float = math.i
 
 
 DOMAINS_CACHED = 16  # parsed domains kept by the translator front end (see _parse_task)
-_DOMAINS: OrderedDict[str, bytes] = OrderedDict()
+_DOMAINS: LRUCache[bytes] = LRUCache(DOMAINS_CACHED)
 
 
 def _parse_task(domain_pddl: str, problem: list):
@@ -331,14 +331,11 @@ def _parse_task(domain_pddl: str, problem: list):
     from fast_downward.translate.pddl_parser import lisp_parser
     from fast_downward.translate.pddl_parser import parsing_functions as pf
 
-    blob = _DOMAINS.get(domain_pddl)
-    if blob is None:
+    def parse() -> bytes:
         parsed = tuple(pf.parse_domain_pddl(pf.Context(), lisp_parser.parse_nested_list(domain_pddl.splitlines())))
-        blob = _DOMAINS[domain_pddl] = pickle.dumps(parsed, protocol=pickle.HIGHEST_PROTOCOL)
-        if len(_DOMAINS) > DOMAINS_CACHED:
-            _DOMAINS.popitem(last=False)
-    else:
-        _DOMAINS.move_to_end(domain_pddl)
+        return pickle.dumps(parsed, protocol=pickle.HIGHEST_PROTOCOL)
+
+    blob = _DOMAINS.get(domain_pddl, parse)
     (domain_name, domain_requirements, types, type_dict, constants, predicates, predicate_dict,
      functions, actions, axioms) = pickle.loads(blob)  # fmt: skip
     context = pf.Context()

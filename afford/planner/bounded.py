@@ -60,9 +60,8 @@ def plan_within(
                 continue
             for schema, pre in schemas:
                 for b, _ in ev.solutions(pre):
-                    deleted = {Fact(a.predicate, tuple(b.get(x, x) for x in a.args)) for a in schema.delete}
-                    added = {Fact(a.predicate, tuple(b.get(x, x) for x in a.args)) for a in schema.add}
-                    after = (state - deleted) | added  # an atom both deleted and added stays (PDDL)
+                    deleted, added = schema.effects(b)
+                    after = (state - frozenset(deleted)) | frozenset(added)  # an atom both deleted and added stays (PDDL)
                     if after not in seen:
                         if len(seen) >= max_states:
                             return None

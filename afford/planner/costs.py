@@ -109,7 +109,7 @@ class CostModel:
             return schema.cost.constant
         fn = schema.cost.function
         assert fn is not None
-        binding = {p: a for (p, _), a in zip(schema.parameters, args, strict=True)}
+        binding = schema.bind(args)
         return self.value(fn.predicate, tuple(binding.get(x, x) for x in fn.args))
 
     def plan_cost(self, plan: Iterable[tuple[str, tuple[str, ...]]]) -> float:

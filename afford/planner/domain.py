@@ -6,7 +6,7 @@ import re
 from dataclasses import dataclass, field
 
 from afford.planner.errors import PDDLSyntaxError
-from afford.planner.logic import TRUE, And, Atom, Equals, Exists, Forall, Formula, Not, Or
+from afford.planner.logic import TRUE, And, Atom, Equals, Exists, Fact, Forall, Formula, Not, Or
 from afford.planner.sexpr import SList, Sym, parse_sexpr
 
 Param = tuple[str, str]  # (variable or object name, type)
@@ -44,6 +44,18 @@ class ActionSchema:
     add: tuple[Atom, ...]
     delete: tuple[Atom, ...]
     cost: Cost | None = None  # None: no cost effect (cost 0 where the domain has costs)
+
+    def bind(self, args: tuple[str, ...]) -> dict[str, str]:
+        """The parameters bound to a plan step's arguments."""
+        return {p: a for (p, _), a in zip(self.parameters, args, strict=True)}
+
+    def effects(self, binding: dict[str, str]) -> tuple[list[Fact], list[Fact]]:
+        """(deleted, added) facts of the step with ``binding``; PDDL applies the deletes first,
+        so a fact both deleted and added stays."""
+        def ground(atoms):
+            return [Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)) for a in atoms]
+
+        return ground(self.delete), ground(self.add)
 
 
 @dataclass(frozen=True)

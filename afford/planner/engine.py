@@ -254,14 +254,13 @@ class Engine:
             schema = domain.actions.get(name)
             if schema is None or len(args) != len(schema.parameters):
                 return Check(False, step, (), ())
-            binding = {p: a for (p, _), a in zip(schema.parameters, args, strict=True)}
+            binding = schema.bind(args)
             ev = evaluator()
             sol = ev.first(_typed(schema.parameters, schema.precondition), binding)
             if sol is None:
                 return Check(False, step, (), self._culprits(ev, schema.precondition, binding))
             support.update((f, None) for f in sol[1])
-            dels = [Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)) for a in schema.delete]
-            adds = [Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)) for a in schema.add]
+            dels, adds = schema.effects(binding)
             for f in dels:
                 state.pop(f, None)
             for f in adds:
@@ -370,10 +369,6 @@ class Engine:
             goal = to_pddl(self.task.goal) if not _empty(self.task.goal) else ""
             read = self._read[domain_text] = frozenset(re.findall(r"\(\s*([^\s()]+)", body + goal))
         return read
-
-    def problem_text(self, facts: Iterable[Fact], *, real: bool = False, read: frozenset[str] | None = None) -> str:
-        """The problem over ``facts`` as the search gets it (see :meth:`problem_facts`)."""
-        return self._problem_text(*self.problem_facts(facts, real=real, read=read))
 
     def problem_facts(
         self, facts: Iterable[Fact], *, real: bool = False, read: frozenset[str] | None = None

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import dataclasses
 import logging
-from collections import OrderedDict
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from afford.lru import LRUCache
 from afford.planner.domain import Domain, Predicate, parse_domain
 from afford.planner.errors import (
     PlannerError,
@@ -114,21 +114,14 @@ class Task:
 
 
 PARSES_CACHED = 32  # parsed domain and stream files kept, by their text (see _parsed)
-_PARSED: OrderedDict[tuple, Any] = OrderedDict()
+_PARSED: LRUCache[Any] = LRUCache(PARSES_CACHED)
 
 
 def _parsed(key: tuple, parse):
     """``parse()``, remembered by ``key`` (the file's text and name, and for stream files the
     domain's): an episode compiles the same domain.pddl and stream.pddl on every solve, and
     parsing them was about 4% of a Task 3 solve. A parse that raises is not remembered."""
-    hit = _PARSED.get(key)
-    if hit is None:
-        hit = _PARSED[key] = parse()
-        if len(_PARSED) > PARSES_CACHED:
-            _PARSED.popitem(last=False)
-    else:
-        _PARSED.move_to_end(key)
-    return hit
+    return _PARSED.get(key, parse)
 
 
 def _domain_copy(domain: Domain) -> Domain:

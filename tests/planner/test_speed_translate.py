@@ -8,6 +8,7 @@ import io
 
 import pytest
 
+from afford.lru import LRUCache
 from afford.planner import backend
 from afford.planner.backend import translate
 from afford.planner.errors import BackendError
@@ -49,7 +50,7 @@ def fd_own(domain_pddl: str, problem_pddl: str) -> str:
 def test_each_problem_translates_as_fast_downwards_front_end_with_the_domain_parsed_once(monkeypatch):
     from fast_downward.translate.pddl_parser import parsing_functions
 
-    monkeypatch.setattr(backend, "_DOMAINS", type(backend._DOMAINS)())
+    monkeypatch.setattr(backend, "_DOMAINS", LRUCache(backend.DOMAINS_CACHED))
     parsed = []
     original = parsing_functions.parse_domain_pddl
 
