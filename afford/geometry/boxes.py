@@ -103,7 +103,13 @@ def z_interval(pose: Pose, half_extents: HalfExtents) -> tuple[float, float]:
 
 def bounding_radius(half_extents: HalfExtents) -> float:
     """Radius of the sphere about the centre that contains the box (it also bounds the footprint)."""
-    return float(np.linalg.norm(_half(half_extents)))
+    return _bounding_radius(tuple(half_extents))
+
+
+@lru_cache(maxsize=4096)
+def _bounding_radius(half: tuple[float, float, float]) -> float:
+    # cached: the collision tests' bounding-circle rejects ask for it once per obstacle and test
+    return float(np.linalg.norm(half))
 
 
 def boxes_overlap(

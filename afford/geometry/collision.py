@@ -91,6 +91,8 @@ def discs_hit_obstacles(
     hit = np.zeros(len(pts), dtype=bool)
     if room_size is not None:
         hit |= discs_hit_walls(pts, radius, room_size)
+    if len(pts) == 1:
+        return _disc_hits_obstacles(pts, hit, obstacles, radius)
     for obstacle in obstacles:
         reach = bounding_radius(obstacle.half_extents) + radius
         diff = pts - np.asarray(obstacle.pose.position[:2])
@@ -99,6 +101,43 @@ def discs_hit_obstacles(
             idx = np.flatnonzero(candidates)
             hit[idx] = discs_hit_polygon(pts[idx], radius, _obstacle_footprint(obstacle))
     return hit
+
+
+_REJECT_SLACK = 1e-9  # m: the plain-float rejects below are this much more cautious than numpy's
+
+
+def _disc_hits_obstacles(pts: np.ndarray, hit: np.ndarray, obstacles, radius: float) -> np.ndarray:
+    """`discs_hit_obstacles` for one disc: the bounding-circle reject in plain floats (numpy's
+    per-call cost dominated the agent's configuration tests), with a slack so that it rejects
+    only what numpy's test rejects; the rest goes through the same exact test."""
+    x, y = float(pts[0, 0]), float(pts[0, 1])
+    for obstacle in obstacles:
+        if hit[0]:
+            break
+        reach = bounding_radius(obstacle.half_extents) + radius
+        position = obstacle.pose.position
+        dx, dy = x - float(position[0]), y - float(position[1])
+        if dx * dx + dy * dy >= (reach + _REJECT_SLACK) ** 2:
+            continue
+        diff = pts - np.asarray(position[:2])
+        if np.einsum("ij,ij->i", diff, diff)[0] < reach * reach:
+            hit[0] = discs_hit_polygon(pts, radius, _obstacle_footprint(obstacle))[0]
+    return hit
+
+
+def _path_misses_circle(path: Sequence[AgentPose], cx: float, cy: float, reach: float) -> bool:
+    """Whether every segment of the path certainly stays `reach` (plus the slack) away from the
+    centre, in plain floats (the same clamped projection as `_segments_near_circle`)."""
+    limit = (reach + _REJECT_SLACK) ** 2
+    for a, b in zip(path[:-1], path[1:], strict=True):
+        ax, ay = a.x, a.y
+        abx, aby = b.x - ax, b.y - ay
+        len_sq = max(abx * abx + aby * aby, 1e-300)
+        t = min(max(((cx - ax) * abx + (cy - ay) * aby) / len_sq, 0.0), 1.0)
+        dx, dy = ax + t * abx - cx, ay + t * aby - cy
+        if dx * dx + dy * dy < limit:
+            return False
+    return True
 
 
 def agent_collides(
@@ -159,13 +198,16 @@ def path_collides(
     Segments whose distance to the obstacle's bounding circle exceeds the radius are rejected
     before any point is interpolated; only the segments that pass near are checked exactly.
     """
-    xy = np.array([[q.x, q.y] for q in path], dtype=float).reshape(-1, 2)
-    if len(xy) == 0:
+    if len(path) == 0:
         return False
-    center = np.asarray(obstacle.pose.position[:2], dtype=float)
     reach = bounding_radius(obstacle.half_extents) + radius
-    if len(xy) == 1:
+    if len(path) == 1:
         return agent_collides(path[0], (obstacle,), radius=radius)
+    position = obstacle.pose.position
+    if _path_misses_circle(path, float(position[0]), float(position[1]), reach):
+        return False  # most (object, path) pairs: no array built
+    xy = np.array([[q.x, q.y] for q in path], dtype=float).reshape(-1, 2)
+    center = np.asarray(position[:2], dtype=float)
     near = _segments_near_circle(xy, center, reach)
     if not near.any():
         return False

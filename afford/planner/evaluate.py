@@ -55,14 +55,16 @@ class FactIndex:
 
     def match(self, predicate: str, pattern: tuple[str | None, ...]) -> Iterable[tuple[str, ...]]:
         best: list[tuple[str, ...]] | None = None
-        for i, a in enumerate(pattern):
-            if a is not None:
-                cand = self._by_pos.get((predicate, i, a), [])
-                if best is None or len(cand) < len(best):
-                    best = cand
+        bound = [(i, a) for i, a in enumerate(pattern) if a is not None]
+        for i, a in bound:
+            cand = self._by_pos.get((predicate, i, a), [])
+            if best is None or len(cand) < len(best):
+                best = cand
         if best is None:
             return list(self._by_pred.get(predicate, {}))
-        return [r for r in best if all(p is None or p == v for p, v in zip(pattern, r, strict=True))]
+        if len(bound) == 1:  # every row of the position's list has that argument there
+            return list(best)
+        return [r for r in best if all(r[i] == a for i, a in bound)]
 
 
 class FactView:
@@ -238,30 +240,39 @@ class Evaluator:
             yield from self._and(parts, i + 1, b2, sup + s2)
 
     def _atom(self, atom: Atom, b: Binding) -> Iterator[tuple[Binding, Support]]:
-        args = tuple(b.get(a, a) for a in atom.args)
-        pattern = tuple(None if is_var(a) else a for a in args)
+        # the hottest function of a solve's plan checks, closures and proofs: plain loops and
+        # str.startswith inline instead of generator expressions and is_var calls (same order)
+        args = tuple([b.get(a, a) for a in atom.args])
         pred = atom.predicate
         if pred.startswith(TYPE_PREFIX):
             typ = pred[len(TYPE_PREFIX) :]
             (arg,) = args
-            if pattern[0] is not None:
+            if not arg.startswith("?"):
                 t = self.object_types.get(arg)
                 if t is not None and (typ == "object" or self.domain.is_subtype(t, typ)):
                     yield b, ()
+            elif typ == "object":
+                for obj in self.object_types:
+                    yield {**b, arg: obj}, ()
             else:
                 for obj, t in self.object_types.items():
-                    if typ == "object" or self.domain.is_subtype(t, typ):
+                    if self.domain.is_subtype(t, typ):
                         yield {**b, arg: obj}, ()
             return
         if pred in self.domain.axioms:
-            yield from self._derived(atom, args, pattern, b)
+            yield from self._derived(atom, args, tuple([None if a.startswith("?") else a for a in args]), b)
             return
-        ground = None not in pattern
+        ground = True
+        for a in args:
+            if a.startswith("?"):
+                ground = False
+                break
         if ground:
-            fact = Fact(pred, args)  # type: ignore[arg-type]
-            if self.contains(fact):
-                yield b, (fact,)
-                return
+            fact = Fact(pred, args)
+            for layer in self.layers:
+                if fact in layer:
+                    yield b, (fact,)
+                    return
             if pred in self.optimistic and (
                 self.relaxed or (self.optimistic_args is not None and any(map(self.optimistic_args, args)))
             ):
@@ -273,8 +284,16 @@ class Evaluator:
                 if self.contains(fact):
                     yield b, (fact,)
             return
+        pattern = tuple([None if a.startswith("?") else a for a in args])
+        layers = self.layers
+        if len(layers) == 1:  # no duplicates to skip
+            for row in layers[0].match(pred, pattern):
+                b2 = _unify(args, row, b)
+                if b2 is not None:
+                    yield b2, (Fact(pred, row),)
+            return
         seen: set = set()
-        for layer in self.layers:
+        for layer in layers:
             for row in layer.match(pred, pattern):
                 if row in seen:
                     continue
@@ -310,7 +329,7 @@ class Evaluator:
 def _unify(args: tuple[str, ...], row: tuple[str, ...], b: Binding) -> Binding | None:
     out = b
     for a, v in zip(args, row, strict=True):
-        if is_var(a):
+        if a.startswith("?"):
             cur = out.get(a)
             if cur is None:
                 if out is b:
