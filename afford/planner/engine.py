@@ -139,8 +139,8 @@ class Engine:
         inst = self.instances.get(key)
         if inst is None:
             binding = dict(zip(spec.inputs, inputs, strict=True))
-            dom = [Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)) for a in spec.domain]
-            base = max((self.complexity.get(f, 0) for f in dom), default=0)
+            dom = [Fact(a.predicate, tuple([binding.get(x, x) for x in a.args])) for a in spec.domain]
+            base = max([self.complexity.get(f, 0) for f in dom], default=0)
             values = tuple(self.task.table.value_of(n) for n in inputs)
             fluent_values = None if fluent is None else tuple(self.task.display(f) for f in fluent)
             inst = StreamInstance(spec, inputs, values, self.task.stream_fns[spec.name], base, fluent_values)
@@ -179,7 +179,8 @@ class Engine:
         if raw:
             st.successes += 1
         level = inst.base_complexity + inst.calls
-        in_roots = frozenset().union(*(self.roots.get(n, frozenset()) for n in inst.inputs))
+        # what the outputs descend from (tests have none: a plan check calls one per object)
+        in_roots = frozenset().union(*[self.roots.get(n, frozenset()) for n in inst.inputs]) if inst.spec.outputs else None
         table = self.task.table
         out_names = []
         for values in raw:
@@ -212,9 +213,9 @@ class Engine:
                     ok = False
             if not ok or any(i not in binding for i in spec.inputs):
                 continue
-            inputs = tuple(binding[i] for i in spec.inputs)
-            dom = [Fact(a.predicate, tuple(binding.get(x, x) for x in a.args)) for a in spec.domain]
-            if not all(f in self.real for f in dom):
+            inputs = tuple([binding[i] for i in spec.inputs])
+            real = self.real
+            if not all([Fact(a.predicate, tuple([binding.get(x, x) for x in a.args])) in real for a in spec.domain]):
                 continue
             inst = self.instance(spec, inputs)
             if inst.calls == 0 and self.remaining() > 0 and self.streams_left():

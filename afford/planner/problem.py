@@ -85,7 +85,7 @@ class Task:
         other = {a.predicate for s in self.streams.values() if not s.is_test for a in s.certified}
         return frozenset(by_test - other)
 
-    def assign_type(self, name: str, typ: str, what: str) -> None:
+    def assign_type(self, name: str, typ: str, what: object) -> None:
         if not self.domain.typed:
             self.object_types.setdefault(name, "object")
             return
@@ -96,7 +96,7 @@ class Task:
             value = self.table.value_of(name)
             raise ProblemError(f"{what}: {value!r:.80} is used both as {cur!r} and as {typ!r}")
 
-    def add_fact(self, predicate: str, names: tuple[str, ...], what: str) -> Fact:
+    def add_fact(self, predicate: str, names: tuple[str, ...], what: object) -> Fact:
         pred = self.predicates[predicate]
         if len(names) != len(pred.params):
             raise ValueError(f"{what}: {predicate} takes {len(pred.params)} arguments, not {len(names)}")
@@ -278,7 +278,21 @@ def _fact(task: Task, item: Any, where: str) -> Fact:
     if pred.name in task.domain.axioms:
         raise ProblemError(f"{where}: fact {_show(item)} sets derived predicate {pred.display}")
     names = tuple(task.table.name_of(v) for v in item[1:])
-    return task.add_fact(pred.name, names, f"{where} fact {_show(item)}")
+    return task.add_fact(pred.name, names, _Described(where, item))
+
+
+class _Described:
+    """``"<where> fact <the fact shown>"``, printed only when an error names it: showing every
+    init fact's values up front (numpy arrays' reprs) was most of compiling a problem with 100
+    irrelevant objects."""
+
+    __slots__ = ("where", "item")
+
+    def __init__(self, where: str, item: Any):
+        self.where, self.item = where, item
+
+    def __str__(self) -> str:
+        return f"{self.where} fact {_show(self.item)}"
 
 
 def _show(item: Any) -> str:
