@@ -322,7 +322,7 @@ def _goal(task: Task, g: Any, scope: dict[str, str]) -> Formula:
                 names.append(name)
         for name, (_, typ) in zip(names, pred.params, strict=True):
             if not name.startswith("?"):
-                task.assign_type(name, typ, f"goal fact {_show(g)}")
+                task.assign_type(name, typ, _Described("goal", g))
         return Atom(pred.name, tuple(names))
     args = g[1:]
     if head == "and":
