@@ -233,11 +233,53 @@ class Evaluator:
             raise TypeError(f"unexpected formula {f!r}")
 
     def _and(self, parts, i: int, b: Binding, sup: Support) -> Iterator[tuple[Binding, Support]]:
-        if i == len(parts):
+        # a run of atoms that are ground under ``b`` (most of a join's later parts) is checked
+        # here in a loop, not through a generator each: the same checks, in the same order
+        n = len(parts)
+        while i < n:
+            part = parts[i]
+            if type(part) is not Atom:
+                break
+            pred = part.predicate
+            if pred in self.domain.axioms:
+                break
+            args = tuple([b.get(a, a) for a in part.args])
+            if any([a.startswith("?") for a in args]):
+                break
+            if pred.startswith(TYPE_PREFIX):
+                typ = pred[len(TYPE_PREFIX) :]
+                t = self.object_types.get(args[0])
+                if t is None or not (typ == "object" or self.domain.is_subtype(t, typ)):
+                    return
+            else:
+                found = self._ground(pred, args)
+                if found is None:
+                    return
+                sup = sup + found
+            i += 1
+        if i == n:
             yield b, sup
             return
         for b2, s2 in self._solve(parts[i], b):
             yield from self._and(parts, i + 1, b2, sup + s2)
+
+    def _ground(self, pred: str, args: tuple[str, ...]) -> Support | None:
+        """The support of a ground non-derived atom, or None if it is false (the oracle is asked
+        about it first when it may certify it)."""
+        fact = Fact(pred, args)
+        for layer in self.layers:
+            if fact in layer:
+                return (fact,)
+        if pred in self.optimistic and (
+            self.relaxed or (self.optimistic_args is not None and any(map(self.optimistic_args, args)))
+        ):
+            return ()
+        if self.oracle is not None and pred in self.oracle_predicates and fact not in self._asked:
+            self._asked.add(fact)
+            self.oracle(fact)
+            if self.contains(fact):
+                return (fact,)
+        return None
 
     def _atom(self, atom: Atom, b: Binding) -> Iterator[tuple[Binding, Support]]:
         # the hottest function of a solve's plan checks, closures and proofs: plain loops and
@@ -268,21 +310,9 @@ class Evaluator:
                 ground = False
                 break
         if ground:
-            fact = Fact(pred, args)
-            for layer in self.layers:
-                if fact in layer:
-                    yield b, (fact,)
-                    return
-            if pred in self.optimistic and (
-                self.relaxed or (self.optimistic_args is not None and any(map(self.optimistic_args, args)))
-            ):
-                yield b, ()
-                return
-            if self.oracle is not None and pred in self.oracle_predicates and fact not in self._asked:
-                self._asked.add(fact)
-                self.oracle(fact)
-                if self.contains(fact):
-                    yield b, (fact,)
+            found = self._ground(pred, args)
+            if found is not None:
+                yield b, found
             return
         pattern = tuple([None if a.startswith("?") else a for a in args])
         layers = self.layers
