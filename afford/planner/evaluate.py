@@ -18,11 +18,15 @@ Support = tuple[Fact, ...]
 
 
 class FactIndex:
-    """An insertion-ordered set of facts indexed by predicate and by argument position."""
+    """An insertion-ordered set of facts indexed by predicate and by argument position.
+
+    A predicate's position index is built when a join first asks it for a bound argument, and
+    kept up to date after: most indexes (a plan check's or a proof's state per step) are only
+    asked whether they hold a fact."""
 
     def __init__(self, facts: Iterable[Fact] = ()):
         self._by_pred: dict[str, dict[tuple[str, ...], None]] = {}
-        self._by_pos: dict[tuple[str, int, str], list[tuple[str, ...]]] = {}
+        self._by_pos: dict[str, dict[tuple[int, str], list[tuple[str, ...]]]] = {}
         for fact in facts:
             self.add(fact)
 
@@ -31,9 +35,20 @@ class FactIndex:
         if fact.args in rows:
             return False
         rows[fact.args] = None
-        for i, a in enumerate(fact.args):
-            self._by_pos.setdefault((fact.predicate, i, a), []).append(fact.args)
+        index = self._by_pos.get(fact.predicate)
+        if index is not None:
+            for i, a in enumerate(fact.args):
+                index.setdefault((i, a), []).append(fact.args)
         return True
+
+    def _positions(self, predicate: str) -> dict[tuple[int, str], list[tuple[str, ...]]]:
+        index = self._by_pos.get(predicate)
+        if index is None:
+            index = self._by_pos[predicate] = {}
+            for args in self._by_pred.get(predicate, ()):  # in insertion order, as add appends
+                for i, a in enumerate(args):
+                    index.setdefault((i, a), []).append(args)
+        return index
 
     def __contains__(self, fact: Fact) -> bool:
         return fact.args in self._by_pred.get(fact.predicate, ())
@@ -54,14 +69,15 @@ class FactIndex:
         return self._by_pred.get(predicate, {}).keys()
 
     def match(self, predicate: str, pattern: tuple[str | None, ...]) -> Iterable[tuple[str, ...]]:
-        best: list[tuple[str, ...]] | None = None
         bound = [(i, a) for i, a in enumerate(pattern) if a is not None]
-        for i, a in bound:
-            cand = self._by_pos.get((predicate, i, a), [])
+        if not bound:
+            return list(self._by_pred.get(predicate, {}))
+        index = self._positions(predicate)
+        best: list[tuple[str, ...]] | None = None
+        for key in bound:
+            cand = index.get(key, [])
             if best is None or len(cand) < len(best):
                 best = cand
-        if best is None:
-            return list(self._by_pred.get(predicate, {}))
         if len(bound) == 1:  # every row of the position's list has that argument there
             return list(best)
         return [r for r in best if all(r[i] == a for i, a in bound)]
