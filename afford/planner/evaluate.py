@@ -18,11 +18,15 @@ Support = tuple[Fact, ...]
 
 
 class FactIndex:
-    """An insertion-ordered set of facts indexed by predicate and by argument position."""
+    """An insertion-ordered set of facts indexed by predicate and by argument position.
+
+    A predicate's position index is built when a join first asks it for a bound argument, and
+    kept up to date after: most indexes (a plan check's or a proof's state per step) are only
+    asked whether they hold a fact."""
 
     def __init__(self, facts: Iterable[Fact] = ()):
         self._by_pred: dict[str, dict[tuple[str, ...], None]] = {}
-        self._by_pos: dict[tuple[str, int, str], list[tuple[str, ...]]] = {}
+        self._by_pos: dict[str, dict[tuple[int, str], list[tuple[str, ...]]]] = {}
         for fact in facts:
             self.add(fact)
 
@@ -31,9 +35,20 @@ class FactIndex:
         if fact.args in rows:
             return False
         rows[fact.args] = None
-        for i, a in enumerate(fact.args):
-            self._by_pos.setdefault((fact.predicate, i, a), []).append(fact.args)
+        index = self._by_pos.get(fact.predicate)
+        if index is not None:
+            for i, a in enumerate(fact.args):
+                index.setdefault((i, a), []).append(fact.args)
         return True
+
+    def _positions(self, predicate: str) -> dict[tuple[int, str], list[tuple[str, ...]]]:
+        index = self._by_pos.get(predicate)
+        if index is None:
+            index = self._by_pos[predicate] = {}
+            for args in self._by_pred.get(predicate, ()):  # in insertion order, as add appends
+                for i, a in enumerate(args):
+                    index.setdefault((i, a), []).append(args)
+        return index
 
     def __contains__(self, fact: Fact) -> bool:
         return fact.args in self._by_pred.get(fact.predicate, ())
@@ -54,15 +69,18 @@ class FactIndex:
         return self._by_pred.get(predicate, {}).keys()
 
     def match(self, predicate: str, pattern: tuple[str | None, ...]) -> Iterable[tuple[str, ...]]:
-        best: list[tuple[str, ...]] | None = None
-        for i, a in enumerate(pattern):
-            if a is not None:
-                cand = self._by_pos.get((predicate, i, a), [])
-                if best is None or len(cand) < len(best):
-                    best = cand
-        if best is None:
+        bound = [(i, a) for i, a in enumerate(pattern) if a is not None]
+        if not bound:
             return list(self._by_pred.get(predicate, {}))
-        return [r for r in best if all(p is None or p == v for p, v in zip(pattern, r, strict=True))]
+        index = self._positions(predicate)
+        best: list[tuple[str, ...]] | None = None
+        for key in bound:
+            cand = index.get(key, [])
+            if best is None or len(cand) < len(best):
+                best = cand
+        if len(bound) == 1:  # every row of the position's list has that argument there
+            return list(best)
+        return [r for r in best if all(r[i] == a for i, a in bound)]
 
 
 class FactView:
@@ -231,50 +249,97 @@ class Evaluator:
             raise TypeError(f"unexpected formula {f!r}")
 
     def _and(self, parts, i: int, b: Binding, sup: Support) -> Iterator[tuple[Binding, Support]]:
-        if i == len(parts):
+        # a run of atoms that are ground under ``b`` (most of a join's later parts) is checked
+        # here in a loop, not through a generator each: the same checks, in the same order
+        n = len(parts)
+        while i < n:
+            part = parts[i]
+            if type(part) is not Atom:
+                break
+            pred = part.predicate
+            if pred in self.domain.axioms:
+                break
+            args = tuple([b.get(a, a) for a in part.args])
+            if any([a.startswith("?") for a in args]):
+                break
+            if pred.startswith(TYPE_PREFIX):
+                typ = pred[len(TYPE_PREFIX) :]
+                t = self.object_types.get(args[0])
+                if t is None or not (typ == "object" or self.domain.is_subtype(t, typ)):
+                    return
+            else:
+                found = self._ground(pred, args)
+                if found is None:
+                    return
+                sup = sup + found
+            i += 1
+        if i == n:
             yield b, sup
             return
         for b2, s2 in self._solve(parts[i], b):
             yield from self._and(parts, i + 1, b2, sup + s2)
 
+    def _ground(self, pred: str, args: tuple[str, ...]) -> Support | None:
+        """The support of a ground non-derived atom, or None if it is false (the oracle is asked
+        about it first when it may certify it)."""
+        fact = Fact(pred, args)
+        for layer in self.layers:
+            if fact in layer:
+                return (fact,)
+        if pred in self.optimistic and (
+            self.relaxed or (self.optimistic_args is not None and any(map(self.optimistic_args, args)))
+        ):
+            return ()
+        if self.oracle is not None and pred in self.oracle_predicates and fact not in self._asked:
+            self._asked.add(fact)
+            self.oracle(fact)
+            if self.contains(fact):
+                return (fact,)
+        return None
+
     def _atom(self, atom: Atom, b: Binding) -> Iterator[tuple[Binding, Support]]:
-        args = tuple(b.get(a, a) for a in atom.args)
-        pattern = tuple(None if is_var(a) else a for a in args)
+        # the hottest function of a solve's plan checks, closures and proofs: plain loops and
+        # str.startswith inline instead of generator expressions and is_var calls (same order)
+        args = tuple([b.get(a, a) for a in atom.args])
         pred = atom.predicate
         if pred.startswith(TYPE_PREFIX):
             typ = pred[len(TYPE_PREFIX) :]
             (arg,) = args
-            if pattern[0] is not None:
+            if not arg.startswith("?"):
                 t = self.object_types.get(arg)
                 if t is not None and (typ == "object" or self.domain.is_subtype(t, typ)):
                     yield b, ()
+            elif typ == "object":
+                for obj in self.object_types:
+                    yield {**b, arg: obj}, ()
             else:
                 for obj, t in self.object_types.items():
-                    if typ == "object" or self.domain.is_subtype(t, typ):
+                    if self.domain.is_subtype(t, typ):
                         yield {**b, arg: obj}, ()
             return
         if pred in self.domain.axioms:
-            yield from self._derived(atom, args, pattern, b)
+            yield from self._derived(atom, args, tuple([None if a.startswith("?") else a for a in args]), b)
             return
-        ground = None not in pattern
+        ground = True
+        for a in args:
+            if a.startswith("?"):
+                ground = False
+                break
         if ground:
-            fact = Fact(pred, args)  # type: ignore[arg-type]
-            if self.contains(fact):
-                yield b, (fact,)
-                return
-            if pred in self.optimistic and (
-                self.relaxed or (self.optimistic_args is not None and any(map(self.optimistic_args, args)))
-            ):
-                yield b, ()
-                return
-            if self.oracle is not None and pred in self.oracle_predicates and fact not in self._asked:
-                self._asked.add(fact)
-                self.oracle(fact)
-                if self.contains(fact):
-                    yield b, (fact,)
+            found = self._ground(pred, args)
+            if found is not None:
+                yield b, found
+            return
+        pattern = tuple([None if a.startswith("?") else a for a in args])
+        layers = self.layers
+        if len(layers) == 1:  # no duplicates to skip
+            for row in layers[0].match(pred, pattern):
+                b2 = _unify(args, row, b)
+                if b2 is not None:
+                    yield b2, (Fact(pred, row),)
             return
         seen: set = set()
-        for layer in self.layers:
+        for layer in layers:
             for row in layer.match(pred, pattern):
                 if row in seen:
                     continue
@@ -310,7 +375,7 @@ class Evaluator:
 def _unify(args: tuple[str, ...], row: tuple[str, ...], b: Binding) -> Binding | None:
     out = b
     for a, v in zip(args, row, strict=True):
-        if is_var(a):
+        if a.startswith("?"):
             cur = out.get(a)
             if cur is None:
                 if out is b:
