@@ -111,6 +111,10 @@ class GenericModel:
     mode: float = DEFAULT_MODE  # mean-shift kernel (x each type's Scott factor); 0: none
     mode_selection: Mapping[str, object] | None = None  # how `mode` was chosen (select_options)
     own: float = 0.0  # > 0: the last type is the queried object's own trials, this share of weight (adapted)
+    feature_scale: np.ndarray | None = None
+    """Each feature's spread the weights' distances divide by; None: over `type_features`. An
+    adapted model keeps its prior's, so adding the object's own row does not move the training
+    types' weights (see :func:`adapted`)."""
 
     def __post_init__(self):
         if self.frame not in FRAMES:
@@ -141,6 +145,8 @@ class GenericModel:
         return int(sum(self.budget.values()))
 
     def _scale(self) -> np.ndarray:
+        if self.feature_scale is not None:
+            return np.asarray(self.feature_scale, dtype=float)
         s = self.type_features.std(axis=0)
         return np.where(s > 1e-9, s, 1.0)
 
@@ -390,14 +396,19 @@ OWN = "(own trials)"  # the adapted model's name for the queried object's own tr
 
 
 def adapted(model: GenericModel, features: np.ndarray, successes: np.ndarray, *,
-            prior: float = ADAPT_PRIOR, trials: int = 0) -> GenericModel:
+            prior: float = ADAPT_PRIOR, trials: int = 0, rescale: bool = False) -> GenericModel:
     """The generic model adapted to one object from counted trials on it: their successes
     (`successes`, in the action space's parameters, from `trials` trials, e.g. a Collection's)
     become one more type of the mixture, with the object's perceived `features`, weighted s / (s + prior) whatever the
     feature distances (the generic model as a prior, the object's own landings as the evidence:
     its own topple direction, which perception does not show). The trials are added to the budget
     ("adapt"). With no success the model is returned as it is, but for the budget. In memory only:
-    it serves the object it was adapted to."""
+    it serves the object it was adapted to.
+
+    The training types' weights among themselves are the prior's: the features' spread their
+    distances divide by stays the training types' (`feature_scale`). `rescale=True` is the model
+    before 2026-12-20, whose spread was recomputed with the object's own row among the types'
+    (so one more row, the queried object's, reshaped the prior it was supposed to keep)."""
     successes = np.asarray(successes, dtype=float).reshape(-1, model.space.dimension)
     budget = {**dict(model.budget), "adapt": int(trials)}
     if successes.shape[0] == 0:
@@ -410,7 +421,8 @@ def adapted(model: GenericModel, features: np.ndarray, successes: np.ndarray, *,
                    type_features=np.r_[model.type_features, np.asarray(features, dtype=float)[None]],
                    params=np.r_[model.params, own],
                    type_index=np.r_[model.type_index, np.full(own.shape[0], len(model.types), dtype=np.int64)],
-                   budget=budget, own=s / (s + float(prior)))
+                   budget=budget, own=s / (s + float(prior)),
+                   feature_scale=None if rescale else model._scale())
 
 
 def leave_one_out(types: Sequence[str]) -> list[tuple[str, tuple[str, ...]]]:

@@ -477,11 +477,15 @@ def learn_generic(
     world: WorldConfig | None = None,
     on_attempt: Callable[[], None] | None = None,
     collections: dict | None = None,
+    drop_heights: str = DEFAULT_DROP_HEIGHTS,
 ) -> dict:
     """Fit one generic model per action over `types` (afford.affordances.generic) and save them
-    in `out`/generic/ (None: do not save). Its budget is every training type's collection
-    attempts. `collections` ((type, action) -> Collection) reuses data already collected."""
-    from afford.affordances.collection import collect
+    in `out`/generic/ (None: do not save). `collections` ((type, action) -> Collection) reuses
+    data already collected; a type missing there is collected as `learn_models` collects it (the
+    drop at `drop_heights`). Its budget is every trial behind its training data: the types'
+    collection attempts ("collection") and the height probes that chose their drop heights
+    ("heights", probe_budget: ~200 trials a probed type), reused collections' included."""
+    from afford.affordances.collection import collect, collection_part, probe_budget
     from afford.affordances.generic import fit_generic, perceived_features, save_generic
 
     world = world or WorldConfig()
@@ -490,15 +494,19 @@ def learn_generic(
     features = {t: perceived_features(perceived_type(catalogue, t, world)) for t in types}
     models = {}
     for action in actions:
-        per_type, spent = {}, 0
+        per_type, spent = {}, {"collection": 0}
         for t in types:
             data = (collections or {}).get((t, action))
             if data is None:
                 data = collect(catalogue, t, action, attempts, seed=seed, world=world,
-                               on_attempt=on_attempt)
+                               on_attempt=on_attempt, enough=DEFAULT_ENOUGH,
+                               part=collection_part(action, drop_heights, catalogue=catalogue,
+                                                    object_type=t, seed=seed, world=world))
             per_type[t] = (features[t], data.successes())
-            spent += data.attempts
-        model = fit_generic(action, per_type, seed=seed, budget={"collection": spent})
+            spent["collection"] += data.attempts
+            for key, n in probe_budget(data).items():
+                spent[key] = spent.get(key, 0) + n
+        model = fit_generic(action, per_type, seed=seed, budget=spent)
         if out is not None:
             save_generic(model, out)
         models[action] = model

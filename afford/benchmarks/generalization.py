@@ -42,6 +42,7 @@ from pathlib import Path
 
 import numpy as np
 
+from afford.actions.drop import HEIGHT_SPANS
 from afford.affordances.generic import (
     MODE_CANDIDATES,
     OLD_OPTIONS,
@@ -53,6 +54,7 @@ from afford.affordances.generic import (
 from afford.affordances.generic_selection import GENERIC_BATCH, run_stage
 from afford.affordances.learning import (
     DEFAULT_ATTEMPTS,
+    DEFAULT_DROP_HEIGHTS,
     DEFAULT_ENOUGH,
     DEFAULT_SELECT_TRIALS,
     perceived_type,
@@ -105,6 +107,15 @@ class Training:
     features: np.ndarray
     successes: np.ndarray
     attempts: int
+    heights: int = 0  # the trials of the height probe that chose the drop's heights (0: none ran)
+
+
+def training_budget(training: Sequence[Training], action: str, leave_out: str | None = None) -> dict:
+    """The interactions behind a generic `action` model over `training` (without `leave_out`):
+    the collections' attempts and, when any ran, their height probes' trials."""
+    mine = [t for t in training if t.action == action and t.object_type != leave_out]
+    heights = sum(t.heights for t in mine)
+    return {"collection": sum(t.attempts for t in mine), **({"heights": heights} if heights else {})}
 
 
 def unseen_catalogue(indices: Sequence[int] = UNSEEN_INDICES) -> Catalogue:
@@ -112,47 +123,64 @@ def unseen_catalogue(indices: Sequence[int] = UNSEEN_INDICES) -> Catalogue:
     return with_objects(load_catalogue(), unseen_types(indices))
 
 
+def type_collection(catalogue: Catalogue, object_type: str, action: str, *, seed: int, world: WorldConfig,
+                    drop_heights: str = DEFAULT_DROP_HEIGHTS, attempts: int = DEFAULT_ATTEMPTS):
+    """`object_type`'s collection for `action` exactly as `afford learn` makes it by default: the
+    drop's hand heights from `collection_part(action, drop_heights)` ("chosen": the counted
+    height probe, in the collection's proposal; "object": the first passes' span, no probe)."""
+    from afford.affordances.collection import collect, collection_part
+
+    return collect(catalogue, object_type, action, attempts, seed=seed, world=world, enough=DEFAULT_ENOUGH,
+                   part=collection_part(action, drop_heights, catalogue=catalogue, object_type=object_type,
+                                        seed=seed, world=world))
+
+
 def _collect_type(args) -> list[Training]:
-    object_type, actions, seed = args
-    from afford.affordances.collection import collect
+    object_type, actions, seed, drop_heights = args
+    from afford.affordances.collection import probe_budget
 
     catalogue, world = load_catalogue(), WorldConfig()
     features = perceived_features(perceived_type(catalogue, object_type, world))
     out = []
     for action in actions:
-        data = collect(catalogue, object_type, action, DEFAULT_ATTEMPTS, seed=seed, world=world,
-                       enough=DEFAULT_ENOUGH)
-        out.append(Training(object_type, action, features, data.successes(), data.attempts))
+        data = type_collection(catalogue, object_type, action, seed=seed, world=world,
+                               drop_heights=drop_heights)
+        out.append(Training(object_type, action, features, data.successes(), data.attempts,
+                            probe_budget(data).get("heights", 0)))
     return out
 
 
-def _cache_path(cache: Path, object_type: str, action: str, seed: int) -> Path:
-    return cache / f"{object_type}.{action}.seed{seed}.npz"
+def _cache_path(cache: Path, object_type: str, action: str, seed: int, drop_heights: str) -> Path:
+    """The heights are in the name: a cache made at other heights (the runs before 2026-12-20
+    wrote TYPE.ACTION.seedS.npz at "object") is never read for these."""
+    heights = f".{drop_heights}" if action == "drop" else ""
+    return cache / f"{object_type}.{action}{heights}.seed{seed}.npz"
 
 
 def training_data(types: Sequence[str], actions: Sequence[str], *, seed: int, pool,
-                  cache: Path | None = None) -> list[Training]:
-    """Every catalogue type's training data, as `afford learn` collects it by default except for
-    the drop's release heights: the collection's own "object" span, without the height probe
-    (`learning.DEFAULT_DROP_HEIGHTS`; of the catalogue only the tall box's probe chooses another
-    band, so its rows here are not the shipped model's). `cache`
-    (a folder) keeps it between runs: delete it whenever the collection code changes."""
+                  cache: Path | None = None, drop_heights: str = DEFAULT_DROP_HEIGHTS) -> list[Training]:
+    """Every catalogue type's training data, as `afford learn` collects it by default
+    (:func:`type_collection`: the drop at `drop_heights`, the shipped "chosen" by default, its
+    probe's trials counted in `Training.heights`). `cache` (a folder) keeps it between runs:
+    delete it whenever the collection code changes."""
     found: dict[tuple[str, str], Training] = {}
     if cache is not None:
         for t in types:
             for a in actions:
-                p = _cache_path(cache, t, a, seed)
+                p = _cache_path(cache, t, a, seed, drop_heights)
                 if p.is_file():
                     with np.load(p, allow_pickle=False) as z:
-                        found[(t, a)] = Training(t, a, z["features"], z["successes"], int(z["attempts"]))
+                        found[(t, a)] = Training(t, a, z["features"], z["successes"], int(z["attempts"]),
+                                                 int(z["heights"]))
     todo = [t for t in types if any((t, a) not in found for a in actions)]
-    for result in pool.map(_collect_type, [(t, tuple(actions), seed) for t in todo]):
+    for result in pool.map(_collect_type, [(t, tuple(actions), seed, drop_heights) for t in todo]):
         for tr in result:
             found[(tr.object_type, tr.action)] = tr
             if cache is not None:
                 cache.mkdir(parents=True, exist_ok=True)
-                np.savez(_cache_path(cache, tr.object_type, tr.action, seed), features=tr.features,
-                         successes=tr.successes, attempts=tr.attempts)
+                np.savez(_cache_path(cache, tr.object_type, tr.action, seed, drop_heights),
+                         features=tr.features, successes=tr.successes, attempts=tr.attempts,
+                         heights=tr.heights)
     return [found[(t, a)] for t in types for a in actions]
 
 
@@ -161,8 +189,7 @@ def generic_models(training: Sequence[Training], action: str, *, seed: int,
     """variant name -> the generic `action` model fitted on `training` (without `leave_out`)."""
     per_type = {t.object_type: (t.features, t.successes) for t in training
                 if t.action == action and t.object_type != leave_out}
-    budget = {"collection": sum(t.attempts for t in training
-                                if t.action == action and t.object_type != leave_out)}
+    budget = training_budget(training, action, leave_out)
     return {v: fit_generic(action, per_type, seed=seed, budget=budget, **VARIANTS[v]) for v in variants}
 
 
@@ -175,8 +202,7 @@ def selected_model(training: Sequence[Training], action: str, *, seed: int, pool
     never trained on nor validated on."""
     per_type = {t.object_type: (t.features, t.successes) for t in training
                 if t.action == action and t.object_type != leave_out}
-    budget = None if base is not None else {
-        "collection": sum(t.attempts for t in training if t.action == action and t.object_type != leave_out)}
+    budget = None if base is not None else training_budget(training, action, leave_out)
     return run_stage(action, per_type, seed=seed, trials=trials, stage=stage, base=base, budget=budget,
                      batch=batch, mapper=pool.map)
 
@@ -211,7 +237,8 @@ def budget_samplers(catalogue, object_type: str, action: str, prior, *, budgets:
       as `afford learn` collects, at the "object" release heights with no height probe (a
       resting landing is a success relative to where it came to
       rest: the object's own topple offset), which join the mixture as one more type
-      (afford.affordances.generic.adapted);
+      (afford.affordances.generic.adapted); `generic-adapt{k}-rescaled` is the same with the
+      features' spread recomputed with the object's row (the model before 2026-12-20);
     - `own{k}`: the same mixture over those k attempts alone (no prior): the per-type density at
       budget k, with the generic model's sharpening and kernels;
     - `learned{k}`: the per-type pipeline on those k attempts with one validation trial per
@@ -232,8 +259,10 @@ def budget_samplers(catalogue, object_type: str, action: str, prior, *, budgets:
     full = collect(catalogue, object_type, action, max(budgets), seed=seed, world=world)
     for k in budgets:
         data = full.prefix(k)  # a collection stopped at k attempts is the first k of a longer one
-        model = adapted(prior, features, data.successes(), trials=data.attempts)
-        out[f"generic-adapt{k}"] = (GenericSampler({}, world, generic={action: model}, batch=batch), model)
+        for suffix, rescale in (("", False), ("-rescaled", True)):
+            model = adapted(prior, features, data.successes(), trials=data.attempts, rescale=rescale)
+            out[f"generic-adapt{k}{suffix}"] = (GenericSampler({}, world, generic={action: model}, batch=batch),
+                                                model)
         try:
             own = fit_generic(action, {object_type: (features, data.successes())}, seed=seed,
                               budget={"collection": data.attempts})
@@ -252,14 +281,15 @@ def budget_samplers(catalogue, object_type: str, action: str, prior, *, budgets:
 def measure_cell(split: str, object_type: str, action: str, generic: Mapping[str, object], *,
                  trials: int, seed: int, indices: Sequence[int] = UNSEEN_INDICES,
                  attempts: int = DEFAULT_ATTEMPTS, select_trials: int = DEFAULT_SELECT_TRIALS,
-                 baselines: bool = True, batch: int = GENERIC_BATCH, budgets: Sequence[int] = ()) -> list[dict]:
+                 baselines: bool = True, batch: int = GENERIC_BATCH, budgets: Sequence[int] = (),
+                 drop_heights: str = DEFAULT_DROP_HEIGHTS) -> list[dict]:
     """One row per sampler: held-out success of `object_type` at `action` for hand, careful, the
-    per-type model learned on it (the default budget unless `attempts` / `select_trials` say),
+    per-type model learned on it (the default budget unless `attempts` / `select_trials` say; its
+    collection as `afford learn` makes it, :func:`type_collection` at `drop_heights`),
     each generic model in `generic` (`baselines` False: the generic models only, no learning) and,
     for each k of `budgets`, the generic model adapted by k trials on the object and the per-type
     model of k attempts (budget_samplers; the prior is `generic["generic"]`)."""
     from afford.affordances.careful import CarefulSampler
-    from afford.affordances.collection import collect
     from afford.affordances.evaluation import held_out_success
     from afford.affordances.hand import HandSampler
     from afford.affordances.learned import GenericSampler, LearnedSampler
@@ -269,10 +299,10 @@ def measure_cell(split: str, object_type: str, action: str, generic: Mapping[str
     world = WorldConfig()
     samplers, data, model = {}, None, None
     if baselines:
-        data = collect(catalogue, object_type, action, attempts, seed=seed, world=world,
-                       enough=DEFAULT_ENOUGH)
+        data = type_collection(catalogue, object_type, action, seed=seed, world=world,
+                               drop_heights=drop_heights, attempts=attempts)
         model = learn_model(catalogue, object_type, action, attempts=attempts, seed=seed, world=world,
-                            select_trials=select_trials, collection=data)
+                            select_trials=select_trials, collection=data, drop_heights=drop_heights)
         samplers = {"hand": HandSampler(world), "careful": CarefulSampler(world),
                     "learned": LearnedSampler({(object_type, action): model}, world)}
     for name, g in generic.items():
@@ -421,7 +451,7 @@ def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: 
         unseen: Sequence[int] = UNSEEN_INDICES, variants: Sequence[str] = DEFAULT_VARIANTS,
         cache: Path | None = None, baselines: bool = True, select_trials: int = 0,
         mode_trials: int = 0, batch: int = GENERIC_BATCH, budgets: Sequence[int] = (),
-        echo=None) -> list[dict]:
+        drop_heights: str = DEFAULT_DROP_HEIGHTS, echo=None) -> list[dict]:
     """Measure every cell (see the module's doc) and write the CSVs in `out`; returns the rows.
     `types` restricts both splits to those names (unseen ones are random_NNN of `unseen`).
     `select_trials` > 0 adds the SELECTED model (its options chosen by leave-one-type-out on its
@@ -441,7 +471,7 @@ def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: 
     method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
     rows: list[dict] = []
     kwargs = dict(trials=trials, seed=seed, indices=tuple(unseen), baselines=baselines, batch=batch,
-                  budgets=tuple(budgets))
+                  budgets=tuple(budgets), drop_heights=drop_heights)
     chosen: list[dict] = []
 
     def with_selected(models: dict, split: str, action: str, leave_out: str | None) -> dict:
@@ -463,7 +493,8 @@ def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: 
         return models
 
     with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context(method)) as pool:
-        training = training_data(train_types, actions, seed=seed, pool=pool, cache=cache)
+        training = training_data(train_types, actions, seed=seed, pool=pool, cache=cache,
+                                 drop_heights=drop_heights)
         tasks = []
         if "unseen" in splits:
             for action in actions:
@@ -515,6 +546,9 @@ def main(argv=None) -> int:
     ap.add_argument("--budgets", default="",
                     help="comma-separated k: also measure generic-adapt{k} (the generic model adapted by "
                          "k counted trials on the object) and learned{k} (the per-type model of k attempts)")
+    ap.add_argument("--drop-heights", default=DEFAULT_DROP_HEIGHTS, choices=HEIGHT_SPANS,
+                    help="the drop collections' hand heights, training and per-type (chosen: as `afford "
+                         "learn` ships, with its counted height probe; object: the runs before 2026-12-20)")
     ap.add_argument("--generic-batch", type=int, default=GENERIC_BATCH,
                     help="draws per generic resample call (16: the runs before 2026-12-20)")
     ap.add_argument("--generic-only", action="store_true",
@@ -539,7 +573,7 @@ def main(argv=None) -> int:
                splits=tuple(a.splits.split(",")), types=a.types.split(",") if a.types else None,
                unseen=UNSEEN_INDICES[: a.unseen], variants=tuple(a.variants.split(",")), cache=a.cache,
                baselines=not a.generic_only, select_trials=a.select_trials, mode_trials=a.mode_trials,
-               batch=a.generic_batch, budgets=tuple(int(k) for k in a.budgets.split(",") if k.strip()),
+               batch=a.generic_batch, drop_heights=a.drop_heights, budgets=tuple(int(k) for k in a.budgets.split(",") if k.strip()),
                echo=lambda line: print(line, flush=True))
     print(type_table(rows))
     print()

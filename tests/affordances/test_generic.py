@@ -336,3 +336,38 @@ def test_an_adapted_model_leans_on_the_objects_own_successes_as_they_accumulate(
     assert none.types == prior.types and none.budget["adapt"] == 10
     assert np.array_equal(none.sample(f, 20, rng=np.random.default_rng(2)),
                           prior.sample(f, 20, rng=np.random.default_rng(2)))
+
+
+def test_adapting_keeps_the_priors_weights_among_the_training_types():
+    # the object's own row must not reshape the prior: its training types keep their relative
+    # weights (the features' spread is the training types'); rescale=True is the model before
+    prior = _model(feature_bandwidth=0.5, concentration=0.0)
+    f = perceived_features(_obj(half=(0.5, 0.3, 0.3), pivot=(0.1, 0.0, 0.0)))  # far from both
+    own = np.random.default_rng(3).normal(size=(10, 4)) * 0.01 + [-0.5, 0.1, 0, 0.8]
+    kept = generic.adapted(prior, f, own, trials=20)
+    old = generic.adapted(prior, f, own, trials=20, rescale=True)
+    w = kept.weights(f)
+    assert w[-1] == pytest.approx(10 / 15)
+    assert np.allclose(w[:-1] / w[:-1].sum(), prior.weights(f))
+    assert np.allclose(kept._scale(), prior._scale())
+    wo = old.weights(f)
+    assert not np.allclose(wo[:-1] / wo[:-1].sum(), prior.weights(f), atol=1e-3)
+
+
+def test_learn_generic_counts_the_height_probes_of_the_collections_it_reuses():
+    from afford.affordances.collection import Collection
+    from afford.affordances.learning import learn_generic
+    from afford.config import WorldConfig, load_catalogue
+
+    rng = np.random.default_rng(0)
+
+    def data(t, n, probe):
+        params = rng.normal(size=(n, 4)) * 0.01 + [-0.5, 0, 0, 0.8]
+        proposal = {"height_probe": {"trials": probe}} if probe else {}
+        return Collection(t, "drop", params, np.ones(n, dtype=bool), proposal)
+
+    collections = {("cube", "drop"): data("cube", 30, 0), ("tallbox", "drop"): data("tallbox", 40, 200)}
+    models = learn_generic(load_catalogue(), None, types=["cube", "tallbox"], actions=["drop"],
+                           world=WorldConfig(), collections=collections)
+    assert models["drop"].budget == {"collection": 70, "heights": 200}
+    assert models["drop"].interactions == 270

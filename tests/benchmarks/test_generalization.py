@@ -1,3 +1,5 @@
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -111,10 +113,46 @@ def test_budget_rows_spend_k_interactions_on_the_object_and_the_adapted_one_keep
     rows = measure_cell("unseen", name, "drop", models, baselines=False, trials=3, seed=0,
                         indices=gen.UNSEEN_INDICES[:1], budgets=(8,))
     got = {r["sampler"]: r for r in rows}
-    assert list(got) == ["generic", "generic-adapt8", "own8", "learned8"]
+    assert list(got) == ["generic", "generic-adapt8", "generic-adapt8-rescaled", "own8", "learned8"]
     prior = models["generic"].interactions
     assert got["generic-adapt8"]["interactions"] == prior + 8 and got["own8"]["interactions"] == 8
     assert int(got["learned8"]["interactions"]) >= 8 and all(r["trials"] == 3 for r in rows)
     again = measure_cell("unseen", name, "drop", models, baselines=False, trials=3, seed=0,
                          indices=gen.UNSEEN_INDICES[:1], budgets=(8,))
     assert again == rows
+
+
+def test_the_training_budget_counts_the_height_probes_and_the_cache_keeps_them(tmp_path):
+    probed = [dataclasses.replace(t, heights=200 * (t.object_type == "plank")) for t in _training()]
+    assert gen.training_budget(probed, "drop") == {"collection": 303, "heights": 200}
+    assert gen.training_budget(probed, "drop", leave_out="plank") == {"collection": 202}
+    models = generic_models(probed, "drop", seed=0, variants=("generic",))
+    assert models["generic"].interactions == 503
+
+    class Pool:  # what the workers would return, without collecting
+        calls = 0  # types collected
+
+        def map(self, fn, args):
+            args = list(args)
+            Pool.calls += len(args)
+            return [[t for t in probed if t.object_type == a[0]] for a in args]
+
+    types = [t.object_type for t in probed]
+    first = gen.training_data(types, ("drop",), seed=0, pool=Pool(), cache=tmp_path)
+    again = gen.training_data(types, ("drop",), seed=0, pool=Pool(), cache=tmp_path)
+    assert Pool.calls == 3 and [t.heights for t in again] == [t.heights for t in first] == [0, 200, 0]
+    # a cache made at other heights is another file: never read for the shipped ones
+    assert gen._cache_path(tmp_path, "cube", "drop", 0, "chosen") != gen._cache_path(tmp_path, "cube", "drop", 0, "object")
+    gen.training_data(types, ("drop",), seed=0, pool=Pool(), cache=tmp_path, drop_heights="object")
+    assert Pool.calls == 6
+
+
+def test_the_benchmarks_collections_are_the_shipped_ones_with_their_height_probe():
+    from afford.affordances.collection import probe_budget
+    from afford.config import WorldConfig, load_catalogue
+
+    data = gen.type_collection(load_catalogue(), "cube", "drop", seed=0, world=WorldConfig(), attempts=3)
+    assert probe_budget(data) == {"heights": 200} and data.attempts <= 3
+    old = gen.type_collection(load_catalogue(), "cube", "drop", seed=0, world=WorldConfig(), attempts=3,
+                              drop_heights="object")
+    assert probe_budget(old) == {}
