@@ -67,6 +67,7 @@ log = logging.getLogger(__name__)
 
 ACTIONS = ("drop", "pickup")
 SPLITS = ("unseen", "leave-one-out")
+EXTRA_SPLITS = ("twin",)  # measured only when named in --splits (see measure_twin)
 BASELINES = ("hand", "careful", "learned")
 VARIANTS: dict[str, dict] = {
     "generic": {},  # the shipped defaults (afford.affordances.generic)
@@ -94,7 +95,7 @@ the selected ones, with --select-trials): what `afford learn --generic --generic
 ships."""
 DEFAULT_VARIANTS = ("generic", "generic-plain")
 FIELDS = ("split", "object_type", "action", "sampler", "successes", "trials", "rate", "low", "high",
-          "collection_successes", "attempts", "interactions", "training_types")
+          "collection_successes", "attempts", "interactions", "training_types", "feature_gap")
 
 
 @dataclass(frozen=True)
@@ -278,6 +279,79 @@ def budget_samplers(catalogue, object_type: str, action: str, prior, *, budgets:
     return out
 
 
+TWIN = "-r180"
+"""The suffix of an unseen object's twin: the same mesh turned 180 degrees about the vertical
+(:func:`twin_type`)."""
+
+
+def twin_type(index: int):
+    """random_urdfs/`index` as the unseen set has it, turned 180 degrees about the vertical
+    through its box centre (ObjectType.upright): the same physics, rotated. Its box, shape and
+    pivot (at the box centre) are the original's, so perception cannot tell the two apart: every
+    perception-conditioned sampler draws alike for both, while a mesh that topples its own way
+    topples the other way in the object's frame."""
+    import math
+
+    from afford.config import ObjectType
+    from afford.sim.random_objects import unseen_type
+
+    base = unseen_type(index).model_dump(exclude={"size"})
+    return ObjectType(**{**base, "upright": (0.0, 0.0, math.pi)})
+
+
+def twin_catalogue(indices: Sequence[int]) -> Catalogue:
+    """The unseen catalogue of `indices` plus each one's twin (named random_NNN-r180)."""
+    return with_objects(unseen_catalogue(indices),
+                        {random_urdf_name(i) + TWIN: twin_type(i) for i in indices})
+
+
+def measure_twin(index: int, generic: Mapping[str, object], *, trials: int, seed: int, attempts: int = 50,
+                 batch: int = GENERIC_BATCH) -> list[dict]:
+    """Rows (split "twin") bounding what a sampler blind to the mesh can do on unseen object
+    `index` (A) and its twin A' (:func:`twin_type`): `own{k}` (the mixture over k attempts at the
+    object itself, budget_samplers' own{k}) on A and on A', and `own{k}-twin`: the other one's
+    on each (A's model on A', A''s on A), plus the generic model on both (the same features: the
+    same draws). Why: any sampler conditioned on perception gives A and A' the same
+    distribution of object-frame draws, so its mean success over the pair is at most half the
+    best of q_A + q_A' at one draw; where the own models fail on the twin (disjoint success
+    regions), that is about half what knowing the mesh gives."""
+    from afford.affordances.collection import collect
+    from afford.affordances.evaluation import held_out_success
+    from afford.affordances.learned import GenericSampler
+    from afford.affordances.model import ModelError
+
+    catalogue, world = twin_catalogue((index,)), WorldConfig()
+    names = (random_urdf_name(index), random_urdf_name(index) + TWIN)
+    features = {n: perceived_features(perceived_type(catalogue, n, world)) for n in names}
+    own = {}
+    for n in names:
+        data = collect(catalogue, n, "drop", attempts, seed=seed, world=world)
+        try:
+            own[n] = fit_generic("drop", {n: (features[n], data.successes())}, seed=seed,
+                                 budget={"collection": data.attempts})
+        except ModelError:
+            own[n] = None
+    rows = []
+    for n, other in (names, names[::-1]):
+        samplers = {f"own{attempts}": own[n], f"own{attempts}-twin": own[other], "generic": generic["generic"]}
+        for name, model in samplers.items():
+            sampler = GenericSampler({}, world, generic={"drop": model} if model is not None else {}, batch=batch)
+            r = held_out_success(sampler, catalogue, n, "drop", trials=trials, seed=seed, world=world)
+            lo, hi = wilson_interval(r.successes, r.trials)
+            rows.append({"split": "twin", "object_type": n, "action": "drop", "sampler": name,
+                         "successes": r.successes, "trials": r.trials, "rate": f"{r.rate:.3f}",
+                         "low": f"{lo:.3f}", "high": f"{hi:.3f}", "collection_successes": "",
+                         "attempts": "", "interactions": model.interactions if model is not None else "",
+                         "training_types": len(model.types) if model is not None else "",
+                         "feature_gap": f"{float(np.max(np.abs(features[n] - features[other]))):.2e}"})
+    return rows
+
+
+def _twin(args) -> list[dict]:
+    index, generic, kwargs = args
+    return measure_twin(index, generic, **kwargs)
+
+
 def measure_cell(split: str, object_type: str, action: str, generic: Mapping[str, object], *,
                  trials: int, seed: int, indices: Sequence[int] = UNSEEN_INDICES,
                  attempts: int = DEFAULT_ATTEMPTS, select_trials: int = DEFAULT_SELECT_TRIALS,
@@ -451,7 +525,7 @@ def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: 
         unseen: Sequence[int] = UNSEEN_INDICES, variants: Sequence[str] = DEFAULT_VARIANTS,
         cache: Path | None = None, baselines: bool = True, select_trials: int = 0,
         mode_trials: int = 0, batch: int = GENERIC_BATCH, budgets: Sequence[int] = (),
-        drop_heights: str = DEFAULT_DROP_HEIGHTS, echo=None) -> list[dict]:
+        drop_heights: str = DEFAULT_DROP_HEIGHTS, twin_attempts: int = 50, echo=None) -> list[dict]:
     """Measure every cell (see the module's doc) and write the CSVs in `out`; returns the rows.
     `types` restricts both splits to those names (unseen ones are random_NNN of `unseen`).
     `select_trials` > 0 adds the SELECTED model (its options chosen by leave-one-type-out on its
@@ -511,6 +585,15 @@ def run(*, out: Path, trials: int = 300, seed: int = 0, jobs: int = 2, actions: 
                                                           variants=variants, leave_out=held),
                                            "leave-one-out", action, held)
                     tasks.append(("leave-one-out", held, action, models, kwargs))
+        if "twin" in splits and "drop" in actions:
+            twin_models = generic_models(training, "drop", seed=seed, variants=("generic",))
+            twin_kwargs = dict(trials=trials, seed=seed, attempts=twin_attempts, batch=batch)
+            indices = [i for i in unseen if wanted is None or random_urdf_name(i) in wanted]
+            for result in pool.map(_twin, [(i, twin_models, twin_kwargs) for i in indices]):
+                rows += result
+                _write(out / "generalization.csv", FIELDS, rows)
+                if echo is not None:
+                    echo(type_table(result).splitlines()[-1])
         for result in pool.map(_cell, tasks):
             rows += result
             _write(out / "generalization.csv", FIELDS, rows)
@@ -527,7 +610,11 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--actions", default=",".join(ACTIONS))
-    ap.add_argument("--splits", default=",".join(SPLITS))
+    ap.add_argument("--splits", default=",".join(SPLITS),
+                    help=f"among {', '.join(SPLITS + EXTRA_SPLITS)} (twin: each unseen object and its "
+                         "180-degree twin, which perception cannot tell apart; see measure_twin)")
+    ap.add_argument("--twin-attempts", type=int, default=50,
+                    help="attempts at each object of a twin pair for its own{k} model")
     ap.add_argument("--types", default=None,
                     help="comma-separated types to measure (random_NNN of the unseen set, catalogue "
                          "types for leave-one-out; default: all)")
@@ -573,7 +660,8 @@ def main(argv=None) -> int:
                splits=tuple(a.splits.split(",")), types=a.types.split(",") if a.types else None,
                unseen=UNSEEN_INDICES[: a.unseen], variants=tuple(a.variants.split(",")), cache=a.cache,
                baselines=not a.generic_only, select_trials=a.select_trials, mode_trials=a.mode_trials,
-               batch=a.generic_batch, drop_heights=a.drop_heights, budgets=tuple(int(k) for k in a.budgets.split(",") if k.strip()),
+               batch=a.generic_batch, drop_heights=a.drop_heights,
+               twin_attempts=a.twin_attempts, budgets=tuple(int(k) for k in a.budgets.split(",") if k.strip()),
                echo=lambda line: print(line, flush=True))
     print(type_table(rows))
     print()

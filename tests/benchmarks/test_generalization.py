@@ -156,3 +156,23 @@ def test_the_benchmarks_collections_are_the_shipped_ones_with_their_height_probe
     old = gen.type_collection(load_catalogue(), "cube", "drop", seed=0, world=WorldConfig(), attempts=3,
                               drop_heights="object")
     assert probe_budget(old) == {}
+
+
+
+def test_a_twin_is_perceived_as_its_original_and_its_rows_measure_both_ways():
+    from afford.affordances.generic import perceived_features
+    from afford.affordances.learning import perceived_type
+    from afford.config import WorldConfig
+
+    index = gen.UNSEEN_INDICES[1]
+    name = gen.random_urdf_name(index)
+    cat, world = gen.twin_catalogue((index,)), WorldConfig()
+    a, b = (perceived_type(cat, n, world) for n in (name, name + gen.TWIN))
+    assert np.allclose(perceived_features(a), perceived_features(b), atol=1e-9)
+    assert cat.objects[name + gen.TWIN].mass == pytest.approx(cat.objects[name].mass)
+    models = generic_models(_training(), "drop", seed=0, variants=("generic",))
+    rows = gen.measure_twin(index, models, trials=2, seed=0, attempts=12)
+    assert [(r["object_type"], r["sampler"]) for r in rows] == [
+        (n, s) for n in (name, name + gen.TWIN) for s in ("own12", "own12-twin", "generic")]
+    assert all(r["split"] == "twin" and r["trials"] == 2 and float(r["feature_gap"]) < 1e-9 for r in rows)
+    assert gen.measure_twin(index, models, trials=2, seed=0, attempts=12) == rows
