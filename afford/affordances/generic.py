@@ -78,6 +78,39 @@ def pivot_shift(params: np.ndarray, pivot_xy: np.ndarray) -> np.ndarray:
 
 
 PIVOT = slice(6, 8)  # pivot_x, pivot_y in FEATURES
+HALF_Z = FEATURES.index("half_z")
+RELEASES = ("centre", "support")
+DEFAULT_RELEASE = "centre"
+"""How the generic drop model keeps a success's release height. "centre": dz as learned, the hand
+height above the resting centre of the object that made it (so a type's dz carries its own
+size: a taller object's lowest release is a larger dz, and a shorter object drawing it releases
+higher than its own lowest); "support": dz + the type's perceived half height, the hand's height
+above the support, given back to the queried object as that height minus its own half height."""
+
+
+def stored(action: str, x: np.ndarray, features: np.ndarray, release: str = DEFAULT_RELEASE) -> np.ndarray:
+    """A type's successes (n, d), in the action's parameters, as the model keeps them: for the
+    drop (PIVOT_RELATIVE) (dx, dy) minus the part the type's pivot makes and, with `release`
+    "support", dz + its half height (RELEASES). :func:`restored` is the inverse."""
+    x = np.array(x, dtype=float)
+    f = np.asarray(features, dtype=float)
+    if action in PIVOT_RELATIVE:
+        x[:, :2] -= pivot_shift(x, f[PIVOT])
+        if release == "support":
+            x[:, SPACES[action].params.index("dz")] += f[HALF_Z]
+    return x
+
+
+def restored(action: str, x: np.ndarray, features: np.ndarray, release: str = DEFAULT_RELEASE) -> np.ndarray:
+    """The inverse of :func:`stored` for the queried object's `features` (rows in the frame the
+    model draws in: its first two columns the pivot's, dz the last)."""
+    x = np.array(x, dtype=float)
+    f = np.asarray(features, dtype=float)
+    if action in PIVOT_RELATIVE:
+        x[:, :2] += pivot_shift(x, f[PIVOT])
+        if release == "support":
+            x[:, SPACES[action].params.index("dz")] -= f[HALF_Z]
+    return x
 
 
 def perceived_features(obj: ObjectState) -> np.ndarray:
@@ -111,6 +144,7 @@ class GenericModel:
     mode: float = DEFAULT_MODE  # mean-shift kernel (x each type's Scott factor); 0: none
     mode_selection: Mapping[str, object] | None = None  # how `mode` was chosen (select_options)
     own: float = 0.0  # > 0: the last type is the queried object's own trials, this share of weight (adapted)
+    release: str = DEFAULT_RELEASE  # how the drop's release heights are kept (RELEASES, `stored`)
     feature_scale: np.ndarray | None = None
     """Each feature's spread the weights' distances divide by; None: over `type_features`. An
     adapted model keeps its prior's, so adding the object's own row does not move the training
@@ -123,6 +157,8 @@ class GenericModel:
             raise ValueError("sharpen must be >= 1 and the bandwidths positive")
         if self.concentration < 0 or not 0 < self.low_release <= 1:
             raise ValueError("concentration must be >= 0 and low_release in (0, 1]")
+        if self.release not in RELEASES:
+            raise ValueError(f"unknown release {self.release!r} (choose from: {', '.join(RELEASES)})")
         if not 0 <= self.own < 1:
             raise ValueError(f"the own trials' weight must be in [0, 1), got {self.own}")
         if not (math.isfinite(self.mode) and self.mode >= 0):
@@ -331,9 +367,7 @@ class GenericModel:
         if k > 1:
             score = self.log_density(features, out).reshape(n, k)
             out = out.reshape(n, k, -1)[np.arange(n), np.argmax(score, axis=1)]
-        out = self.toward_mode(features, out)
-        if self.action in PIVOT_RELATIVE:
-            out[:, :2] += pivot_shift(out, features[PIVOT])
+        out = restored(self.action, self.toward_mode(features, out), features, self.release)
         return self.space.from_features(out) if self.frame == "features" else out
 
 
@@ -343,7 +377,8 @@ def fit_generic(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndarray
                 kernel_multiplier: float = KERNEL_MULTIPLIER,
                 concentration: float = DEFAULT_CONCENTRATION, low_release: float = DEFAULT_LOW_RELEASE,
                 selection: Mapping[str, object] | None = None, mode: float = DEFAULT_MODE,
-                mode_selection: Mapping[str, object] | None = None) -> GenericModel:
+                mode_selection: Mapping[str, object] | None = None,
+                release: str = DEFAULT_RELEASE) -> GenericModel:
     """One generic model from `per_type`: type -> (its perceived features, its successes (n, d),
     in the action space's parameters, as Collection.successes() gives them). Types with too few
     successes for a kernel are left out (they teach nothing to draw). The stored `params` are the
@@ -359,8 +394,7 @@ def fit_generic(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndarray
         kept = [(t, f, _lowest(x, dz, low_release, min_points(d))) for t, f, x in kept]
     if not kept:
         raise ModelError(f"generic {action} model: no training type has {min_points(d)} successes")
-    if action in PIVOT_RELATIVE:
-        kept = [(t, f, np.c_[x[:, :2] - pivot_shift(x, f[PIVOT]), x[:, 2:]]) for t, f, x in kept]
+    kept = [(t, f, stored(action, x, f, release)) for t, f, x in kept]
     return GenericModel(
         action=action,
         types=tuple(t for t, _, _ in kept),
@@ -378,6 +412,7 @@ def fit_generic(action: str, per_type: Mapping[str, tuple[np.ndarray, np.ndarray
         selection=selection,
         mode=float(mode),
         mode_selection=mode_selection,
+        release=release,
     )
 
 
@@ -413,9 +448,7 @@ def adapted(model: GenericModel, features: np.ndarray, successes: np.ndarray, *,
     budget = {**dict(model.budget), "adapt": int(trials)}
     if successes.shape[0] == 0:
         return replace(model, budget=budget)
-    own = np.array(successes)
-    if model.action in PIVOT_RELATIVE:
-        own[:, :2] -= pivot_shift(own, np.asarray(features, dtype=float)[PIVOT])
+    own = stored(model.action, successes, features, model.release)
     s = float(own.shape[0])
     return replace(model, types=(*model.types, OWN),
                    type_features=np.r_[model.type_features, np.asarray(features, dtype=float)[None]],
@@ -454,7 +487,7 @@ def save_generic(model: GenericModel, models_dir: Path) -> tuple[Path, Path]:
         "frame": model.frame, "concentration": model.concentration,
         "low_release": model.low_release,
         **({"selection": model.selection} if model.selection is not None else {}),
-        "mode": model.mode,
+        "mode": model.mode, "release": model.release,
         **({"mode_selection": model.mode_selection} if model.mode_selection is not None else {}),
         "points": int(model.params.shape[0]), "seed": model.seed,
         "budget": {k: int(v) for k, v in sorted(model.budget.items())},
@@ -489,7 +522,8 @@ def read_generic(models_dir: Path, action: str) -> GenericModel:
                         low_release=float(meta.get("low_release", 1.0)),
                         selection=meta.get("selection"),
                         mode=float(meta.get("mode", 0.0)),  # files before the stage: draws as drawn
-                        mode_selection=meta.get("mode_selection"))
+                        mode_selection=meta.get("mode_selection"),
+                        release=str(meta.get("release", "centre")))  # files before it: dz as learned
 
 
 def load_generic(models_dir: Path, actions: Sequence[str] | None = None) -> dict[str, GenericModel]:

@@ -33,7 +33,7 @@ STAGE_CANDIDATES: dict[str, tuple[dict, ...]] = {"selection": SELECTION_CANDIDAT
 """The stages in the order they run: the options (feature bandwidth, concentration, low release),
 then the mean shift's kernel on top of the chosen options."""
 KEPT = ("sharpen", "frame", "feature_bandwidth", "kernel_multiplier", "concentration", "low_release",
-        "mode", "selection", "mode_selection")  # what a later stage keeps of the model before it
+        "mode", "selection", "mode_selection", "release")  # what a later stage keeps of the model before it
 
 SELECT_ACTIONS = ("drop",)
 """The actions whose generic model `afford learn --generic --generic-select-trials N` selects: the

@@ -81,6 +81,8 @@ VARIANTS: dict[str, dict] = {
     "generic-fb025": {"feature_bandwidth": 0.25, "concentration": 0.0},
     "generic-fb1000": {"feature_bandwidth": 1000.0, "concentration": 0.0},  # every type weighted alike
     "generic-old": dict(OLD_OPTIONS),  # the defaults before 2026-12-20 (fb 0.5, no concentration)
+    "generic-support": {"release": "support"},  # release heights kept above the support (generic.RELEASES)
+    "generic-centre": {"release": "centre"},
     **{f"generic-m{o['mode']:g}": dict(o) for o in MODE_CANDIDATES},  # a fixed mean-shift kernel
     **{f"generic-fb{o['feature_bandwidth']:g}-c{o['concentration']:g}-q{o['low_release']:g}": dict(o)
        for o in SELECTION_CANDIDATES},  # each candidate of the leave-one-type-out selection

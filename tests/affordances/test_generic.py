@@ -371,3 +371,21 @@ def test_learn_generic_counts_the_height_probes_of_the_collections_it_reuses():
                            world=WorldConfig(), collections=collections)
     assert models["drop"].budget == {"collection": 70, "heights": 200}
     assert models["drop"].interactions == 270
+
+
+def test_support_release_gives_a_taller_object_the_training_types_hand_height():
+    # a short type released with the hand at 0.75 m (dz = 0.75 - its half height 0.02): "support"
+    # keeps the hand's 0.75 m for a taller object (dz = 0.75 - 0.09), "centre" its dz (0.73)
+    rng = np.random.default_rng(0)
+    short = perceived_features(_obj(half=(0.05, 0.05, 0.02), pivot=(0, 0, 0)))
+    tall = perceived_features(_obj(half=(0.05, 0.05, 0.09), pivot=(0, 0, 0)))
+    data = {"short": (short, np.c_[rng.normal(size=(40, 3)) * 0.01 + [-0.5, 0, 0], np.full(40, 0.73)])}
+    for release, dz in (("support", 0.66), ("centre", 0.73)):
+        model = fit_generic("drop", data, seed=0, release=release)
+        draws = model.sample(tall, 20, rng=np.random.default_rng(1))
+        assert np.allclose(draws[:, 3], dz)
+        assert np.allclose(model.sample(short, 5, rng=np.random.default_rng(1))[:, 3], 0.73)
+        own = generic.adapted(model, tall, draws[:10], trials=10)  # the object's own dz back as given
+        assert np.allclose(own.sample(tall, 5, rng=np.random.default_rng(2))[:, 3], dz)
+    with pytest.raises(ValueError):
+        fit_generic("drop", data, seed=0, release="floor")
