@@ -3,8 +3,9 @@
 `python -m afford.benchmarks.generalization [--trials 300] [--jobs 2] [--types ...] [--out DIR]`
 
 1. **Training data.** Every catalogue object type's collection per action, as `afford learn`
-   makes it by default (DEFAULT_ATTEMPTS attempts, stopped at DEFAULT_ENOUGH successes), and its
-   perceived features (`perceive()` of the type resting alone).
+   makes it by default (DEFAULT_ATTEMPTS attempts, stopped at DEFAULT_ENOUGH successes, the
+   drop's heights from its counted height probe: `--drop-heights`), and its perceived features
+   (`perceive()` of the type resting alone).
 2. **Unseen split.** For each object of the unseen set (afford.sim.random_objects.UNSEEN_INDICES:
    pybullet_data random_urdfs no model saw), on the same held-out trials (stream "evaluate"):
    `hand`, `careful`, the per-type model learned on that type itself with the default budget
@@ -19,6 +20,9 @@
 5. **`--mode-trials M`** adds `generic-moded`: the same, for the mean-shift kernel of the draws
    (afford.affordances.generic.MODE_CANDIDATES), on top of the defaults (or of generic-selected);
    the variants `generic-m1` / `generic-m2` fix the kernel instead.
+6. **`--splits twin`** (only when named): each unseen object and its twin turned 180 degrees
+   about the vertical, which perception cannot tell apart (measure_twin): how much of the
+   per-type model's lead a sampler blind to the mesh can reach.
 
 Writes `OUT/generalization.csv` (one row per split, type, action and sampler, with the count of
 successes and trials), `OUT/summary.csv` (per split and action: pooled rates, the generic /
