@@ -336,3 +336,56 @@ def test_an_adapted_model_leans_on_the_objects_own_successes_as_they_accumulate(
     assert none.types == prior.types and none.budget["adapt"] == 10
     assert np.array_equal(none.sample(f, 20, rng=np.random.default_rng(2)),
                           prior.sample(f, 20, rng=np.random.default_rng(2)))
+
+
+def test_adapting_keeps_the_priors_weights_among_the_training_types():
+    # the object's own row must not reshape the prior: its training types keep their relative
+    # weights (the features' spread is the training types'); rescale=True is the model before
+    prior = _model(feature_bandwidth=0.5, concentration=0.0)
+    f = perceived_features(_obj(half=(0.5, 0.3, 0.3), pivot=(0.1, 0.0, 0.0)))  # far from both
+    own = np.random.default_rng(3).normal(size=(10, 4)) * 0.01 + [-0.5, 0.1, 0, 0.8]
+    kept = generic.adapted(prior, f, own, trials=20)
+    old = generic.adapted(prior, f, own, trials=20, rescale=True)
+    w = kept.weights(f)
+    assert w[-1] == pytest.approx(10 / 15)
+    assert np.allclose(w[:-1] / w[:-1].sum(), prior.weights(f))
+    assert np.allclose(kept._scale(), prior._scale())
+    wo = old.weights(f)
+    assert not np.allclose(wo[:-1] / wo[:-1].sum(), prior.weights(f), atol=1e-3)
+
+
+def test_learn_generic_counts_the_height_probes_of_the_collections_it_reuses():
+    from afford.affordances.collection import Collection
+    from afford.affordances.learning import learn_generic
+    from afford.config import WorldConfig, load_catalogue
+
+    rng = np.random.default_rng(0)
+
+    def data(t, n, probe):
+        params = rng.normal(size=(n, 4)) * 0.01 + [-0.5, 0, 0, 0.8]
+        proposal = {"height_probe": {"trials": probe}} if probe else {}
+        return Collection(t, "drop", params, np.ones(n, dtype=bool), proposal)
+
+    collections = {("cube", "drop"): data("cube", 30, 0), ("tallbox", "drop"): data("tallbox", 40, 200)}
+    models = learn_generic(load_catalogue(), None, types=["cube", "tallbox"], actions=["drop"],
+                           world=WorldConfig(), collections=collections)
+    assert models["drop"].budget == {"collection": 70, "heights": 200}
+    assert models["drop"].interactions == 270
+
+
+def test_support_release_gives_a_taller_object_the_training_types_hand_height():
+    # a short type released with the hand at 0.75 m (dz = 0.75 - its half height 0.02): "support"
+    # keeps the hand's 0.75 m for a taller object (dz = 0.75 - 0.09), "centre" its dz (0.73)
+    rng = np.random.default_rng(0)
+    short = perceived_features(_obj(half=(0.05, 0.05, 0.02), pivot=(0, 0, 0)))
+    tall = perceived_features(_obj(half=(0.05, 0.05, 0.09), pivot=(0, 0, 0)))
+    data = {"short": (short, np.c_[rng.normal(size=(40, 3)) * 0.01 + [-0.5, 0, 0], np.full(40, 0.73)])}
+    for release, dz in (("support", 0.66), ("centre", 0.73)):
+        model = fit_generic("drop", data, seed=0, release=release)
+        draws = model.sample(tall, 20, rng=np.random.default_rng(1))
+        assert np.allclose(draws[:, 3], dz)
+        assert np.allclose(model.sample(short, 5, rng=np.random.default_rng(1))[:, 3], 0.73)
+        own = generic.adapted(model, tall, draws[:10], trials=10)  # the object's own dz back as given
+        assert np.allclose(own.sample(tall, 5, rng=np.random.default_rng(2))[:, 3], dz)
+    with pytest.raises(ValueError):
+        fit_generic("drop", data, seed=0, release="floor")
