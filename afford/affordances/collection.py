@@ -26,11 +26,34 @@ from afford.geometry.poses import AgentPose, Pose
 from afford.seeding import Stream, rng
 
 __all__ = ["OBJECT", "Collection", "collect", "collection_part", "empty_room", "generator_for", "probe_budget",
-           "probe_heights"]
+           "probe_heights", "room_world"]
 
 
 def generator_for(seed: int, object_type: str, action: str, purpose: str) -> np.random.Generator:
     return rng(Stream.COLLECTION, seed, object_type, action, purpose)
+
+
+_ROOM_CLIENTS: dict = {}  # pid -> this process's PhysicsClient for learning rooms
+
+
+def room_world(catalogue: Catalogue, object_type: str, world: WorldConfig, *, rng: np.random.Generator):
+    """A World of `object_type`'s empty learning room, built on this process's reused pybullet
+    connection when no other open World holds it (else on a new one). Why: learning one drop
+    model builds 14 rooms one after another (collection, 4 height bands, 6 bandwidth and 3
+    mean-shift candidates), and a fresh connection costs its connect, disconnect and shape
+    loading each time; a World on a reused connection is the same world bit for bit
+    (afford.sim.world.PhysicsClient, tested), so the models are the same bytes. Keyed by process:
+    a forked worker must not share its parent's connection."""
+    import os
+
+    from afford.sim import World
+    from afford.sim.world import PhysicsClient
+
+    client = _ROOM_CLIENTS.get(os.getpid())
+    if client is None:
+        client = _ROOM_CLIENTS[os.getpid()] = PhysicsClient()
+    spec = empty_room(catalogue, object_type, world)
+    return World(spec, catalogue, world, rng=rng, client=None if client.in_use else client)
 
 
 @dataclass(frozen=True, eq=False)
@@ -71,12 +94,25 @@ HEIGHT_MARGIN = 0.08
 (careful's release, and the first passes' collection)."""
 
 
+PROBE_STOPS = ("sequential", "exhaustive")
+DEFAULT_PROBE_STOP = "sequential"
+"""How the height probe spends its drops. "sequential" (default since learn60): a band above the
+lowest is not dropped at all, or stops being dropped, once it cannot win: its hits can be at
+most its landings so far plus its attempts left, and it replaces the band chosen below it only
+with more than HEIGHT_MARGIN more hits, so a band whose bound is not above that is done. The
+chosen band, hence the collection and the model's data and choices, are exactly those of
+"exhaustive" (every band's HEIGHT_PROBE_ATTEMPTS drops, the sixth pass's); only the probe's
+record (its trials, and no hits for a band it stopped) and the budget differ. In the default
+world it spares 150 drops of each type whose lowest band scores 46 of 50 or more (7 of 18)."""
+
+
 def collection_part(action: str, drop_heights: str, *, catalogue: Catalogue | None = None,
                     object_type: str | None = None, seed: int = 0, world: WorldConfig | None = None,
-                    rule=None):
+                    rule=None, probe_stop: str = DEFAULT_PROBE_STOP):
     """The learning part a collection of `action` runs: drop's with its hand heights spanning
     `drop_heights` (afford.actions.drop.HEIGHT_SPANS; "chosen": the band :func:`probe_heights`
-    chooses for `object_type`, which costs its trials); None (the action's own) for the others."""
+    chooses for `object_type`, which costs its trials, spent as `probe_stop` says); None (the
+    action's own) for the others."""
     if action != "drop":
         return None
     from afford.actions.drop import DropLearning, DropRule
@@ -86,7 +122,7 @@ def collection_part(action: str, drop_heights: str, *, catalogue: Catalogue | No
         return DropLearning(rule, heights=drop_heights)
     if catalogue is None or object_type is None:
         raise ValueError('drop heights "chosen" need the catalogue and the object type (a probe)')
-    return probe_heights(catalogue, object_type, seed=seed, world=world, rule=rule)
+    return probe_heights(catalogue, object_type, seed=seed, world=world, rule=rule, stop=probe_stop)
 
 
 def probe_budget(data: Collection) -> dict[str, int]:
@@ -134,15 +170,18 @@ def chosen_band(hits, margin: int) -> int:
 
 
 def probe_heights(catalogue: Catalogue, object_type: str, *, seed: int, world: WorldConfig | None = None,
-                  rule=None, bands: int | None = None, attempts: int = HEIGHT_PROBE_ATTEMPTS):
+                  rule=None, bands: int | None = None, attempts: int = HEIGHT_PROBE_ATTEMPTS,
+                  stop: str = DEFAULT_PROBE_STOP):
     """The drop learning part restricted to the band of hand heights whose landings were most
     concentrated (:func:`concentration`, LANDING_TOLERANCE) in a probe of `attempts` drops per
-    band (the "object" span, then the higher afford.actions.drop.height_bands), each band on a stream of its own ("heights-<k>");
-    ties, within HEIGHT_MARGIN, go to the lower band. Why: in the default world every type's
-    collection released at 0.75 m, which topples the tall box (0.65 on target, 0.91-0.96 from
-    0.85-0.95 m), while spreading the collection over all heights cost the types that land best
-    from low (docs/learning.md, fifth pass). Its trials (bands x attempts) are recorded in the
-    proposal's "height_probe" with every band's score, and counted in the model's budget."""
+    band (the "object" span, then the higher afford.actions.drop.height_bands), each band on a
+    stream of its own ("heights-<k>"); ties, within HEIGHT_MARGIN, go to the lower band; `stop`
+    (PROBE_STOPS) says whether a band that can no longer win is dropped to the end. Why: in the
+    default world every type's collection released at 0.75 m, which topples the tall box (0.65 on
+    target, 0.91-0.96 from 0.85-0.95 m), while spreading the collection over all heights cost the
+    types that land best from low (docs/learning.md, fifth pass). Its trials are recorded in the
+    proposal's "height_probe" with every band's attempts, landings and score (None for a band
+    stopped before its end), and counted in the model's budget."""
     from afford.actions.drop import (
         HEIGHT_BANDS,
         DropLearning,
@@ -152,6 +191,8 @@ def probe_heights(catalogue: Catalogue, object_type: str, *, seed: int, world: W
     )
     from afford.geometry.landing import LANDING_TOLERANCE
 
+    if stop not in PROBE_STOPS:
+        raise ValueError(f"unknown probe stop {stop!r} (choose from: {', '.join(PROBE_STOPS)})")
     world = world or WorldConfig()
     rule = rule if rule is not None else DropRule.ON_TARGET
     # The first candidate is the "object" collection's own span (0.75 m in the default world):
@@ -159,18 +200,36 @@ def probe_heights(catalogue: Catalogue, object_type: str, *, seed: int, world: W
     # draws as the "object" model does; the others are the higher bands of the "lowest" span.
     first = drop_height_range(subject_kind(catalogue, object_type).size[2], world, "object")
     spans = [first, *height_bands(world, bands or HEIGHT_BANDS)[1:]]
-    hits, landed = [], []
-    for k, band in enumerate(spans):
-        data = collect(catalogue, object_type, "drop", attempts, seed=seed, world=world,
-                       part=DropLearning(rule, heights="chosen", band=band), purpose=f"heights-{k}")
-        ok = data.params[data.success]
-        hits.append(concentration(landing_offsets(ok), LANDING_TOLERANCE))
-        landed.append(int(data.success.sum()))
     margin = round(HEIGHT_MARGIN * attempts)
-    best = chosen_band(hits, margin)
-    probe = (("bands", tuple(spans)), ("attempts", attempts), ("trials", attempts * len(spans)),
-             ("landed", tuple(landed)), ("hits", tuple(hits)),
-             ("scores", tuple(h / attempts for h in hits)), ("chosen", spans[best]),
+    hits, landed, made, best = [], [], [], 0
+    for k, band in enumerate(spans):
+        need = hits[best] + margin + 1 if k else 0  # the hits band k needs to replace the best
+        give_up = None
+        if stop == "sequential" and k:
+            if need > attempts:  # it cannot win even if every drop hits: not dropped
+                hits.append(None)
+                landed.append(0)
+                made.append(0)
+                continue
+
+            def give_up(ok: int, tried: int, need=need) -> bool:
+                return ok + (attempts - tried) < need
+
+        data = collect(catalogue, object_type, "drop", attempts, seed=seed, world=world,
+                       part=DropLearning(rule, heights="chosen", band=band), purpose=f"heights-{k}",
+                       give_up=give_up)
+        made.append(data.attempts)
+        landed.append(int(data.success.sum()))
+        if data.attempts < attempts:  # stopped: it cannot win
+            hits.append(None)
+            continue
+        hits.append(concentration(landing_offsets(data.params[data.success]), LANDING_TOLERANCE))
+        if k and hits[k] > hits[best] + margin:
+            best = k
+    probe = (("bands", tuple(spans)), ("attempts", attempts), ("trials", sum(made)),
+             ("made", tuple(made)), ("landed", tuple(landed)), ("hits", tuple(hits)),
+             ("scores", tuple(None if h is None else h / attempts for h in hits)), ("chosen", spans[best]),
+             ("stop", stop),
              ("score", f"share of a band's attempts within {LANDING_TOLERANCE:g} m of its landings' "
                        f"mean-shift mode (agent frame); a higher band must beat the one chosen below it by > {margin} hits"))
     if best == 0:
@@ -204,14 +263,14 @@ def collect(
     enough: int | None = None,
     part=None,
     purpose: str = "collect",
+    give_up: Callable[[int, int], bool] | None = None,
 ) -> Collection:
     """Try `action` on `object_type` up to `attempts` times in an empty room, stopping early once
     `enough` attempts succeeded (None: never). Attempts are sequential draws, so a collection that
     stopped after n attempts is exactly the first n of a full one. `part` replaces the action's
     learning part (e.g. drop's under another success rule, for a measurement); `purpose` names
-    the stream (a probe's attempts are not the collection's)."""
-    from afford.sim import World  # pybullet only here
-
+    the stream (a probe's attempts are not the collection's). `give_up(successes, attempts made)`,
+asked after each attempt, stops it early too (a probe band that can no longer win)."""
     world = world or WorldConfig()
     part = part if part is not None else learning(action)
     if attempts <= 0:
@@ -222,7 +281,7 @@ def collect(
     world_rng, proposal_rng = generator_for(seed, object_type, action, purpose).spawn(2)
     params = np.full((attempts, part.space.dimension), np.nan)
     success = np.zeros(attempts, dtype=bool)
-    with World(empty_room(catalogue, object_type, world), catalogue, world, rng=world_rng) as w:
+    with room_world(catalogue, object_type, world, rng=world_rng) as w:
         room = LearningRoom(w, kind, world, OBJECT)
         proposal = part.proposal(room)
         offset = perceived_held_offset(room) if action == "drop" else None
@@ -232,7 +291,8 @@ def collect(
                 params[i] = row
             if on_attempt is not None:
                 on_attempt()
-            if enough is not None and int(success[: i + 1].sum()) >= enough:
+            ok = int(success[: i + 1].sum())
+            if (enough is not None and ok >= enough) or (give_up is not None and give_up(ok, i + 1)):
                 params, success = params[: i + 1], success[: i + 1]
                 break
     return Collection(object_type, action, params, success, dict(proposal), offset)

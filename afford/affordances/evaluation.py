@@ -18,9 +18,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from afford.actions import LearningRoom, learning
-from afford.actions.room import OBJECT, WALL_MARGIN, central_half_width, empty_room, subject_kind
+from afford.actions.room import OBJECT, WALL_MARGIN, central_half_width, subject_kind
 from afford.affordances.base import AffordanceSampler
-from afford.affordances.collection import generator_for
+from afford.affordances.collection import generator_for, room_world
 from afford.affordances.model import AffordanceModel
 from afford.config import Catalogue, WorldConfig
 from afford.geometry.poses import Pose
@@ -64,15 +64,13 @@ def held_out_success(
     reported rates, "select" for choosing a bandwidth, so the two never share a trial.
     `on_trial(success)` is called after each simulated trial. `part` replaces the action's
     learning part (e.g. drop's under another success rule)."""
-    from afford.sim import World  # pybullet only here
-
     world = world or WorldConfig()
     part = part if part is not None else learning(action)
     kind = subject_kind(catalogue, object_type)
     world_rng, scene_rng, sampler_rng = generator_for(seed, object_type, action, purpose).spawn(3)
     a = central_half_width(world, WALL_MARGIN)
     wins = simulated = 0
-    with World(empty_room(catalogue, object_type, world), catalogue, world, rng=world_rng) as w:
+    with room_world(catalogue, object_type, world, rng=world_rng) as w:
         room = LearningRoom(w, kind, world, OBJECT)
         for _ in range(trials):
             x, y = scene_rng.uniform(-a, a, size=2)

@@ -164,6 +164,7 @@ def learn_models(
     collections: dict | None = None,
     drop_heights: str = DEFAULT_DROP_HEIGHTS,
     attempt_rank: int = DEFAULT_ATTEMPT_RANK,
+    probe_stop: str | None = None,
 ) -> list[AffordanceModel]:
     """Collect, fit and save the models of `types` (default: all) x `actions` into `out`.
 
@@ -180,12 +181,14 @@ def learn_models(
     `jobs` > 1), `on_stage(type, action, stage)` as each model's "collecting" and "fitting" begin
     (with `jobs` > 1: "learning" as each type is submitted), `on_model(model)` once it is saved.
     `collections`, if given, receives each (type, action)'s Collection (for a generic model).
+    `probe_stop` (collection.PROBE_STOPS; None: its default) is how the "chosen" heights' probe
+    spends its drops.
     """
     types = list(types if types is not None else [*catalogue.objects, *catalogue.cabinets])
     actions = tuple(actions)
     job = dict(attempts=attempts, seed=seed, world=world or WorldConfig(), criterion=criterion,
                select_trials=select_trials, enough=enough, drop_heights=drop_heights,
-               attempt_rank=attempt_rank)
+               attempt_rank=attempt_rank, probe_stop=probe_stop)
     if jobs < 1:
         raise ValueError(f"jobs must be positive, got {jobs}")
     results = (_learned_types_in_pool(catalogue, types, actions, job, jobs, on_stage) if jobs > 1
@@ -227,9 +230,9 @@ def _learned_types_in_pool(catalogue, types, actions, job, jobs, on_stage):
 
 def _learn_type(catalogue, object_type, actions, *, attempts, seed, world, criterion, select_trials,
                 enough, drop_heights=DEFAULT_DROP_HEIGHTS, attempt_rank=DEFAULT_ATTEMPT_RANK,
-                on_attempt=None, on_stage=None) -> list:
+                probe_stop=None, on_attempt=None, on_stage=None) -> list:
     """[(model, collection)] of one type, for each action (a worker's unit of work)."""
-    from afford.affordances.collection import collect, collection_part  # pybullet: learning only
+    from afford.affordances.collection import collect  # pybullet: learning only
 
     out = []
     for action in actions:
@@ -239,8 +242,7 @@ def _learn_type(catalogue, object_type, actions, *, attempts, seed, world, crite
             on_stage(object_type, action, "collecting")
         data = collect(catalogue, object_type, action, attempts, seed=seed, world=world,
                        on_attempt=on_attempt, enough=enough,
-                       part=collection_part(action, drop_heights, catalogue=catalogue,
-                                            object_type=object_type, seed=seed, world=world))
+                       part=_part(action, drop_heights, catalogue, object_type, seed, world, probe_stop))
         if on_stage is not None:
             on_stage(object_type, action, "fitting")
         model = learn_model(catalogue, object_type, action, attempts=data.attempts, seed=seed,
@@ -248,6 +250,15 @@ def _learn_type(catalogue, object_type, actions, *, attempts, seed, world, crite
                             collection=data, drop_heights=drop_heights, attempt_rank=attempt_rank)
         out.append((model, data))
     return out
+
+
+def _part(action, drop_heights, catalogue, object_type, seed, world, probe_stop=None):
+    """The collection's learning part (collection.collection_part), the probe's stop defaulted."""
+    from afford.affordances.collection import collection_part  # pybullet: learning only
+
+    stop = {} if probe_stop is None else {"probe_stop": probe_stop}
+    return collection_part(action, drop_heights, catalogue=catalogue, object_type=object_type,
+                           seed=seed, world=world, **stop)
 
 
 def learn_model(
@@ -269,17 +280,14 @@ def learn_model(
     mode_candidates: Iterable[float] = MODE_CANDIDATES,
     drop_heights: str = DEFAULT_DROP_HEIGHTS,
     attempt_rank: int = DEFAULT_ATTEMPT_RANK,
+    probe_stop: str | None = None,
 ) -> AffordanceModel:
     """Collect (unless `collection` is given) and fit one model, without saving it.
 
     The model's `budget` counts every simulated trial: the collection's attempts, the
     validation trials of the bandwidth selection (which refinement reuses at no extra cost) and
     those of the sharpening and mean-shift choices (`mode_candidates`, see MODE_CANDIDATES)."""
-    from afford.affordances.collection import (  # pybullet: learning only
-        collect,
-        collection_part,
-        probe_budget,
-    )
+    from afford.affordances.collection import collect, probe_budget  # pybullet: learning only
     from afford.affordances.evaluation import success_scorer
 
     world = world or WorldConfig()
@@ -293,8 +301,7 @@ def learn_model(
         raise ValueError(f"unknown drop heights {drop_heights!r} (choose from: {', '.join(HEIGHT_SPANS)})")
     data = collection if collection is not None else collect(
         catalogue, object_type, action, attempts, seed=seed, world=world, on_attempt=on_attempt,
-        part=collection_part(action, drop_heights, catalogue=catalogue, object_type=object_type,
-                             seed=seed, world=world),
+        part=_part(action, drop_heights, catalogue, object_type, seed, world, probe_stop),
     )
     scorer = None
     if criterion == "success":

@@ -451,13 +451,18 @@ class World:
         limit = self.config.max_settle_steps if max_steps is None else int(max_steps)
         c = self._client
         ids = [b.body_id for b in self._bodies.values() if b.movable and b.name != self._held]
+        # The loop runs ~150-550 times a drop and a learning room's step is ~10 us of physics, so
+        # its Python (attribute look-ups, a call per norm) was ~20% of a drop: bound locally and
+        # inlined, the same comparisons on the same floats (each norm summed in x, y, z order).
+        step_simulation, velocity, sqrt = p.stepSimulation, p.getBaseVelocity, math.sqrt
         calm = 0
         for step in range(1, limit + 1):
-            p.stepSimulation(physicsClientId=c)
+            step_simulation(physicsClientId=c)
             moving = False
             for bid in ids:
-                lin, ang = p.getBaseVelocity(bid, physicsClientId=c)
-                if _norm(lin) >= REST_LINEAR or _norm(ang) >= REST_ANGULAR:
+                (lx, ly, lz), (ax, ay, az) = velocity(bid, physicsClientId=c)
+                if (sqrt(lx * lx + ly * ly + lz * lz) >= REST_LINEAR
+                        or sqrt(ax * ax + ay * ay + az * az) >= REST_ANGULAR):
                     moving = True
                     break
             calm = 0 if moving else calm + 1
@@ -598,9 +603,14 @@ class PhysicsClient:
         self._id: int | None = None
         self._holder: weakref.ref | None = None
 
-    def lease(self, world: World) -> int:
+    @property
+    def in_use(self) -> bool:
+        """Whether an open World holds this connection (a second one must not lease it)."""
         holder = self._holder() if self._holder is not None else None
-        if holder is not None and not holder.closed:
+        return holder is not None and not holder.closed
+
+    def lease(self, world: World) -> int:
+        if self.in_use:
             raise RuntimeError("this physics client is in use by another open World")
         if self._id is None or not p.isConnected(physicsClientId=self._id):
             with silenced_fds():
@@ -641,10 +651,6 @@ def _remove_state(world_ref: weakref.ref, state: int) -> None:
     world = world_ref()
     if world is not None and not world.closed:
         p.removeState(state, physicsClientId=world.client)
-
-
-def _norm(v) -> float:
-    return math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
 
 
 def _interpolate(start: AgentPose, end: AgentPose) -> list[AgentPose]:

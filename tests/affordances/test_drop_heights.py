@@ -6,6 +6,7 @@ import pytest
 
 from afford.actions.drop import DROP_SPAN, DropLearning, drop_height_range, height_bands
 from afford.affordances.collection import (
+    HEIGHT_MARGIN,
     HEIGHT_PROBE_ATTEMPTS,
     chosen_band,
     collect,
@@ -13,6 +14,7 @@ from afford.affordances.collection import (
     concentration,
     landing_offsets,
     probe_budget,
+    probe_heights,
 )
 from afford.config import WorldConfig
 
@@ -87,9 +89,11 @@ def test_landing_offsets_are_in_the_agents_frame_whatever_the_rest_heading():
 
 def test_the_chosen_heights_are_probed_on_their_own_streams_recorded_and_counted(catalogue):
     world = WorldConfig()
-    part = collection_part("drop", "chosen", catalogue=catalogue, object_type="cube", seed=0, world=world)
+    part = collection_part("drop", "chosen", catalogue=catalogue, object_type="cube", seed=0, world=world,
+                           probe_stop="exhaustive")
     probe = dict(part.probe)
     assert probe["trials"] == 4 * HEIGHT_PROBE_ATTEMPTS and len(probe["scores"]) == 4
+    assert probe["made"] == (HEIGHT_PROBE_ATTEMPTS,) * 4 and None not in probe["hits"]
     data = collect(catalogue, "cube", "drop", 12, seed=0, world=world, part=part)
     assert probe_budget(data) == {"heights": 4 * HEIGHT_PROBE_ATTEMPTS}
     assert data.proposal["height_probe"]["hits"] == probe["hits"]
@@ -108,3 +112,35 @@ def test_a_chosen_band_restricts_the_collection_to_it(catalogue):
     heights = data.params[np.isfinite(data.params[:, 3]), 3] + catalogue.objects["cube"].size[2] / 2
     assert np.all((heights >= band[0] - 1e-9) & (heights <= band[1] + 1e-9))
     assert f"[{band[0]:g}, {band[1]:g}]" in data.proposal["hand_height"]
+
+
+def test_a_sequential_probe_chooses_the_exhaustive_probes_band_and_counts_only_the_drops_it_made(catalogue):
+    world = WorldConfig()
+    for object_type in ("cube", "tallbox"):  # the lowest band wins by 46 of 50 / loses to 0.85-0.95 m
+        full = probe_heights(catalogue, object_type, seed=0, world=world, stop="exhaustive")
+        seq = probe_heights(catalogue, object_type, seed=0, world=world, stop="sequential")
+        assert (seq.heights, seq.band) == (full.heights, full.band)
+        f, s = dict(full.probe), dict(seq.probe)
+        assert s["chosen"] == f["chosen"] and s["trials"] == sum(s["made"]) <= f["trials"]
+        # a band dropped to its end scores what it scored in the exhaustive probe
+        assert all(h is None or h == g for h, g in zip(s["hits"], f["hits"], strict=True))
+    cube = dict(probe_heights(catalogue, "cube", seed=0, world=world).probe)
+    assert cube["hits"][0] + round(HEIGHT_MARGIN * HEIGHT_PROBE_ATTEMPTS) >= HEIGHT_PROBE_ATTEMPTS
+    assert cube["made"] == (HEIGHT_PROBE_ATTEMPTS, 0, 0, 0)  # no higher band could beat it
+
+
+def test_a_collection_that_gives_up_is_the_prefix_of_the_full_one(catalogue):
+    world = WorldConfig()
+    full = collect(catalogue, "cube", "drop", 10, seed=0, world=world)
+    asked = []
+
+    def give_up(ok, tried):
+        asked.append((ok, tried))
+        return tried == 4
+
+    short = collect(catalogue, "cube", "drop", 10, seed=0, world=world, give_up=give_up)
+    assert short.attempts == 4 and [t for _, t in asked] == [1, 2, 3, 4]
+    assert np.array_equal(short.params, full.params[:4], equal_nan=True)
+    assert asked[-1][0] == int(full.success[:4].sum())
+    with pytest.raises(ValueError, match="probe stop"):
+        probe_heights(catalogue, "cube", seed=0, world=world, stop="never")

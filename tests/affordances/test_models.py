@@ -165,7 +165,7 @@ def test_the_budget_counts_every_simulated_trial_and_survives_the_files(tmp_path
     from afford.affordances.models import SUCCESS_MULTIPLIERS, learn_model
 
     model = learn_model(catalogue, "cube", "drop", attempts=30, seed=0, world=world, select_trials=7,
-                        rank=False)
+                        rank=False, probe_stop="exhaustive")  # every band's drops (a sequential probe's: tested apart)
     assert model.possible and model.sharpen in SHARPEN_CANDIDATES
     # 30 collection attempts, then 7 validation trials per bandwidth candidate, per sharpening
     # candidate if there are several to choose from (one is used without a trial), and per
