@@ -327,17 +327,26 @@ def learn_model(
                  candidates=mode_candidates if action in MODE_ACTIONS else NO_MODE)
 
 
-def attempt_ranked(model: AffordanceModel, data, k: int) -> AffordanceModel:
+def attempts_classifier(model: AffordanceModel, data):
+    """The success classifier :func:`attempt_ranked` ranks by: fitted on `data`'s attempts that
+    defined parameters, failures included (None when it cannot be fitted)."""
+    tried = np.all(np.isfinite(data.params), axis=1)
+    return fit_classifier(data.params[tried], data.success[tried], model.space.angular)
+
+
+def attempt_ranked(model: AffordanceModel, data, k: int, classifier=None) -> AffordanceModel:
     """`model` drawing the most likely to succeed of `k` KDE draws by a success classifier
     fitted on its collection's attempts, failures included (`data`: a Collection; 0: `model`
     unchanged). It costs no trial: the attempts were made to collect. Why: a density of
     successes puts as many draws next to the edge of the success region as inside it, and a
     pickup succeeds in a region with hard edges (range, field of view), so the KDE's spread
-    carries some of the draws made at its edge out of it; the attempts' failures mark the edge."""
+    carries some of the draws made at its edge out of it; the attempts' failures mark the edge.
+    `classifier`: :func:`attempts_classifier`'s, when the caller has it already (a benchmark that
+    also measures it apart); None fits it here."""
     if k <= 0 or not model.possible:
         return model
-    tried = np.all(np.isfinite(data.params), axis=1)
-    classifier = fit_classifier(data.params[tried], data.success[tried], model.space.angular)
+    if classifier is None:
+        classifier = attempts_classifier(model, data)
     if classifier is None:
         return model
     return replace(model, sharpen=int(k), ranker="classifier", classifier=classifier)

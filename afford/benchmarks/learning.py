@@ -26,9 +26,8 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 
-import numpy as np
-
 from afford.actions.drop import HEIGHT_SPANS, DropRule
+from afford.affordances.collection import PROBE_STOPS
 from afford.affordances.learning import (
     ATTEMPT_RANK_ACTIONS,
     CLASSIFIER_CANDIDATES,
@@ -46,6 +45,7 @@ from afford.affordances.learning import (
     SHARPEN_CANDIDATES,
     SUCCESS_MULTIPLIERS,
     attempt_ranked,
+    attempts_classifier,
     moded,
     sharpened,
 )
@@ -84,11 +84,12 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
                  select_trials: int = DEFAULT_SELECT_TRIALS, options=OPTIONS,
                  rule: str = DropRule.ON_TARGET.value, drop_frame: str = DEFAULT_DROP_FRAME,
                  heights: str = DEFAULT_DROP_HEIGHTS,
-                 attempt_rank: int = DEFAULT_ATTEMPT_RANK) -> list[dict]:
+                 attempt_rank: int = DEFAULT_ATTEMPT_RANK, probe_stop: str | None = None) -> list[dict]:
     """Rows (one per sampler) of `object_type`'s held-out success for each action, every drop
     judged by `rule` (a DropRule value), the drop collection's hand heights spanning `heights`
     (afford.actions.drop.HEIGHT_SPANS), a pickup's draws ranked by the attempts' classifier
-    (learning.attempt_ranked, k = `attempt_rank`; 0: off)."""
+    (learning.attempt_ranked, k = `attempt_rank`; 0: off), the "chosen" heights' probe spending
+    its drops as `probe_stop` says (collection.PROBE_STOPS; None: its default)."""
     from afford.affordances.careful import CarefulSampler
     from afford.affordances.classifier import fit_classifier
     from afford.affordances.collection import collect, collection_part
@@ -100,7 +101,8 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
     rows = []
     for action in actions:
         part = collection_part(action, heights, catalogue=catalogue, object_type=object_type,
-                               seed=seed, world=world, rule=DropRule(rule))
+                               seed=seed, world=world, rule=DropRule(rule),
+                               **({} if probe_stop is None else {"probe_stop": probe_stop}))
         data = collect(catalogue, object_type, action, attempts, seed=seed, world=world, enough=enough,
                        part=part)
         model, scorer = _fit(catalogue, data, object_type, action, seed=seed, world=world, part=part,
@@ -116,15 +118,14 @@ def measure_type(object_type: str, *, actions=ACTIONS, trials: int = 300, seed: 
                               candidates=SHARPEN_CANDIDATES,
                               ranked=CLASSIFIER_CANDIDATES if DEFAULT_RANK else ())
             old = final
+            on_attempts = attempts_classifier(model, data)  # fitted once: the ranking's and its own rows'
             if action in ATTEMPT_RANK_ACTIONS:
-                final = attempt_ranked(final, data, attempt_rank)
+                final = attempt_ranked(final, data, attempt_rank, classifier=on_attempts)
             final = moded(final, catalogue, select_trials=select_trials, seed=seed, world=world,
                           candidates=MODE_CANDIDATES if action in MODE_ACTIONS else NO_MODE,
                           part=part)
             chosen = f"{final.ranker} {final.sharpen}" + (
                 f", mode {final.mode.multiplier:g} x scott" if final.mode is not None else "")
-            tried = np.all(np.isfinite(data.params), axis=1)
-            on_attempts = fit_classifier(data.params[tried], data.success[tried], model.space.angular)
             for name, variant in {**_variants(model, classifier, on_attempts), "old": old,
                                   "chosen": final}.items():
                 if name in options:
@@ -256,13 +257,16 @@ def main(argv=None) -> int:
                          "type by a counted height probe")
     ap.add_argument("--attempt-rank", type=int, default=DEFAULT_ATTEMPT_RANK,
                     help="pickup: the most likely of K draws by the attempts' classifier (0: off)")
+    ap.add_argument("--probe-stop", default=None, choices=list(PROBE_STOPS),
+                    help="the height probe: stop a band once it cannot win (sequential, the default) "
+                         "or drop every band to its end (exhaustive, the sixth pass's); the same band either way")
     a = ap.parse_args(argv)
     logging.basicConfig(level=logging.ERROR)
     types = a.types.split(",") if a.types else list(load_catalogue().objects)
     kwargs = dict(actions=tuple(a.actions.split(",")), trials=a.trials, seed=a.seed,
                   options=tuple(a.options.split(",")), rule=a.rule,
                   drop_frame=a.drop_frame, heights=a.heights,
-                  attempt_rank=a.attempt_rank)
+                  attempt_rank=a.attempt_rank, probe_stop=a.probe_stop)
     run_per_type(measure_type, types, kwargs, jobs=a.jobs, csv_path=a.csv, fields=FIELDS,
                  table=markdown)
     return 0

@@ -12,6 +12,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from rich.table import Table
 
 from afford.actions import subjects
+from afford.affordances.learning import DEFAULT_DROP_HEIGHTS
 from afford.affordances.models import (
     ACTIONS,
     CRITERIA,
@@ -59,6 +60,7 @@ def learn(
     curve_sizes: str = typer.Option("25,50,100,200,400,800", "--curve-sizes", help="Training attempts of the learning curve's points."),
     enough: int = typer.Option(DEFAULT_ENOUGH, "--enough", help="Stop a (type, action)'s collection once this many attempts succeeded (0: make all --attempts)."),
     jobs: int = typer.Option(DEFAULT_JOBS, "--jobs", "-j", help="Worker processes, one object type each (the models are the same bytes for any number)."),
+    heights: str = typer.Option(DEFAULT_DROP_HEIGHTS, "--heights", help="The drop collection's hand heights: chosen (a band per type, by a counted height probe), object (one span from the object's height: 0.75 m in the default world) or lowest (up to DROP_SPAN above the lowest release)."),
     generic: bool = typer.Option(False, "--generic", help="Also fit one generic model per action over all the types (OUT/generic/), conditioned on perceived features; `--method learned-generic` uses it."),
     generic_select_trials: int = typer.Option(0, "--generic-select-trials", help="With --generic: choose the generic drop model's options and mean-shift kernel by leave-one-type-out validation, this many counted trials per candidate and type (0: the defaults, no trial)."),
     generic_select: str = typer.Option("selection,mode", "--generic-select", help="Which selection stages --generic-select-trials runs (selection: feature bandwidth, concentration, low release, 12 candidates; mode: the mean shift's kernel, 3)."),
@@ -80,6 +82,10 @@ def learn(
         raise fail(f"--enough must be 0 or more, not {enough}")
     if jobs <= 0:
         raise fail(f"--jobs must be positive, not {jobs}")
+    from afford.actions.drop import HEIGHT_SPANS
+
+    if heights not in HEIGHT_SPANS:
+        raise fail(f"--heights must be one of {', '.join(HEIGHT_SPANS)}, not {heights!r}")
     if generic_select_trials < 0:
         raise fail(f"--generic-select-trials must be 0 or more, not {generic_select_trials}")
     stages = tuple(s.strip() for s in generic_select.split(",") if s.strip())
@@ -110,13 +116,15 @@ def learn(
     try:
         _run(cat, types, attempts, out, seed, eval_trials, bandwidth, select_trials, sizes, generic,
              enough=enough or None, jobs=jobs,
-             generic_select=(generic_select_trials, stages) if generic_select_trials else None)
+             generic_select=(generic_select_trials, stages) if generic_select_trials else None,
+             drop_heights=heights)
     except ConfigError as exc:
         raise fail(str(exc)) from None
 
 
 def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials, sizes,
-         generic=False, *, enough=DEFAULT_ENOUGH, jobs=1, generic_select=None) -> None:
+         generic=False, *, enough=DEFAULT_ENOUGH, jobs=1, generic_select=None,
+         drop_heights=DEFAULT_DROP_HEIGHTS) -> None:
     from afford.affordances.learning import learn_generic, learn_models
 
     start = time.perf_counter()
@@ -138,7 +146,7 @@ def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials,
 
         learn_models(cat, out, types=types, attempts=attempts, seed=seed, criterion=criterion,
                      select_trials=select_trials, enough=enough, jobs=jobs, on_stage=on_stage,
-                     on_model=on_model, collections=collections)
+                     on_model=on_model, collections=collections, drop_heights=drop_heights)
         if generic:
             progress.update(bar, description="generic models: fitting")
             fitted = learn_generic(cat, out, types=types, attempts=attempts, seed=seed,
@@ -159,7 +167,8 @@ def _run(cat, types, attempts, out, seed, eval_trials, criterion, select_trials,
                   f"(seed {seed}, bandwidth by {criterion})", highlight=False)
     if sizes:
         loo = _leave_one_out_generic(cat, types, collections, attempts, seed) if generic else None
-        _curve(cat, types, sizes, out, seed, eval_trials or 200, criterion, select_trials, loo, jobs=jobs)
+        _curve(cat, types, sizes, out, seed, eval_trials or 200, criterion, select_trials, loo, jobs=jobs,
+               drop_heights=drop_heights)
 
 
 def _select_generic(cat, fitted: dict, collections: dict, out, seed: int, jobs: int, trials: int,
@@ -297,7 +306,8 @@ def _leave_one_out_generic(cat, types, collections, attempts, seed) -> dict:
                                                collections=collections).items()}
 
 
-def _curve(cat, types, sizes, out, seed, trials, criterion, select_trials, generic=None, jobs=1) -> None:
+def _curve(cat, types, sizes, out, seed, trials, criterion, select_trials, generic=None, jobs=1,
+           drop_heights=DEFAULT_DROP_HEIGHTS) -> None:
     from afford.affordances.curve import learning_curve, plot_curve, write_curve_csv
 
     start = time.perf_counter()
@@ -307,7 +317,8 @@ def _curve(cat, types, sizes, out, seed, trials, criterion, select_trials, gener
         task = progress.add_task("curve", total=pairs * len(sizes))
         points = learning_curve(cat, types, sizes=sizes, seed=seed, eval_trials=trials,
                                 criterion=criterion, select_trials=select_trials,
-                                on_step=lambda: progress.advance(task), generic=generic, jobs=jobs)
+                                on_step=lambda: progress.advance(task), generic=generic, jobs=jobs,
+                                drop_heights=drop_heights)
     csv_path = write_curve_csv(points, out / "learning_curve.csv")
     png = plot_curve(points, out / "learning_curve.png")
     console.print(f"learning curve written to {png} and {csv_path.name} "

@@ -45,3 +45,26 @@ def test_no_ranking_without_failures_to_learn_from_or_with_k_zero(catalogue):
     assert attempt_ranked(model, data, 0) is model
     no_failures = Collection("cube", "pickup", data.params, np.ones(data.attempts, dtype=bool))
     assert attempt_ranked(model, no_failures, 8) is model
+
+
+def test_the_learning_benchmark_fits_the_attempts_classifier_once_and_ranks_by_it(monkeypatch):
+    import afford.affordances.classifier as classifier_module
+    import afford.affordances.learning as learning
+    from afford.benchmarks.learning import measure_type
+
+    fitted = []
+    real = classifier_module.fit_classifier
+
+    def counted(x, y, angular):
+        fitted.append(len(y))
+        return real(x, y, angular)
+
+    monkeypatch.setattr(classifier_module, "fit_classifier", counted)
+    monkeypatch.setattr(learning, "fit_classifier", counted)
+    rows = measure_type("cube", actions=("pickup",), trials=3, attempts=30, enough=None, select_trials=3,
+                        options=("chosen", "attempts8"))
+    # one fit on the 30 attempts (the ranking's, reused for "attempts8"); the other is the
+    # selection trials' classifier (6 candidates x 3 trials)
+    assert sorted(fitted) == [18, 30]
+    chosen = {r["sampler"]: r for r in rows}["chosen"]
+    assert chosen["chosen"].startswith("classifier")

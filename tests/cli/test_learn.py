@@ -90,3 +90,22 @@ def test_learn_generic_selection_counts_its_trials_in_the_drop_models_budget(tmp
 def test_an_unknown_generic_selection_stage_is_a_one_line_error(tmp_path):
     _fails_cleanly(["--generic", "--generic-select", "bandwidth", "--out", str(tmp_path)],
                    "--generic-select must name stages")
+
+
+def test_learn_heights_sets_the_drop_collections_hand_heights(tmp_path):
+    import json
+
+    out = tmp_path / "models"
+    result = runner.invoke(app, ["learn", "--objects", "cube", "--attempts", "20", "--out", str(out),
+                                 "--eval-trials", "0", "--select-trials", "4", "--heights", "lowest"])
+    assert result.exit_code == 0, result.output
+    proposal = json.loads((out / "cube.drop.json").read_text())["proposal"]
+    lo, hi = (float(v) for v in proposal["hand_height"].split("[")[1].split("]")[0].split(","))
+    assert hi - lo > 0.1 and "height_probe" not in proposal  # a span of heights, no probe
+    budget = json.loads((out / "cube.drop.json").read_text())["budget"]
+    assert "heights" not in budget
+
+
+def test_an_unknown_drop_heights_span_is_a_one_line_error(tmp_path):
+    _fails_cleanly(["--objects", "cube", "--out", str(tmp_path), "--heights", "highest"],
+                   "--heights must be one of")
