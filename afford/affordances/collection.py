@@ -85,7 +85,7 @@ class Collection:
 
 
 HEIGHT_PROBE_ATTEMPTS = 50
-"""Drop attempts per band of the height probe (HEIGHT_BANDS bands: 200 trials a type). 25 a band
+"""Drop attempts per band of the height probe (HEIGHT_BANDS bands: at most 200 trials a type). 25 a band
 left the tall box's better band 2 landings ahead of its lowest (within noise); at 50 it is 6
 ahead, and at 100 13 (the probe's scores, seed 0; no held-out result was looked at to choose)."""
 HEIGHT_MARGIN = 0.08

@@ -50,8 +50,9 @@ held object is at release, through the perceived held offset; AffordanceModel.he
 0.84), plank 0.89 / 0.88, slab 0.92 / 0.92, cube 0.73 / 0.73 (docs/learning.md, third pass)."""
 DEFAULT_DROP_HEIGHTS = "chosen"
 """The drop collection's hand heights (afford.actions.drop.HEIGHT_SPANS). "chosen" (default,
-sixth pass): a counted probe of 4 bands x 50 drops per type (budget "heights", 200 trials)
-picks the band whose landings are most concentrated, ties going to the old "object" collection
+sixth pass): a counted probe of 4 bands x 50 drops per type (budget "heights", at most 200
+trials: a band that can no longer win stops, collection.DEFAULT_PROBE_STOP) picks the band whose
+landings are most concentrated, ties going to the old "object" collection
 (afford.affordances.collection.probe_heights). Measured held out (docs/learning.md, sixth pass,
 n = 300, all 18 types): it picks 0.85-0.95 m for the tall box alone, 0.65 -> 0.87 (careful 0.65),
 and the old collection, hence the same model and rate, for the other 17. "object" (the first five
