@@ -51,9 +51,16 @@ class StreamContext:
     regions: dict[str, Region]
     rng: np.random.Generator
     max_draws: int = 25  # candidates drawn per stream call before the call reports nothing
+    # pick positions: candidates drawn while looking for one reachable from the start, where the
+    # perceived room allows one (`_may_reach`); 25 and False: the behaviour before (2026-12-20)
+    reach_draws: int = 100
+    reach_bound: bool = True
     _grids: dict = field(default_factory=dict)
     _placed: list = field(default_factory=list)  # objects at poses the streams made so far
     _start_labels: frozenset | None = None  # components the agent's start reaches (reachable)
+    _reach_cache: dict = field(default_factory=dict)  # (object, pose) -> _may_reach
+    _loose: OccupancyGrid | None = None  # _loose_start's grid and its start components
+    _loose_labels: frozenset = frozenset()
 
     def state(self, name: str, pose: Pose | None = None) -> ObjectState:
         obj = self.obs.object(name)
@@ -151,7 +158,7 @@ class StreamContext:
         obstacles = self.others(o) + [obj]
         candidates = ((q,) for q in self.sampler.pick_positions(obj, self.obs, rng=self.rng))
         while True:
-            yield self._first_free(candidates, obstacles, lambda v: self.in_view(v[0], obj))
+            yield self._first_free(candidates, obstacles, lambda v: self.in_view(v[0], obj), near=obj)
 
     def sample_droppable_position(self, o: str, p: Pose):
         obj = self.state(o, p)
@@ -163,30 +170,78 @@ class StreamContext:
         while True:
             yield self._first_free(candidates, obstacles, lambda v: lo <= v[1] <= hi)
 
-    def _first_free(self, candidates, obstacles, accept=None):
+    def _first_free(self, candidates, obstacles, accept=None, near: ObjectState | None = None):
         """Of at most `max_draws` candidates whose configuration passes the shared geometric
         tests, the first the agent can walk to from where it stands in the perceived room (a
-        reachability test: nothing has to move first), else the first; or None."""
+        reachability test: nothing has to move first), else the first; or None.
+
+        With `near` (a pick position's object, which the agent must see from within the
+        visibility range): if no pose that close to it is in the start's free space
+        (`_may_reach`: Task 2's target, beyond a boxed-in start), the first that passes the
+        tests, without reachability tests or further draws; if one may be, up to `reach_draws`
+        candidates are drawn while looking for a reachable one (once one passed the tests
+        within `max_draws`). Learned, Task 2 seed 43: 8 of 500 draws of the blocker's pick
+        positions are reachable from inside, so 25 draws found none in 12 of 13 calls, and
+        each outside position cost the planner two searches."""
+        draws, check_reach = self.max_draws, True
+        if near is not None and self.reach_bound:
+            check_reach = self._may_reach(near)
+            draws = max(draws, self.reach_draws) if check_reach else draws
         first = None
-        for _, value in zip(range(self.max_draws), candidates, strict=False):
+        for i, value in zip(range(draws), candidates, strict=False):
+            if i >= self.max_draws and first is None:
+                break  # nothing passed the tests in max_draws: the call reports nothing, as before
             if (accept is None or accept(value)) and self.conf_free(value[0], obstacles):
-                if self.reachable(value[0]):
+                if not check_reach or self.reachable(value[0]):
                     return value
                 first = value if first is None else first
         return first
 
-    def reachable(self, q: AgentPose) -> bool:
-        """Whether q is in a free-space component of the agent's start, in the perceived room."""
-        grid = self.grid(frozenset())
-        if self._start_labels is None:  # the start's components, found once per context
-            start = self.obs.agent
+    def _may_reach(self, obj: ObjectState) -> bool:
+        """Whether a pick position of `obj` (within the visibility range of its centre) can be
+        reachable from the start (`reachable`), from the perceived boxes alone: False if no cell
+        of the start's component of the looser grid (every cell whose clearance is at least the
+        agent's radius less one cell) lies that close. A reachable pose is conf-free and joins a
+        start cell by a segment the agent's disc sweeps freely, so its cell and every cell that
+        segment crosses have at least that clearance: they are all in that component."""
+        key = (obj.name, obj.pose)
+        if key not in self._reach_cache:
+            grid, start = self.grid(frozenset()), self._start_components()
+            loose = self._loose_start()
+            cells = np.flatnonzero(np.isin(loose.labels, list(self._loose_labels))) if start else np.empty(0, int)
+            centers = loose.cell_centers(cells // loose.n, cells % loose.n)
+            bound = self.world.visibility_range + grid.resolution
+            self._reach_cache[key] = bool(len(cells)) and bool(
+                (np.hypot(*(centers - np.array(obj.pose.xy)).T) <= bound).any())
+        return self._reach_cache[key]
+
+    def _loose_start(self) -> OccupancyGrid:
+        """The grid of everything perceived with the agent's radius less one cell as its only
+        clearance, and (in `_loose_labels`) the components of it that hold the start's cells."""
+        if self._loose is None:
+            grid = self.grid(frozenset())
+            self._loose = OccupancyGrid(self.obs.objects, room_size=self.obs.room_size,
+                                        radius=self.world.agent_radius, margin=-grid.resolution)
+            strict = np.flatnonzero(np.isin(grid.labels, list(self._start_components())))
+            self._loose_labels = frozenset(int(x) for x in np.unique(self._loose.labels[strict]) if x >= 0)
+        return self._loose
+
+    def _start_components(self) -> frozenset:
+        """The grid components the agent's start connects to, found once per context."""
+        if self._start_labels is None:
+            grid, start = self.grid(frozenset()), self.obs.agent
             self._start_labels = frozenset(
                 int(grid.labels[c]) for c in grid._connections(np.array([start.x, start.y]), grid.radius)
             )
-        if not self._start_labels:
+        return self._start_labels
+
+    def reachable(self, q: AgentPose) -> bool:
+        """Whether q is in a free-space component of the agent's start, in the perceived room."""
+        grid, start = self.grid(frozenset()), self._start_components()
+        if not start:
             return False
         there = {int(grid.labels[c]) for c in grid._connections(np.array([q.x, q.y]), grid.radius)}
-        return bool(self._start_labels & there)
+        return bool(start & there)
 
     def plan_motion(self, q1: AgentPose, q2: AgentPose, fluents=()):
         # Paths in order of preference, each avoiding the furniture:

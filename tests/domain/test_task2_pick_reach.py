@@ -1,0 +1,112 @@
+"""Pick positions and reachability from a boxed-in start (Task 2), read from the Observation only:
+no pick position of an object out of the start's reach is tested for reachability, and the
+blocker's rare reachable positions are looked for beyond the first 25 draws."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from afford.affordances.hand import HandSampler
+from afford.config import WorldConfig, load_catalogue
+from afford.domain.streams import StreamContext
+from afford.geometry.poses import AgentPose
+from afford.sim import World
+from afford.tasks import generate
+from afford.tasks.config import load_task, task_config_path
+
+CATALOGUE = load_catalogue()
+WORLD = WorldConfig()
+
+
+def _scene(seed: int):
+    config = load_task(task_config_path(2), CATALOGUE).model_copy(update={"distractors": 20})
+    inst = generate(config, CATALOGUE, seed=seed)
+    with World(inst.scene, CATALOGUE, config.world, rng=np.random.default_rng(0)) as world:
+        obs = world.perceive()
+    return inst, obs
+
+
+def _ctx(obs, inst, **kw) -> StreamContext:
+    return StreamContext(obs=obs, sampler=HandSampler(WORLD), world=WORLD,
+                         regions={"interior": inst.interior}, rng=np.random.default_rng(1), **kw)  # fmt: skip
+
+
+@pytest.mark.parametrize("seed", [3, 43, 97])
+def test_the_target_is_out_of_the_starts_reach_and_the_blocker_is_not(seed):
+    inst, obs = _scene(seed)
+    ctx = _ctx(obs, inst)
+    assert ctx._may_reach(obs.object(inst.blocker))
+    assert not ctx._may_reach(obs.object(inst.target))
+
+
+@pytest.mark.parametrize("seed", [3, 43, 97])
+def test_no_pose_in_view_of_an_object_out_of_reach_is_reachable(seed):
+    """The bound is sound: of 3000 free poses in view of every object it rules out (the target,
+    distractors beyond the enclosure), none is reachable from the start."""
+    inst, obs = _scene(seed)
+    ctx = _ctx(obs, inst)
+    rng = np.random.default_rng(seed)
+    ruled_out = [o for o in obs.movable if not ctx._may_reach(o)]
+    assert obs.object(inst.target) in ruled_out
+    for obj in ruled_out:
+        obstacles = ctx.others(obj.name) + [obj]
+        r = rng.uniform(0.0, WORLD.visibility_range, 3000)
+        a = rng.uniform(-np.pi, np.pi, 3000)
+        poses = [AgentPose(obj.pose.x + r_ * np.cos(a_), obj.pose.y + r_ * np.sin(a_), a_ + np.pi) for r_, a_ in zip(r, a, strict=True)]
+        free = [q for q in poses if ctx.conf_free(q, obstacles)]
+        assert free
+        assert not any(ctx.reachable(q) for q in free)
+
+
+def _counted(values):
+    drawn = [0]
+
+    def gen():
+        for v in values:
+            drawn[0] += 1
+            yield v
+    return gen(), drawn
+
+
+def _pick_confs(ctx, name, n):
+    obj = ctx.state(name)
+    return [
+        (q,) for _, q in zip(range(n), ctx.sampler.pick_positions(obj, ctx.obs, rng=np.random.default_rng(5)), strict=False)]
+
+
+def test_a_pick_of_an_object_out_of_reach_takes_the_first_free_candidate_without_drawing_on():
+    inst, obs = _scene(3)
+    ctx = _ctx(obs, inst)
+    target = obs.object(inst.target)
+    obstacles = ctx.others(target.name) + [target]
+    confs = _pick_confs(ctx, target.name, 60)
+    first_free = next(v for v in confs if ctx.in_view(v[0], target) and ctx.conf_free(v[0], obstacles))
+    gen, drawn = _counted(confs)
+    got = ctx._first_free(gen, obstacles, lambda v: ctx.in_view(v[0], target), near=target)
+    assert got == first_free
+    assert drawn[0] == confs.index(first_free) + 1
+    old = _ctx(obs, inst, reach_draws=25, reach_bound=False)  # the behaviour before: 25 draws
+    gen, drawn = _counted(confs)
+    assert old._first_free(gen, obstacles, lambda v: old.in_view(v[0], target), near=target) == first_free
+    assert drawn[0] == 25
+
+
+def test_a_reachable_pick_position_is_looked_for_beyond_the_first_25_draws():
+    inst, obs = _scene(3)
+    ctx = _ctx(obs, inst)
+    blocker = obs.object(inst.blocker)
+    obstacles = ctx.others(blocker.name) + [blocker]
+    confs = _pick_confs(ctx, blocker.name, 400)
+    unreachable = [v for v in confs if ctx.conf_free(v[0], obstacles) and not ctx.reachable(v[0])]
+    reachable = [v for v in confs if ctx.conf_free(v[0], obstacles) and ctx.reachable(v[0])]
+    assert len(unreachable) >= 40 and reachable
+    candidates = unreachable[:40] + reachable[:1]  # the reachable one is the 41st draw
+    assert ctx._first_free(iter(candidates), obstacles, near=blocker) == reachable[0]
+    old = _ctx(obs, inst, reach_draws=25, reach_bound=False)
+    assert old._first_free(iter(candidates), obstacles, near=blocker) == unreachable[0]
+    # nothing passes the tests within 25 draws: the call reports nothing, as before
+    blocked = [(dataclasses.replace(obs.agent, x=blocker.pose.x, y=blocker.pose.y),)] * 25 + reachable[:1]
+    assert ctx._first_free(iter(blocked), obstacles, near=blocker) is None
