@@ -15,7 +15,7 @@ import numpy as np
 
 from afford.affordances.base import AffordanceSampler
 from afford.config import WorldConfig
-from afford.geometry.boxes import boxes_overlap
+from afford.geometry.boxes import bounding_radius, boxes_overlap
 from afford.geometry.collision import agent_collides, object_collides, path_collides
 from afford.geometry.motion import OccupancyGrid, free_components
 from afford.geometry.placement import Region, sample_placement, support_bottom_gap, support_pose
@@ -55,12 +55,15 @@ class StreamContext:
     # perceived room allows one (`_may_reach`); 25 and False: the behaviour before (2026-12-20)
     reach_draws: int = 100
     reach_bound: bool = True
+    open_reach: bool = False  # ... and, for an object out of reach, prefer _reachable_opened ones (measured, not kept)
+    blocker_opens: bool = True  # _faces_blocker counts only a movable whose removal opens the way
     _grids: dict = field(default_factory=dict)
     _placed: list = field(default_factory=list)  # objects at poses the streams made so far
     _start_labels: frozenset | None = None  # components the agent's start reaches (reachable)
     _reach_cache: dict = field(default_factory=dict)  # (object, pose) -> _may_reach
     _loose: OccupancyGrid | None = None  # _loose_start's grid and its start components
     _loose_labels: frozenset = frozenset()
+    _opened: tuple | None = None  # _reachable_opened's grid and the start's components in it
 
     def state(self, name: str, pose: Pose | None = None) -> ObjectState:
         obj = self.obs.object(name)
@@ -178,21 +181,29 @@ class StreamContext:
         With `near` (a pick position's object, which the agent must see from within the
         visibility range): if no pose that close to it is in the start's free space
         (`_may_reach`: Task 2's target, beyond a boxed-in start), the first that passes the
-        tests, without reachability tests or further draws; if one may be, up to `reach_draws`
+        tests (with `open_reach`, off by default, the first of `max_draws` that is reachable once
+        the movables bounding the start's free space are gone, `_reachable_opened`: not a
+        position in a pocket that moving the blocker leaves shut; Task 2 learned, 100 seeds:
+        mean searches 4.92 -> 5.07, seed 82 14 -> 4 but seed 43 8 -> 29, so not kept); if one
+        may be reachable, up to `reach_draws`
         candidates are drawn while looking for a reachable one (once one passed the tests
         within `max_draws`). Learned, Task 2 seed 43: 8 of 500 draws of the blocker's pick
         positions are reachable from inside, so 25 draws found none in 12 of 13 calls, and
         each outside position cost the planner two searches."""
-        draws, check_reach = self.max_draws, True
+        draws, reach = self.max_draws, self.reachable
         if near is not None and self.reach_bound:
-            check_reach = self._may_reach(near)
-            draws = max(draws, self.reach_draws) if check_reach else draws
+            if self._may_reach(near):
+                draws = max(draws, self.reach_draws)
+            elif self.open_reach:
+                reach = self._reachable_opened
+            else:
+                reach = None
         first = None
         for i, value in zip(range(draws), candidates, strict=False):
             if i >= self.max_draws and first is None:
                 break  # nothing passed the tests in max_draws: the call reports nothing, as before
             if (accept is None or accept(value)) and self.conf_free(value[0], obstacles):
-                if not check_reach or self.reachable(value[0]):
+                if reach is None or reach(value[0]):
                     return value
                 first = value if first is None else first
         return first
@@ -234,6 +245,27 @@ class StreamContext:
                 int(grid.labels[c]) for c in grid._connections(np.array([start.x, start.y]), grid.radius)
             )
         return self._start_labels
+
+    def _reachable_opened(self, q: AgentPose) -> bool:
+        """Whether q is in the start's free space once every movable that bounds it (within the
+        agent's clearance of one of its cells: Task 2's blocker) is taken away, in the perceived
+        room."""
+        if self._opened is None:
+            grid, start = self.grid(frozenset()), self._start_components()
+            cells = np.flatnonzero(np.isin(grid.labels, list(start))) if start else np.empty(0, int)
+            centers = grid.cell_centers(cells // grid.n, cells % grid.n)
+            reach = self.world.agent_radius + GRID_MARGIN + grid.resolution
+            bounding = frozenset(
+                o.name for o in self.obs.movable
+                if len(cells) and np.hypot(*(centers - np.array(o.pose.xy)).T).min()
+                <= bounding_radius(o.half_extents) + reach)  # fmt: skip
+            opened, agent = self.grid(bounding), self.obs.agent
+            labels = frozenset(int(opened.labels[c])
+                               for c in opened._connections(np.array([agent.x, agent.y]), opened.radius))  # fmt: skip
+            self._opened = (opened, labels)
+        opened, labels = self._opened
+        there = {int(opened.labels[c]) for c in opened._connections(np.array([q.x, q.y]), opened.radius)}
+        return bool(labels & there)
 
     def reachable(self, q: AgentPose) -> bool:
         """Whether q is in a free-space component of the agent's start, in the perceived room."""
@@ -292,11 +324,21 @@ class StreamContext:
                 yield (Trajectory(tuple(path)),)
 
     def _faces_blocker(self, q1: AgentPose, q2: AgentPose) -> bool:
-        """Whether a movable on the furniture-only path from q1 to q2 is in view from q2."""
+        """Whether a movable on the furniture-only path from q1 to q2 is in view from q2 and, with
+        `blocker_opens` (default), the way is clear in the perceived room without it: q2 is then
+        a place to handle that movable from (the far side of a blocker). A movable merely beside
+        the goal (a distractor near Task 2's target), whose removal leaves the way shut, does not
+        count: the path through the blockers follows at once, and the planner learns in one
+        search, not two, which movable must go first. `blocker_opens = False`: any movable in
+        view counts (the behaviour before, 2026-12-20)."""
         base = self.grid(frozenset(o.name for o in self.obs.movable)).plan(q1, q2)
-        return base is None or any(
-            path_collides(base, o, radius=self.world.agent_radius) and self.in_view(q2, o)
-            for o in self.obs.movable)  # fmt: skip
+        if base is None:
+            return True
+        facing = [o for o in self.obs.movable
+                  if path_collides(base, o, radius=self.world.agent_radius) and self.in_view(q2, o)]
+        if not self.blocker_opens:
+            return bool(facing)
+        return any(self.grid(frozenset((o.name,))).plan(q1, q2) is not None for o in facing)
 
     def _clear_path(self, q1: AgentPose, q2: AgentPose, excluded: frozenset[str],
                     around: tuple[ObjectState, ...]) -> list[AgentPose] | None:

@@ -12,6 +12,7 @@ import pytest
 from afford.affordances.hand import HandSampler
 from afford.config import WorldConfig, load_catalogue
 from afford.domain.streams import StreamContext
+from afford.geometry.collision import path_collides
 from afford.geometry.poses import AgentPose
 from afford.sim import World
 from afford.tasks import generate
@@ -110,3 +111,36 @@ def test_a_reachable_pick_position_is_looked_for_beyond_the_first_25_draws():
     # nothing passes the tests within 25 draws: the call reports nothing, as before
     blocked = [(dataclasses.replace(obs.agent, x=blocker.pose.x, y=blocker.pose.y),)] * 25 + reachable[:1]
     assert ctx._first_free(iter(blocked), obstacles, near=blocker) is None
+
+
+def _perceived(obs):
+    return [("AtPose", o.name, o.pose) for o in obs.movable]
+
+
+def test_a_movable_beside_the_goal_that_leaves_the_way_shut_does_not_stop_the_path_through_the_blocker():
+    """Seed 4: the furniture-only way to a pick position of the target passes a distractor in
+    view of it; removing that one leaves the blocker in the gap, so the first fluent call in the
+    perceived state gives the way through the blocker (one search), not nothing (two)."""
+    inst, obs = _scene(4)
+    goal = AgentPose(-1.757, 1.636, -0.26)
+    ctx = _ctx(obs, inst)
+    assert ctx.conf_free(goal, obs.objects) and not ctx.reachable(goal)
+    assert not ctx._faces_blocker(obs.agent, goal)
+    (traj,) = next(ctx.plan_motion(obs.agent, goal, _perceived(obs)))
+    assert path_collides(traj.waypoints, obs.object(inst.blocker), radius=WORLD.agent_radius)
+    old = _ctx(obs, inst, blocker_opens=False)  # the behaviour before: any movable in view counts
+    assert old._faces_blocker(obs.agent, goal)
+    assert next(old.plan_motion(obs.agent, goal, _perceived(obs))) is None
+
+
+def test_the_far_side_of_the_blocker_still_gives_nothing_first():
+    """Seed 43: a pick position of the blocker beyond the gap looks at the blocker, and removing
+    the blocker opens the way: the first fluent call in the perceived state gives nothing."""
+    inst, obs = _scene(43)
+    blocker = obs.object(inst.blocker)
+    goal = AgentPose(0.324, -0.936, 2.46)
+    ctx = _ctx(obs, inst)
+    assert ctx.in_view(goal, blocker) and not ctx.reachable(goal)
+    assert ctx._faces_blocker(obs.agent, goal)
+    assert next(ctx.plan_motion(obs.agent, goal, _perceived(obs))) is None
+
