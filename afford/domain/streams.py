@@ -272,7 +272,15 @@ class StreamContext:
         grid, start = self.grid(frozenset()), self._start_components()
         if not start:
             return False
-        there = {int(grid.labels[c]) for c in grid._connections(np.array([q.x, q.y]), grid.radius)}
+        xy = np.array([q.x, q.y])
+        # q's own cell first: the nearest free cell `_connections` would try, so when it is in
+        # a start component and the straight step to its centre is free the answer is yes (the
+        # same answer, without the window's other cells: 8 ms a call on Task 2 drops)
+        ix, iy = grid.cell_of(xy)
+        own = int(ix) * grid.n + int(iy)
+        if int(grid.labels[own]) in start and grid.segment_free(xy, grid.cell_centers(ix, iy), grid.radius):
+            return True
+        there = {int(grid.labels[c]) for c in grid._connections(xy, grid.radius)}
         return bool(start & there)
 
     def plan_motion(self, q1: AgentPose, q2: AgentPose, fluents=()):

@@ -144,3 +144,19 @@ def test_the_far_side_of_the_blocker_still_gives_nothing_first():
     assert ctx._faces_blocker(obs.agent, goal)
     assert next(ctx.plan_motion(obs.agent, goal, _perceived(obs))) is None
 
+
+@pytest.mark.parametrize("seed", [3, 43])
+def test_reachable_answers_as_the_grid_connections_do(seed):
+    """The own-cell shortcut gives the answer of the full connection search on 1500 poses."""
+    inst, obs = _scene(seed)
+    ctx = _ctx(obs, inst)
+    grid, start = ctx.grid(frozenset()), ctx._start_components()
+    rng = np.random.default_rng(seed)
+    half = obs.room_size / 2
+    answers = []
+    for x, y in rng.uniform(-half, half, (1500, 2)):
+        q = AgentPose(float(x), float(y), 0.0)
+        full = bool(start & {int(grid.labels[c]) for c in grid._connections(np.array([x, y]), grid.radius)})
+        assert ctx.reachable(q) == full
+        answers.append(full)
+    assert any(answers) and not all(answers)
