@@ -72,18 +72,18 @@ def _counted(values):
     return gen(), drawn
 
 
-def _pick_confs(ctx, name, n):
-    obj = ctx.state(name)
-    return [
-        (q,) for _, q in zip(range(n), ctx.sampler.pick_positions(obj, ctx.obs, rng=np.random.default_rng(5)), strict=False)]
+def _pick_case(role: str, n: int):
+    """Seed 3's context, its blocker or target (`role`), their obstacles and n pick confs."""
+    inst, obs = _scene(3)
+    ctx = _ctx(obs, inst)
+    obj = obs.object(getattr(inst, role))
+    draws = ctx.sampler.pick_positions(obj, obs, rng=np.random.default_rng(5))
+    confs = [(q,) for _, q in zip(range(n), draws, strict=False)]
+    return inst, obs, ctx, obj, ctx.others(obj.name) + [obj], confs
 
 
 def test_a_pick_of_an_object_out_of_reach_takes_the_first_free_candidate_without_drawing_on():
-    inst, obs = _scene(3)
-    ctx = _ctx(obs, inst)
-    target = obs.object(inst.target)
-    obstacles = ctx.others(target.name) + [target]
-    confs = _pick_confs(ctx, target.name, 60)
+    inst, obs, ctx, target, obstacles, confs = _pick_case("target", 60)
     first_free = next(v for v in confs if ctx.in_view(v[0], target) and ctx.conf_free(v[0], obstacles))
     gen, drawn = _counted(confs)
     got = ctx._first_free(gen, obstacles, lambda v: ctx.in_view(v[0], target), near=target)
@@ -96,11 +96,7 @@ def test_a_pick_of_an_object_out_of_reach_takes_the_first_free_candidate_without
 
 
 def test_a_reachable_pick_position_is_looked_for_beyond_the_first_25_draws():
-    inst, obs = _scene(3)
-    ctx = _ctx(obs, inst)
-    blocker = obs.object(inst.blocker)
-    obstacles = ctx.others(blocker.name) + [blocker]
-    confs = _pick_confs(ctx, blocker.name, 400)
+    inst, obs, ctx, blocker, obstacles, confs = _pick_case("blocker", 400)
     unreachable = [v for v in confs if ctx.conf_free(v[0], obstacles) and not ctx.reachable(v[0])]
     reachable = [v for v in confs if ctx.conf_free(v[0], obstacles) and ctx.reachable(v[0])]
     assert len(unreachable) >= 40 and reachable
