@@ -181,15 +181,17 @@ class StreamContext:
         With `near` (a pick position's object, which the agent must see from within the
         visibility range): if no pose that close to it is in the start's free space
         (`_may_reach`: Task 2's target, beyond a boxed-in start), the first that passes the
-        tests (with `open_reach`, off by default, the first of `max_draws` that is reachable once
-        the movables bounding the start's free space are gone, `_reachable_opened`: not a
-        position in a pocket that moving the blocker leaves shut; Task 2 learned, 100 seeds:
-        mean searches 4.92 -> 5.07, seed 82 14 -> 4 but seed 43 8 -> 29, so not kept); if one
-        may be reachable, up to `reach_draws`
-        candidates are drawn while looking for a reachable one (once one passed the tests
-        within `max_draws`). Learned, Task 2 seed 43: 8 of 500 draws of the blocker's pick
-        positions are reachable from inside, so 25 draws found none in 12 of 13 calls, and
-        each outside position cost the planner two searches."""
+        tests, with no reachability test and no further draw (the value returned before, when
+        every candidate was unreachable); if one may be reachable, up to `reach_draws`
+        candidates are drawn while looking for it (once one passed the tests within
+        `max_draws`). Learned, Task 2 seed 43: 8 of 500 draws of the blocker's pick positions
+        are reachable from inside, so 25 draws mostly found none, and each position beyond the
+        gap cost the planner two searches (38 searches; 8 with this).
+
+        `open_reach` (off: measured, not kept): for an object out of reach, the first of
+        `max_draws` that is reachable once the movables bounding the start's free space are gone
+        (`_reachable_opened`: not a position in a pocket that moving the blocker leaves shut).
+        Task 2 learned, 100 seeds: mean searches 4.92 -> 5.07 (seed 82 14 -> 4, seed 43 8 -> 29)."""
         draws, reach = self.max_draws, self.reachable
         if near is not None and self.reach_bound:
             if self._may_reach(near):
