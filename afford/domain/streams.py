@@ -61,8 +61,7 @@ class StreamContext:
     _placed: list = field(default_factory=list)  # objects at poses the streams made so far
     _start_labels: frozenset | None = None  # components the agent's start reaches (reachable)
     _reach_cache: dict = field(default_factory=dict)  # (object, pose) -> _may_reach
-    _loose: OccupancyGrid | None = None  # _loose_start's grid and its start components
-    _loose_labels: frozenset = frozenset()
+    _loose_labels: tuple | None = None  # _may_reach's looser components, and the start's among them
     _opened: tuple | None = None  # _reachable_opened's grid and the start's components in it
 
     def state(self, name: str, pose: Pose | None = None) -> ObjectState:
@@ -213,31 +212,25 @@ class StreamContext:
     def _may_reach(self, obj: ObjectState) -> bool:
         """Whether a pick position of `obj` (within the visibility range of its centre) can be
         reachable from the start (`reachable`), from the perceived boxes alone: False if no cell
-        of the start's component of the looser grid (every cell whose clearance is at least the
-        agent's radius less one cell) lies that close. A reachable pose is conf-free and joins a
-        start cell by a segment the agent's disc sweeps freely, so its cell and every cell that
+        of the start's component of the looser free space (every cell whose clearance is at least
+        the agent's radius less one cell) lies that close. A reachable pose is conf-free and joins
+        a start cell by a segment the agent's disc sweeps freely, so its cell and every cell that
         segment crosses have at least that clearance: they are all in that component."""
         key = (obj.name, obj.pose)
         if key not in self._reach_cache:
-            grid, start = self.grid(frozenset()), self._start_components()
-            loose = self._loose_start()
-            cells = np.flatnonzero(np.isin(loose.labels, list(self._loose_labels))) if start else np.empty(0, int)
-            centers = loose.cell_centers(cells // loose.n, cells % loose.n)
+            grid = self.grid(frozenset())
+            if self._loose_labels is None:  # from the grid's own clearance field (no new grid)
+                loose = free_components(grid.clearance >= grid.radius - grid.resolution)
+                strict = np.flatnonzero(np.isin(grid.labels, list(self._start_components())))
+                labels = np.unique(loose[strict])
+                self._loose_labels = (loose, labels[labels >= 0])
+            loose, labels = self._loose_labels
+            cells = np.flatnonzero(np.isin(loose, labels))
+            centers = grid.cell_centers(cells // grid.n, cells % grid.n)
             bound = self.world.visibility_range + grid.resolution
             self._reach_cache[key] = bool(len(cells)) and bool(
                 (np.hypot(*(centers - np.array(obj.pose.xy)).T) <= bound).any())
         return self._reach_cache[key]
-
-    def _loose_start(self) -> OccupancyGrid:
-        """The grid of everything perceived with the agent's radius less one cell as its only
-        clearance, and (in `_loose_labels`) the components of it that hold the start's cells."""
-        if self._loose is None:
-            grid = self.grid(frozenset())
-            self._loose = OccupancyGrid(self.obs.objects, room_size=self.obs.room_size,
-                                        radius=self.world.agent_radius, margin=-grid.resolution)
-            strict = np.flatnonzero(np.isin(grid.labels, list(self._start_components())))
-            self._loose_labels = frozenset(int(x) for x in np.unique(self._loose.labels[strict]) if x >= 0)
-        return self._loose
 
     def _start_components(self) -> frozenset:
         """The grid components the agent's start connects to, found once per context."""
