@@ -15,7 +15,7 @@ import numpy as np
 
 from afford.affordances.base import AffordanceSampler
 from afford.config import WorldConfig
-from afford.geometry.boxes import boxes_overlap
+from afford.geometry.boxes import bounding_radius, boxes_overlap
 from afford.geometry.collision import agent_collides, object_collides, path_collides
 from afford.geometry.motion import OccupancyGrid, free_components
 from afford.geometry.placement import Region, sample_placement, support_bottom_gap, support_pose
@@ -51,9 +51,18 @@ class StreamContext:
     regions: dict[str, Region]
     rng: np.random.Generator
     max_draws: int = 25  # candidates drawn per stream call before the call reports nothing
+    # pick positions: candidates drawn while looking for one reachable from the start, where the
+    # perceived room allows one (`_may_reach`); 25 and False: the behaviour before (2026-12-20)
+    reach_draws: int = 100
+    reach_bound: bool = True
+    open_reach: bool = False  # ... and, for an object out of reach, prefer _reachable_opened ones (measured, not kept)
+    blocker_opens: bool = True  # _faces_blocker counts only a movable whose removal opens the way
     _grids: dict = field(default_factory=dict)
     _placed: list = field(default_factory=list)  # objects at poses the streams made so far
     _start_labels: frozenset | None = None  # components the agent's start reaches (reachable)
+    _reach_cache: dict = field(default_factory=dict)  # (object, pose) -> _may_reach
+    _loose_labels: tuple | None = None  # _may_reach's looser components, and the start's among them
+    _opened: tuple | None = None  # _reachable_opened's grid and the start's components in it
 
     def state(self, name: str, pose: Pose | None = None) -> ObjectState:
         obj = self.obs.object(name)
@@ -151,7 +160,7 @@ class StreamContext:
         obstacles = self.others(o) + [obj]
         candidates = ((q,) for q in self.sampler.pick_positions(obj, self.obs, rng=self.rng))
         while True:
-            yield self._first_free(candidates, obstacles, lambda v: self.in_view(v[0], obj))
+            yield self._first_free(candidates, obstacles, lambda v: self.in_view(v[0], obj), near=obj)
 
     def sample_droppable_position(self, o: str, p: Pose):
         obj = self.state(o, p)
@@ -163,30 +172,111 @@ class StreamContext:
         while True:
             yield self._first_free(candidates, obstacles, lambda v: lo <= v[1] <= hi)
 
-    def _first_free(self, candidates, obstacles, accept=None):
+    def _first_free(self, candidates, obstacles, accept=None, near: ObjectState | None = None):
         """Of at most `max_draws` candidates whose configuration passes the shared geometric
         tests, the first the agent can walk to from where it stands in the perceived room (a
-        reachability test: nothing has to move first), else the first; or None."""
+        reachability test: nothing has to move first), else the first; or None.
+
+        With `near` (a pick position's object, which the agent must see from within the
+        visibility range): if no pose that close to it is in the start's free space
+        (`_may_reach`: Task 2's target, beyond a boxed-in start), the first that passes the
+        tests, with no reachability test and no further draw (the value returned before, when
+        every candidate was unreachable); if one may be reachable, up to `reach_draws`
+        candidates are drawn while looking for it (once one passed the tests within
+        `max_draws`). Learned, Task 2 seed 43: 8 of 500 draws of the blocker's pick positions
+        are reachable from inside, so 25 draws mostly found none, and each position beyond the
+        gap cost the planner two searches (38 searches; 8 with this).
+
+        `open_reach` (off: measured, not kept): for an object out of reach, the first of
+        `max_draws` that is reachable once the movables bounding the start's free space are gone
+        (`_reachable_opened`: not a position in a pocket that moving the blocker leaves shut).
+        Task 2 learned, 100 seeds: mean searches 4.92 -> 5.07 (seed 82 14 -> 4, seed 43 8 -> 29)."""
+        draws, reach = self.max_draws, self.reachable
+        if near is not None and self.reach_bound:
+            if self._may_reach(near):
+                draws = max(draws, self.reach_draws)
+            elif self.open_reach:
+                reach = self._reachable_opened
+            else:
+                reach = None
         first = None
-        for _, value in zip(range(self.max_draws), candidates, strict=False):
+        for i, value in zip(range(draws), candidates, strict=False):
+            if i >= self.max_draws and first is None:
+                break  # nothing passed the tests in max_draws: the call reports nothing, as before
             if (accept is None or accept(value)) and self.conf_free(value[0], obstacles):
-                if self.reachable(value[0]):
+                if reach is None or reach(value[0]):
                     return value
                 first = value if first is None else first
         return first
 
-    def reachable(self, q: AgentPose) -> bool:
-        """Whether q is in a free-space component of the agent's start, in the perceived room."""
-        grid = self.grid(frozenset())
-        if self._start_labels is None:  # the start's components, found once per context
-            start = self.obs.agent
+    def _may_reach(self, obj: ObjectState) -> bool:
+        """Whether a pick position of `obj` (within the visibility range of its centre) can be
+        reachable from the start (`reachable`), from the perceived boxes alone: False if no cell
+        of the start's component of the looser free space (every cell whose clearance is at least
+        the agent's radius less one cell) lies that close. A reachable pose is conf-free and joins
+        a start cell by a segment the agent's disc sweeps freely, so its cell and every cell that
+        segment crosses have at least that clearance: they are all in that component."""
+        key = (obj.name, obj.pose)
+        if key not in self._reach_cache:
+            grid = self.grid(frozenset())
+            if self._loose_labels is None:  # from the grid's own clearance field (no new grid)
+                loose = free_components(grid.clearance >= grid.radius - grid.resolution)
+                strict = np.flatnonzero(np.isin(grid.labels, list(self._start_components())))
+                labels = np.unique(loose[strict])
+                self._loose_labels = (loose, labels[labels >= 0])
+            loose, labels = self._loose_labels
+            cells = np.flatnonzero(np.isin(loose, labels))
+            centers = grid.cell_centers(cells // grid.n, cells % grid.n)
+            bound = self.world.visibility_range + grid.resolution
+            self._reach_cache[key] = bool(len(cells)) and bool(
+                (np.hypot(*(centers - np.array(obj.pose.xy)).T) <= bound).any())
+        return self._reach_cache[key]
+
+    def _start_components(self) -> frozenset:
+        """The grid components the agent's start connects to, found once per context."""
+        if self._start_labels is None:
+            grid, start = self.grid(frozenset()), self.obs.agent
             self._start_labels = frozenset(
                 int(grid.labels[c]) for c in grid._connections(np.array([start.x, start.y]), grid.radius)
             )
-        if not self._start_labels:
+        return self._start_labels
+
+    def _reachable_opened(self, q: AgentPose) -> bool:
+        """Whether q is in the start's free space once every movable that bounds it (within the
+        agent's clearance of one of its cells: Task 2's blocker) is taken away, in the perceived
+        room."""
+        if self._opened is None:
+            grid, start = self.grid(frozenset()), self._start_components()
+            cells = np.flatnonzero(np.isin(grid.labels, list(start))) if start else np.empty(0, int)
+            centers = grid.cell_centers(cells // grid.n, cells % grid.n)
+            reach = self.world.agent_radius + GRID_MARGIN + grid.resolution
+            bounding = frozenset(
+                o.name for o in self.obs.movable
+                if len(cells) and np.hypot(*(centers - np.array(o.pose.xy)).T).min()
+                <= bounding_radius(o.half_extents) + reach)  # fmt: skip
+            opened, agent = self.grid(bounding), self.obs.agent
+            labels = frozenset(int(opened.labels[c])
+                               for c in opened._connections(np.array([agent.x, agent.y]), opened.radius))  # fmt: skip
+            self._opened = (opened, labels)
+        opened, labels = self._opened
+        there = {int(opened.labels[c]) for c in opened._connections(np.array([q.x, q.y]), opened.radius)}
+        return bool(labels & there)
+
+    def reachable(self, q: AgentPose) -> bool:
+        """Whether q is in a free-space component of the agent's start, in the perceived room."""
+        grid, start = self.grid(frozenset()), self._start_components()
+        if not start:
             return False
-        there = {int(grid.labels[c]) for c in grid._connections(np.array([q.x, q.y]), grid.radius)}
-        return bool(self._start_labels & there)
+        xy = np.array([q.x, q.y])
+        # q's own cell first: the nearest free cell `_connections` would try, so when it is in
+        # a start component and the straight step to its centre is free the answer is yes (the
+        # same answer, without the window's other cells: 8 ms a call on Task 2 drops)
+        ix, iy = grid.cell_of(xy)
+        own = int(ix) * grid.n + int(iy)
+        if int(grid.labels[own]) in start and grid.segment_free(xy, grid.cell_centers(ix, iy), grid.radius):
+            return True
+        there = {int(grid.labels[c]) for c in grid._connections(xy, grid.radius)}
+        return bool(start & there)
 
     def plan_motion(self, q1: AgentPose, q2: AgentPose, fluents=()):
         # Paths in order of preference, each avoiding the furniture:
@@ -237,11 +327,21 @@ class StreamContext:
                 yield (Trajectory(tuple(path)),)
 
     def _faces_blocker(self, q1: AgentPose, q2: AgentPose) -> bool:
-        """Whether a movable on the furniture-only path from q1 to q2 is in view from q2."""
+        """Whether a movable on the furniture-only path from q1 to q2 is in view from q2 and, with
+        `blocker_opens` (default), the way is clear in the perceived room without it: q2 is then
+        a place to handle that movable from (the far side of a blocker). A movable merely beside
+        the goal (a distractor near Task 2's target), whose removal leaves the way shut, does not
+        count: the path through the blockers follows at once, and the planner learns in one
+        search, not two, which movable must go first. `blocker_opens = False`: any movable in
+        view counts (the behaviour before, 2026-12-20)."""
         base = self.grid(frozenset(o.name for o in self.obs.movable)).plan(q1, q2)
-        return base is None or any(
-            path_collides(base, o, radius=self.world.agent_radius) and self.in_view(q2, o)
-            for o in self.obs.movable)  # fmt: skip
+        if base is None:
+            return True
+        facing = [o for o in self.obs.movable
+                  if path_collides(base, o, radius=self.world.agent_radius) and self.in_view(q2, o)]
+        if not self.blocker_opens:
+            return bool(facing)
+        return any(self.grid(frozenset((o.name,))).plan(q1, q2) is not None for o in facing)
 
     def _clear_path(self, q1: AgentPose, q2: AgentPose, excluded: frozenset[str],
                     around: tuple[ObjectState, ...]) -> list[AgentPose] | None:
