@@ -52,9 +52,13 @@ class StreamContext:
     rng: np.random.Generator
     max_draws: int = 25  # candidates drawn per stream call before the call reports nothing
     # pick positions: candidates drawn while looking for one reachable from the start, where the
-    # perceived room allows one (`_may_reach`); 25 and False: the behaviour before (2026-12-20)
+    # perceived room allows one (`_may_reach`), with `reach_bound`. Off by default: with it on,
+    # Task 2's reference table lost 5-9 points for every method (results/paper, 2026-12-20: with
+    # none, hand 89 -> 78%, careful 95 -> 86%, p = 0.035 / 0.022; careful 94% with it off and
+    # `blocker_opens` kept), though it cut learned's worst searches (seed 43: 38 -> 8). Reported
+    # in docs/planner_speed.md; True is the option as measured there.
     reach_draws: int = 100
-    reach_bound: bool = True
+    reach_bound: bool = False
     open_reach: bool = False  # ... and, for an object out of reach, prefer _reachable_opened ones (measured, not kept)
     blocker_opens: bool = True  # _faces_blocker counts only a movable whose removal opens the way
     _grids: dict = field(default_factory=dict)

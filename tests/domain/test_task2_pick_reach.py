@@ -75,7 +75,7 @@ def _counted(values):
 def _pick_case(role: str, n: int):
     """Seed 3's context, its blocker or target (`role`), their obstacles and n pick confs."""
     inst, obs = _scene(3)
-    ctx = _ctx(obs, inst)
+    ctx = _ctx(obs, inst, reach_bound=True)  # the option (off by default: it lowered Task 2's success)
     obj = obs.object(getattr(inst, role))
     draws = ctx.sampler.pick_positions(obj, obs, rng=np.random.default_rng(5))
     confs = [(q,) for _, q in zip(range(n), draws, strict=False)]
