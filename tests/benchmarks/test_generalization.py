@@ -152,7 +152,9 @@ def test_the_benchmarks_collections_are_the_shipped_ones_with_their_height_probe
     from afford.config import WorldConfig, load_catalogue
 
     data = gen.type_collection(load_catalogue(), "cube", "drop", seed=0, world=WorldConfig(), attempts=3)
-    assert probe_budget(data) == {"heights": 200} and data.attempts <= 3
+    # the sequential probe (collection.DEFAULT_PROBE_STOP): the cube's lowest band scores at least
+    # 46 of 50, so no other band can win and the probe stops after its 50 drops
+    assert probe_budget(data) == {"heights": 50} and data.attempts <= 3
     old = gen.type_collection(load_catalogue(), "cube", "drop", seed=0, world=WorldConfig(), attempts=3,
                               drop_heights="object")
     assert probe_budget(old) == {}
