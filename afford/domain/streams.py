@@ -61,12 +61,21 @@ class StreamContext:
     _placed: list = field(default_factory=list)  # objects at poses the streams made so far
     _start_labels: frozenset | None = None  # components the agent's start reaches (reachable)
     _reach_cache: dict = field(default_factory=dict)  # (object, pose) -> _may_reach
-    _loose_labels: tuple | None = None  # _may_reach's looser components, and the start's among them
+    _states: dict = field(default_factory=dict)  # (object, pose) -> its ObjectState there (state)
+    _loose_labels: np.ndarray | None = None  # _may_reach: the cells (n, n) of the start's looser components
     _opened: tuple | None = None  # _reachable_opened's grid and the start's components in it
 
     def state(self, name: str, pose: Pose | None = None) -> ObjectState:
-        obj = self.obs.object(name)
-        return obj if pose is None else dataclasses.replace(obj, pose=pose)
+        """The perceived object `name`, at `pose` if given. The moved copies are kept (frozen,
+        equal by value): the planner's tests ask for the same few (object, pose) pairs about 270
+        times a Task 3 solve, and `dataclasses.replace` was a visible part of its profile."""
+        if pose is None:
+            return self.obs.object(name)
+        key = (name, pose)
+        moved = self._states.get(key)
+        if moved is None:
+            moved = self._states[key] = dataclasses.replace(self.obs.object(name), pose=pose)
+        return moved
 
     def others(self, name: str) -> list[ObjectState]:
         """Everything perceived except `name`: furniture and the other movables where they were."""
@@ -223,13 +232,16 @@ class StreamContext:
                 loose = free_components(grid.clearance >= grid.radius - grid.resolution)
                 strict = np.flatnonzero(np.isin(grid.labels, list(self._start_components())))
                 labels = np.unique(loose[strict])
-                self._loose_labels = (loose, labels[labels >= 0])
-            loose, labels = self._loose_labels
-            cells = np.flatnonzero(np.isin(loose, labels))
-            centers = grid.cell_centers(cells // grid.n, cells % grid.n)
+                self._loose_labels = np.isin(loose, labels[labels >= 0]).reshape(grid.n, grid.n)
             bound = self.world.visibility_range + grid.resolution
-            self._reach_cache[key] = bool(len(cells)) and bool(
-                (np.hypot(*(centers - np.array(obj.pose.xy)).T) <= bound).any())
+            # only the cells whose centres can lie within `bound` (a cell wider on each side):
+            # the same cells pass as over the whole grid, at a fraction of the cost
+            xy = np.array(obj.pose.xy)
+            lo = np.clip(np.floor((xy - bound - grid.origin) / grid.resolution).astype(int) - 1, 0, grid.n)
+            hi = np.clip(np.ceil((xy + bound - grid.origin) / grid.resolution).astype(int) + 2, 0, grid.n)
+            ix, iy = np.nonzero(self._loose_labels[lo[0] : hi[0], lo[1] : hi[1]])
+            centers = grid.cell_centers(ix + lo[0], iy + lo[1])
+            self._reach_cache[key] = bool(len(ix)) and bool((np.hypot(*(centers - xy).T) <= bound).any())
         return self._reach_cache[key]
 
     def _start_components(self) -> frozenset:

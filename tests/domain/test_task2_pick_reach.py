@@ -156,3 +156,36 @@ def test_reachable_answers_as_the_grid_connections_do(seed):
         assert ctx.reachable(q) == full
         answers.append(full)
     assert any(answers) and not all(answers)
+
+
+def _may_reach_whole_grid(ctx: StreamContext, obj) -> bool:
+    """`_may_reach` over every cell of the start's looser components (its answer before it
+    looked only at the cells near the object)."""
+    grid = ctx.grid(frozenset())
+    ctx._may_reach(obj)  # builds the components
+    cells = np.flatnonzero(ctx._loose_labels.ravel())
+    centers = grid.cell_centers(cells // grid.n, cells % grid.n)
+    bound = WORLD.visibility_range + grid.resolution
+    return bool(len(cells)) and bool((np.hypot(*(centers - np.array(obj.pose.xy)).T) <= bound).any())
+
+
+@pytest.mark.parametrize("seed", [3, 43])
+def test_may_reach_looks_near_the_object_and_answers_as_over_the_whole_grid(seed):
+    """At 400 object positions over the room (and beyond its walls) and 50 at the bound from a cell, the
+    windowed test gives the whole grid's answer, both answers occurring."""
+    inst, obs = _scene(seed)
+    ctx = _ctx(obs, inst)
+    obj = obs.object(inst.target)
+    rng = np.random.default_rng(seed)
+    half = 0.5 * obs.room_size
+    answers = []
+    grid = ctx.grid(frozenset())
+    ctx._may_reach(obj)
+    cells = rng.choice(np.flatnonzero(ctx._loose_labels.ravel()), 50)
+    bound = WORLD.visibility_range + grid.resolution
+    edge = grid.cell_centers(cells // grid.n, cells % grid.n) + [bound, 0.0]  # a cell at the bound
+    for x, y in [*rng.uniform(-half - 0.5, half + 0.5, (400, 2)), *edge]:
+        moved = dataclasses.replace(obj, pose=dataclasses.replace(obj.pose, position=(x, y, obj.pose.position[2])))
+        answers.append(ctx._may_reach(moved))
+        assert answers[-1] == _may_reach_whole_grid(ctx, moved)
+    assert any(answers) and not all(answers)
