@@ -111,6 +111,7 @@ class OccupancyGrid:
         wall_x = half - np.abs(coords)
         clearance = np.minimum(wall_x[:, None], wall_x[None, :])
         np.minimum(clearance, cap, out=clearance)
+        self._prefetch_distances(n, cap)
         for poly in self._polys:
             found = self._footprint_distances(poly, n, cap)
             if found is None:
@@ -120,13 +121,34 @@ class OccupancyGrid:
             np.minimum(block, dist, out=block)
         return clearance
 
+    def _distance_key(self, poly: np.ndarray, n: int, cap: float) -> tuple:
+        return (poly.tobytes(), n, self.resolution, self.origin, cap)
+
+    def _prefetch_distances(self, n: int, cap: float) -> None:
+        """The distance blocks of the footprints not in the cache, computed together (one
+        batch per vertex count) and cached: the same blocks `_footprint_distances` computes
+        one at a time, element for element (tests/geometry/test_distance_blocks.py); a room's
+        first grid (Task 3: 24 footprints) spent most of its 7 ms in numpy's per-call cost."""
+        missing: dict[bytes, np.ndarray] = {}
+        for poly in self._polys:
+            key = self._distance_key(poly, n, cap)
+            if key not in _DISTANCES and key[0] not in missing:
+                missing[key[0]] = poly
+        by_k: dict[int, list[np.ndarray]] = {}
+        for poly in missing.values():
+            by_k.setdefault(len(poly), []).append(poly)
+        for polys in by_k.values():
+            for poly, block in zip(polys, _distance_blocks(np.stack(polys), n, self.resolution,
+                                                           self.origin, cap), strict=True):  # fmt: skip
+                _DISTANCES.get(self._distance_key(poly, n, cap), lambda b=block: b)
+
     def _footprint_distances(self, poly: np.ndarray, n: int, cap: float):
         """(lo, hi, distances): the exact distance from each cell centre in the window [lo, hi)
         around a footprint to it (0 inside). Grids of one room share most obstacles (the streams
         build one per set of moved objects), so these blocks are kept in a small LRU cache keyed
         by the footprint and the grid's geometry; the cached block is the one computed here."""
         res = self.resolution
-        key = (poly.tobytes(), n, res, self.origin, cap)
+        key = self._distance_key(poly, n, cap)
 
         def compute():
             lo = np.floor((poly.min(axis=0) - cap - self.origin) / res).astype(int)
@@ -402,6 +424,48 @@ class OccupancyGrid:
             log.debug("planned path failed exact validation: %s", path)
             return None
         return path
+
+
+def _distance_blocks(polys: np.ndarray, n: int, res: float, origin: float, cap: float) -> list:
+    """`OccupancyGrid._footprint_distances`' blocks (lo, hi, distances) or None for footprints
+    (m, k, 2) of one vertex count at once: the same operations on the same numbers per element
+    (`_segment_distances_sq`, `_points_in_polygon`), over all their windows' cells together."""
+    lo = np.clip(np.floor((polys.min(axis=1) - cap - origin) / res).astype(int), 0, n)
+    hi = np.clip(np.ceil((polys.max(axis=1) + cap - origin) / res).astype(int), 0, n)
+    blocks: list = [None] * len(polys)
+    used = [i for i in range(len(polys)) if not np.any(hi[i] <= lo[i])]
+    if not used:
+        return blocks
+    cells = [np.meshgrid(np.arange(lo[i, 0], hi[i, 0]), np.arange(lo[i, 1], hi[i, 1]), indexing="ij")
+             for i in used]  # fmt: skip
+    ix = np.concatenate([c[0].ravel() for c in cells])
+    iy = np.concatenate([c[1].ravel() for c in cells])
+    counts = [c[0].size for c in cells]
+    owner = np.repeat(np.array(used), counts)
+    pts = np.stack([origin + (ix + 0.5) * res, origin + (iy + 0.5) * res], axis=-1)  # cell_centers
+    a = polys[owner]  # (N, k, 2)
+    b_all = np.concatenate([polys[:, 1:], polys[:, :1]], axis=1)
+    ab_all = b_all - polys
+    len_sq = np.maximum(np.einsum("mij,mij->mi", ab_all, ab_all), 1e-300)[owner]
+    ab = ab_all[owner]
+    ap = pts[:, None, :] - a
+    t = np.clip(np.einsum("nkj,nkj->nk", ap, ab) / len_sq, 0.0, 1.0)
+    d = ap - t[..., None] * ab
+    dist = np.sqrt(np.einsum("nkj,nkj->nk", d, d).min(axis=1))
+    x, y = pts[:, 0:1], pts[:, 1:2]
+    ax, ay = a[:, :, 0], a[:, :, 1]
+    bx, by = b_all[owner][:, :, 0], b_all[owner][:, :, 1]
+    straddles = (ay > y) != (by > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x_cross = ax + (y - ay) * (bx - ax) / (by - ay)
+    dist[(np.count_nonzero(straddles & (x < x_cross), axis=1) % 2) == 1] = 0.0
+    start = 0
+    for i, count in zip(used, counts, strict=True):
+        block = dist[start : start + count].reshape(hi[i, 0] - lo[i, 0], hi[i, 1] - lo[i, 1])
+        block.flags.writeable = False
+        blocks[i] = (lo[i], hi[i], block)
+        start += count
+    return blocks
 
 
 def _corners_of(centers: np.ndarray) -> list[np.ndarray]:
