@@ -14,6 +14,7 @@ driver subprocess.
 from __future__ import annotations
 
 import contextlib
+import gc
 import importlib.util
 import io
 import logging
@@ -292,7 +293,7 @@ def translate(domain_pddl: str, problem_pddl: str, *, time_limit: float = math.i
     from fast_downward.translate import normalize, options
     from fast_downward.translate.pddl_parser import lisp_parser, parse_error
 
-    with _TRANSLATOR_LOCK, _alarm(time_limit):
+    with _TRANSLATOR_LOCK, _alarm(time_limit), _no_gc():
         if options.options is None:
             options.set_options(["domain.pddl", "problem.pddl"])
         captured = io.StringIO()
@@ -312,6 +313,24 @@ def translate(domain_pddl: str, problem_pddl: str, *, time_limit: float = math.i
                 f"{captured.getvalue()[-2000:]}"
             ) from exc
     return out.getvalue()
+
+
+@contextlib.contextmanager
+def _no_gc():
+    """The cyclic garbage collector paused while the translator runs (restored after, as it
+    was). Why: the translator allocates a great many small objects that live until it returns,
+    so each of the collector's young-generation passes walked them again and found little to
+    free; on Task 3's searches (20 extra objects) that was 9 of the 11 ms a solve spent in the
+    collector, with a full collection in about one solve of seven. What it leaves behind is
+    freed by reference counting, or by the collector's next pass once it runs again; the
+    translator's output does not depend on when the collector runs."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 DOMAINS_CACHED = 16  # parsed domains kept by the translator front end (see _parse_task)

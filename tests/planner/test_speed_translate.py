@@ -69,3 +69,33 @@ def test_a_problem_for_another_domain_is_still_rejected():
     translate(DOMAIN, problem(3))
     with pytest.raises(BackendError, match="does not match"):
         translate(DOMAIN, problem(3).replace("(:domain rooms)", "(:domain halls)"))
+
+
+@pytest.mark.parametrize("enabled", [True, False])
+def test_the_translator_runs_with_the_collector_paused_and_leaves_it_as_it_was(monkeypatch, enabled):
+    """The same SAS text as Fast Downward's front end with the collector running; the collector
+    paused while it works (its young objects were walked again and again), then as before, also
+    when the translator fails."""
+    import gc
+
+    from fast_downward.translate import main as fd_main
+
+    want = fd_own(DOMAIN, problem(4))
+    seen = []
+    real = fd_main.pddl_to_sas
+
+    def spy(task):
+        seen.append(gc.isenabled())
+        return real(task)
+
+    monkeypatch.setattr(fd_main, "pddl_to_sas", spy)
+    was = gc.isenabled()
+    try:
+        (gc.enable if enabled else gc.disable)()
+        assert translate(DOMAIN, problem(4)) == want
+        assert seen == [False] and gc.isenabled() is enabled
+        with pytest.raises(BackendError):
+            translate(DOMAIN, "(define (problem bad) (:domain rooms) (:init (nowhere r0)))")
+        assert gc.isenabled() is enabled
+    finally:
+        (gc.enable if was else gc.disable)()
