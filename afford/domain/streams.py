@@ -52,13 +52,14 @@ class StreamContext:
     rng: np.random.Generator
     max_draws: int = 25  # candidates drawn per stream call before the call reports nothing
     # pick positions: candidates drawn while looking for one reachable from the start, where the
-    # perceived room allows one (`_may_reach`), with `reach_bound`. Off by default: with it on,
-    # Task 2's reference table lost 5-9 points for every method (results/paper, 2026-12-20: with
-    # none, hand 89 -> 78%, careful 95 -> 86%, p = 0.035 / 0.022; careful 94% with it off and
-    # `blocker_opens` kept), though it cut learned's worst searches (seed 43: 38 -> 8). Reported
-    # in docs/planner_speed.md; True is the option as measured there.
+    # perceived room allows one (`_may_reach`), with `reach_bound` (False: before 2026-12-20).
+    # `reach_keep_draws`: for an object out of reach, the rest of the max_draws candidates are
+    # still drawn (untested), so the episode's later draws are those of before. Without it
+    # (t2tail's version) Task 2's reference table lost 5-9 points (careful, none: 95 -> 86%,
+    # p = 0.022; 93% with it, the same 100 scenes): docs/planner_speed.md, "After the merges".
     reach_draws: int = 100
-    reach_bound: bool = False
+    reach_bound: bool = True
+    reach_keep_draws: bool = True
     open_reach: bool = False  # ... and, for an object out of reach, prefer _reachable_opened ones (measured, not kept)
     blocker_opens: bool = True  # _faces_blocker counts only a movable whose removal opens the way
     _grids: dict = field(default_factory=dict)
@@ -218,6 +219,9 @@ class StreamContext:
                 break  # nothing passed the tests in max_draws: the call reports nothing, as before
             if (accept is None or accept(value)) and self.conf_free(value[0], obstacles):
                 if reach is None or reach(value[0]):
+                    if reach is None and near is not None and self.reach_keep_draws:
+                        for _ in zip(range(self.max_draws - i - 1), candidates, strict=False):
+                            pass  # drawn as before, untested: the episode's later draws stay as they were
                     return value
                 first = value if first is None else first
         return first

@@ -75,7 +75,7 @@ def _counted(values):
 def _pick_case(role: str, n: int):
     """Seed 3's context, its blocker or target (`role`), their obstacles and n pick confs."""
     inst, obs = _scene(3)
-    ctx = _ctx(obs, inst, reach_bound=True)  # the option (off by default: it lowered Task 2's success)
+    ctx = _ctx(obs, inst, reach_keep_draws=False)  # t2tail's version: no draw after the first free one
     obj = obs.object(getattr(inst, role))
     draws = ctx.sampler.pick_positions(obj, obs, rng=np.random.default_rng(5))
     confs = [(q,) for _, q in zip(range(n), draws, strict=False)]
@@ -93,6 +93,15 @@ def test_a_pick_of_an_object_out_of_reach_takes_the_first_free_candidate_without
     gen, drawn = _counted(confs)
     assert old._first_free(gen, obstacles, lambda v: old.in_view(v[0], target), near=target) == first_free
     assert drawn[0] == 25
+
+
+def test_a_pick_out_of_reach_still_draws_its_25_candidates_so_later_draws_stay_as_before():
+    inst, obs, _, target, obstacles, confs = _pick_case("target", 60)
+    ctx = _ctx(obs, inst)  # the default: reach_bound with reach_keep_draws
+    first_free = next(v for v in confs if ctx.in_view(v[0], target) and ctx.conf_free(v[0], obstacles))
+    gen, drawn = _counted(confs)
+    assert ctx._first_free(gen, obstacles, lambda v: ctx.in_view(v[0], target), near=target) == first_free
+    assert drawn[0] == 25 and confs.index(first_free) < 24
 
 
 def test_a_reachable_pick_position_is_looked_for_beyond_the_first_25_draws():
