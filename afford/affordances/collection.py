@@ -108,11 +108,11 @@ world it spares 150 drops of each type whose lowest band scores 46 of 50 or more
 
 def collection_part(action: str, drop_heights: str, *, catalogue: Catalogue | None = None,
                     object_type: str | None = None, seed: int = 0, world: WorldConfig | None = None,
-                    rule=None, probe_stop: str = DEFAULT_PROBE_STOP):
+                    rule=None, probe_stop: str | None = None):
     """The learning part a collection of `action` runs: drop's with its hand heights spanning
     `drop_heights` (afford.actions.drop.HEIGHT_SPANS; "chosen": the band :func:`probe_heights`
-    chooses for `object_type`, which costs its trials, spent as `probe_stop` says); None (the
-    action's own) for the others."""
+    chooses for `object_type`, which costs its trials, spent as `probe_stop` says, None:
+    DEFAULT_PROBE_STOP); None (the action's own) for the others."""
     if action != "drop":
         return None
     from afford.actions.drop import DropLearning, DropRule
@@ -122,7 +122,8 @@ def collection_part(action: str, drop_heights: str, *, catalogue: Catalogue | No
         return DropLearning(rule, heights=drop_heights)
     if catalogue is None or object_type is None:
         raise ValueError('drop heights "chosen" need the catalogue and the object type (a probe)')
-    return probe_heights(catalogue, object_type, seed=seed, world=world, rule=rule, stop=probe_stop)
+    return probe_heights(catalogue, object_type, seed=seed, world=world, rule=rule,
+                         stop=probe_stop or DEFAULT_PROBE_STOP)
 
 
 def probe_budget(data: Collection) -> dict[str, int]:
@@ -270,7 +271,7 @@ def collect(
     stopped after n attempts is exactly the first n of a full one. `part` replaces the action's
     learning part (e.g. drop's under another success rule, for a measurement); `purpose` names
     the stream (a probe's attempts are not the collection's). `give_up(successes, attempts made)`,
-asked after each attempt, stops it early too (a probe band that can no longer win)."""
+    asked after each attempt, stops it early too (a probe band that can no longer win)."""
     world = world or WorldConfig()
     part = part if part is not None else learning(action)
     if attempts <= 0:

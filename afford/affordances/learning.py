@@ -254,12 +254,11 @@ def _learn_type(catalogue, object_type, actions, *, attempts, seed, world, crite
 
 
 def _part(action, drop_heights, catalogue, object_type, seed, world, probe_stop=None):
-    """The collection's learning part (collection.collection_part), the probe's stop defaulted."""
+    """The collection's learning part (collection.collection_part)."""
     from afford.affordances.collection import collection_part  # pybullet: learning only
 
-    stop = {} if probe_stop is None else {"probe_stop": probe_stop}
     return collection_part(action, drop_heights, catalogue=catalogue, object_type=object_type,
-                           seed=seed, world=world, **stop)
+                           seed=seed, world=world, probe_stop=probe_stop)
 
 
 def learn_model(

@@ -43,6 +43,11 @@ class Trajectory:
         return f"Trajectory({len(self.waypoints)} waypoints, {self.length:.2f} m)"
 
 
+def _components_at(grid: OccupancyGrid, q: AgentPose) -> frozenset[int]:
+    """The free-space components of `grid` the agent at q connects to (OccupancyGrid._connections)."""
+    return frozenset(int(grid.labels[c]) for c in grid._connections(np.array([q.x, q.y]), grid.radius))
+
+
 @dataclass
 class StreamContext:
     obs: Observation
@@ -194,8 +199,10 @@ class StreamContext:
         With `near` (a pick position's object, which the agent must see from within the
         visibility range): if no pose that close to it is in the start's free space
         (`_may_reach`: Task 2's target, beyond a boxed-in start), the first that passes the
-        tests, with no reachability test and no further draw (the value returned before, when
-        every candidate was unreachable); if one may be reachable, up to `reach_draws`
+        tests, with no reachability test (the value returned before, when every candidate was
+        unreachable), the rest of its `max_draws` candidates still drawn with
+        `reach_keep_draws` (so the episode's later draws are those of before); if one may be
+        reachable, up to `reach_draws`
         candidates are drawn while looking for it (once one passed the tests within
         `max_draws`). Learned, Task 2 seed 43: 8 of 500 draws of the blocker's pick positions
         are reachable from inside, so 25 draws mostly found none, and each position beyond the
@@ -255,10 +262,7 @@ class StreamContext:
     def _start_components(self) -> frozenset:
         """The grid components the agent's start connects to, found once per context."""
         if self._start_labels is None:
-            grid, start = self.grid(frozenset()), self.obs.agent
-            self._start_labels = frozenset(
-                int(grid.labels[c]) for c in grid._connections(np.array([start.x, start.y]), grid.radius)
-            )
+            self._start_labels = _components_at(self.grid(frozenset()), self.obs.agent)
         return self._start_labels
 
     def _reachable_opened(self, q: AgentPose) -> bool:
@@ -274,13 +278,10 @@ class StreamContext:
                 o.name for o in self.obs.movable
                 if len(cells) and np.hypot(*(centers - np.array(o.pose.xy)).T).min()
                 <= bounding_radius(o.half_extents) + reach)  # fmt: skip
-            opened, agent = self.grid(bounding), self.obs.agent
-            labels = frozenset(int(opened.labels[c])
-                               for c in opened._connections(np.array([agent.x, agent.y]), opened.radius))  # fmt: skip
-            self._opened = (opened, labels)
+            opened = self.grid(bounding)
+            self._opened = (opened, _components_at(opened, self.obs.agent))
         opened, labels = self._opened
-        there = {int(opened.labels[c]) for c in opened._connections(np.array([q.x, q.y]), opened.radius)}
-        return bool(labels & there)
+        return bool(labels & _components_at(opened, q))
 
     def reachable(self, q: AgentPose) -> bool:
         """Whether q is in a free-space component of the agent's start, in the perceived room."""
@@ -295,8 +296,7 @@ class StreamContext:
         own = int(ix) * grid.n + int(iy)
         if int(grid.labels[own]) in start and grid.segment_free(xy, grid.cell_centers(ix, iy), grid.radius):
             return True
-        there = {int(grid.labels[c]) for c in grid._connections(xy, grid.radius)}
-        return bool(start & there)
+        return bool(start & _components_at(grid, q))
 
     def plan_motion(self, q1: AgentPose, q2: AgentPose, fluents=()):
         # Paths in order of preference, each avoiding the furniture:
