@@ -263,9 +263,7 @@ class Evaluator:
             if any([a.startswith("?") for a in args]):
                 break
             if pred.startswith(TYPE_PREFIX):
-                typ = pred[len(TYPE_PREFIX) :]
-                t = self.object_types.get(args[0])
-                if t is None or not (typ == "object" or self.domain.is_subtype(t, typ)):
+                if not self._is_of(args[0], pred[len(TYPE_PREFIX) :]):
                     return
             else:
                 found = self._ground(pred, args)
@@ -278,6 +276,11 @@ class Evaluator:
             return
         for b2, s2 in self._solve(parts[i], b):
             yield from self._and(parts, i + 1, b2, sup + s2)
+
+    def _is_of(self, obj: str, typ: str) -> bool:
+        """Whether the object `obj` is of type `typ` (a type atom's test, ground)."""
+        t = self.object_types.get(obj)
+        return t is not None and (typ == "object" or self.domain.is_subtype(t, typ))
 
     def _ground(self, pred: str, args: tuple[str, ...]) -> Support | None:
         """The support of a ground non-derived atom, or None if it is false (the oracle is asked
@@ -306,8 +309,7 @@ class Evaluator:
             typ = pred[len(TYPE_PREFIX) :]
             (arg,) = args
             if not arg.startswith("?"):
-                t = self.object_types.get(arg)
-                if t is not None and (typ == "object" or self.domain.is_subtype(t, typ)):
+                if self._is_of(arg, typ):
                     yield b, ()
             elif typ == "object":
                 for obj in self.object_types:
