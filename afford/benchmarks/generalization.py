@@ -343,13 +343,10 @@ def measure_twin(index: int, generic: Mapping[str, object], *, trials: int, seed
         for name, model in samplers.items():
             sampler = GenericSampler({}, world, generic={"drop": model} if model is not None else {}, batch=batch)
             r = held_out_success(sampler, catalogue, n, "drop", trials=trials, seed=seed, world=world)
-            lo, hi = wilson_interval(r.successes, r.trials)
-            rows.append({"split": "twin", "object_type": n, "action": "drop", "sampler": name,
-                         "successes": r.successes, "trials": r.trials, "rate": f"{r.rate:.3f}",
-                         "low": f"{lo:.3f}", "high": f"{hi:.3f}", "collection_successes": "",
-                         "attempts": "", "interactions": model.interactions if model is not None else "",
-                         "training_types": len(model.types) if model is not None else "",
-                         "feature_gap": f"{float(np.max(np.abs(features[n] - features[other]))):.2e}"})
+            rows.append(_success_row("twin", n, "drop", name, r, collection_successes="", attempts="",
+                                     interactions=model.interactions if model is not None else "",
+                                     training_types=len(model.types) if model is not None else "",
+                                     feature_gap=f"{float(np.max(np.abs(features[n] - features[other]))):.2e}"))
     return rows
 
 
@@ -396,16 +393,22 @@ def measure_cell(split: str, object_type: str, action: str, generic: Mapping[str
     for name, sampler in samplers.items():
         r = held_out_success(sampler, catalogue, object_type, action, trials=trials, seed=seed,
                              world=world)
-        lo, hi = wilson_interval(r.successes, r.trials)
         m = models.get(name)
-        rows.append({"split": split, "object_type": object_type, "action": action, "sampler": name,
-                     "successes": r.successes, "trials": r.trials, "rate": f"{r.rate:.3f}",
-                     "low": f"{lo:.3f}", "high": f"{hi:.3f}",
-                     "collection_successes": int(data.success.sum()) if data is not None else "",
-                     "attempts": data.attempts if data is not None else "",
-                     "interactions": m.interactions if m is not None else "",
-                     "training_types": len(m.types) if hasattr(m, "types") else ""})
+        rows.append(_success_row(split, object_type, action, name, r,
+                                 collection_successes=int(data.success.sum()) if data is not None else "",
+                                 attempts=data.attempts if data is not None else "",
+                                 interactions=m.interactions if m is not None else "",
+                                 training_types=len(m.types) if hasattr(m, "types") else ""))
     return rows
+
+
+def _success_row(split: str, object_type: str, action: str, sampler: str, r, **rest) -> dict:
+    """One CSV row of a held-out result `r` (successes, trials, rate) with its 95% Wilson
+    interval, and the row's other columns `rest`."""
+    lo, hi = wilson_interval(r.successes, r.trials)
+    return {"split": split, "object_type": object_type, "action": action, "sampler": sampler,
+            "successes": r.successes, "trials": r.trials, "rate": f"{r.rate:.3f}",
+            "low": f"{lo:.3f}", "high": f"{hi:.3f}", **rest}
 
 
 def _cell(args) -> list[dict]:
