@@ -196,6 +196,17 @@ def _wilson(h: HeldOut) -> tuple[float, float]:
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
+def _tick_labels(sizes: Sequence[int], gap: float = 0.07) -> list[str]:
+    """Each budget's label, blank where it would overlap the last one shown (closer than `gap`
+    on the log10 axis); the CSV has every number."""
+    labels, last = [], None
+    for n in sizes:
+        show = last is None or math.log10(n) - math.log10(last) >= gap
+        labels.append(str(n) if show else "")
+        last = n if show else last
+    return labels
+
+
 def plot_curve(points: Sequence[CurvePoint], path: Path) -> Path:
     """One panel per object type: learned success vs the interaction budget per action (solid,
     with its 95% Wilson band), the hand sampler's rate (dashed, same colour, its band dotted) and
@@ -248,7 +259,7 @@ def plot_curve(points: Sequence[CurvePoint], path: Path) -> Path:
         ax.set_title(object_type)
         ax.set_xscale("log")
         sizes = sorted({_budget(p) for p in points})
-        ax.set_xticks(sizes, [str(n) for n in sizes], rotation=45)
+        ax.set_xticks(sizes, _tick_labels(sizes), rotation=45)
         ax.xaxis.set_minor_locator(NullLocator())
         ax.set_ylim(-0.03, 1.03)
         ax.grid(alpha=0.3)
@@ -265,7 +276,8 @@ def plot_curve(points: Sequence[CurvePoint], path: Path) -> Path:
             legend.setdefault(label, h)
     fig.legend(list(legend.values()), list(legend), loc="lower center", ncol=min(3, len(legend)),
                frameon=False)
-    fig.suptitle(f"Learned vs hand-designed and careful samplers ({trials} held-out trials per point)")
+    others = ", and the generic model trained on the other types" if any(p.generic is not None for p in points) else ""
+    fig.suptitle(f"Learned vs hand-designed and careful samplers{others} ({trials} held-out trials per point)")
     fig.tight_layout(rect=(0, 0.06 + 0.1 / rows, 1, 0.97))
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -49,3 +49,11 @@ def test_a_size_whose_kde_cannot_be_fitted_is_left_out_of_the_curve_not_fatal(mo
     points = curve.learning_curve(load_catalogue(), ["cube"], actions=("pickup",), sizes=(30, 40),
                                   eval_trials=2, select_trials=2)
     assert [p.attempts for p in points] == [40]
+
+
+def test_budget_labels_closer_than_the_gap_on_the_log_axis_are_left_blank():
+    from afford.affordances.curve import _tick_labels
+
+    labels = _tick_labels([25, 325, 400, 525, 600, 675, 900, 1050])
+    assert labels == ["25", "325", "400", "525", "", "675", "900", ""]
+    assert _tick_labels([25, 26], gap=0.0) == ["25", "26"]
