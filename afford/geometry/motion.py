@@ -169,7 +169,8 @@ class OccupancyGrid:
 
     @property
     def graph(self) -> csr_matrix:
-        """The free cells' 8-connected graph (no corner cutting), edge weights their distances."""
+        """The free cells' 8-connected graph (no corner cutting), edge weights their distances;
+        symmetric (each edge in both directions, one weight), which `_tree` relies on."""
         if not self._graph_built:
             self._graph_built.append(self._graph(self.free))
         return self._graph_built[0]
@@ -252,7 +253,13 @@ class OccupancyGrid:
     def _tree(self, source: int) -> np.ndarray:
         tree = self._trees.get(source)
         if tree is None:
-            _, tree = dijkstra(self.graph, directed=False, indices=source, return_predecessors=True)
+            # directed=True on the symmetric graph (both directions of every edge, one weight):
+            # scipy's undirected Dijkstra scans a node's row of the graph, then the same row of
+            # its transpose, where every relaxation is then a no-op (an equal distance is not
+            # an improvement), so the heap operations, distances and predecessors are the same,
+            # without building the transpose or scanning each edge twice (measured: 5.3 ->
+            # 3.2 ms a tree; tests/geometry/test_speed_dijkstra.py)
+            _, tree = dijkstra(self.graph, directed=True, indices=source, return_predecessors=True)
             self._trees[source] = tree
             if len(self._trees) > _TREE_CACHE:
                 self._trees.popitem(last=False)

@@ -1,0 +1,47 @@
+"""A grid's shortest-path trees come from scipy's directed Dijkstra on its graph, which holds both
+directions of every edge with one weight; they must be the trees of the undirected search the
+planner used before, predecessor for predecessor (scipy's tie-breaking among equal-length paths
+decides the waypoints, and so every planned move)."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.sparse.csgraph import dijkstra
+
+from afford.geometry.motion import OccupancyGrid
+from afford.geometry.poses import Pose
+from afford.scene import ObjectState
+
+
+def _grid(rng: np.random.Generator, m: int, room: float, res: float) -> OccupancyGrid:
+    boxes = []
+    for i in range(m):
+        xy = rng.uniform(-0.5 * room, 0.5 * room, 2)
+        yaw = rng.uniform(-np.pi, np.pi)
+        q = (0.0, 0.0, float(np.sin(yaw / 2)), float(np.cos(yaw / 2)))
+        boxes.append(ObjectState(f"o{i}", "box", Pose((float(xy[0]), float(xy[1]), 0.3), q),
+                                 tuple(float(v) for v in rng.uniform(0.05, 0.5, 3)), True, True))  # fmt: skip
+    return OccupancyGrid(boxes, room, 0.2, res)
+
+
+def test_the_graph_holds_both_directions_of_each_edge_with_one_weight():
+    grid = _grid(np.random.default_rng(1), 20, 5.0, 0.05)
+    g = grid.graph
+    assert g.nnz > 1000
+    assert (g != g.T).nnz == 0
+
+
+def test_trees_are_the_undirected_searchs_trees_predecessor_for_predecessor():
+    rng = np.random.default_rng(0)
+    compared = ties = 0
+    for room, res, m in ((5.0, 0.05, 20), (6.0, 0.05, 30), (4.0, 0.025, 12)):
+        grid = _grid(rng, m, room, res)
+        free = np.flatnonzero(grid.labels >= 0)
+        for source in rng.choice(free, 6, replace=False):
+            got = grid._tree(int(source))
+            dist, want = dijkstra(grid.graph, directed=False, indices=int(source), return_predecessors=True)
+            assert np.array_equal(got, want)
+            compared += 1
+            # the grid has many equal-length paths: the trees must agree where ties were broken
+            ties += int(np.isclose(dist[free][:, None], dist[free][None, :50]).sum() > 60)
+    assert compared == 18 and ties > 0
