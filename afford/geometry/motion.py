@@ -41,6 +41,8 @@ _CONNECT_CELLS = 8  # at most this many nearby free cells are tried to connect s
 _CONNECT_WINDOW = 0.6  # metres searched around start or goal for a free cell
 _DISTANCE_CACHE = 1024
 _DISTANCES: LRUCache = LRUCache(_DISTANCE_CACHE)  # footprint distance blocks shared by grids (see below)
+# a cell's 8 neighbours (dx, dy), in increasing order of their flat ids (ix * n + iy)
+_NEIGHBOURS = ((-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1))
 
 
 @dataclass(frozen=True, eq=False)
@@ -176,6 +178,38 @@ class OccupancyGrid:
         return self._graph_built[0]
 
     def _graph(self, free: np.ndarray) -> csr_matrix:
+        """The graph in canonical CSR form, built row by row: each cell's 8 neighbours in
+        increasing id order (the order scipy's COO-to-CSR conversion sorts them into), an edge
+        where both cells are free, a diagonal one where the 2x2 square it crosses is free.
+        The same arrays as `_graph_from_edges` (tests/geometry/test_speed_dijkstra.py), without
+        its concatenations and sort (measured: 3.5 -> 0.8 ms a graph, 120 x 120 cells, 24 boxes)."""
+        n, res = self.n, self.resolution
+        pad = np.zeros((n + 2, n + 2), dtype=bool)
+        pad[1:-1, 1:-1] = free
+
+        def at(dx: int, dy: int) -> np.ndarray:
+            return pad[1 + dx : n + 1 + dx, 1 + dy : n + 1 + dy]
+
+        masks = []
+        for dx, dy in _NEIGHBOURS:
+            mask = free & at(dx, dy)
+            if dx and dy:
+                mask = mask & at(dx, 0) & at(0, dy)  # no corner cutting
+            masks.append(mask)
+        mask = np.stack(masks, axis=-1).reshape(n * n, len(_NEIGHBOURS))
+        offsets = np.array([dx * n + dy for dx, dy in _NEIGHBOURS], dtype=np.int32)
+        ids = np.arange(n * n, dtype=np.int32)
+        indices = (ids[:, None] + offsets[None, :])[mask]
+        diagonal = res * math.sqrt(2.0)
+        weights = np.array([diagonal if dx and dy else res for dx, dy in _NEIGHBOURS])
+        data = np.broadcast_to(weights, mask.shape)[mask]
+        indptr = np.zeros(n * n + 1, dtype=np.int32)
+        np.cumsum(mask.sum(axis=1), out=indptr[1:])
+        return csr_matrix((data, indices, indptr), shape=(n * n, n * n))
+
+    def _graph_from_edges(self, free: np.ndarray) -> csr_matrix:
+        """The graph as it was built before `_graph` (kept as its reference in the tests): every
+        edge listed once per direction, converted by scipy."""
         n, res = self.n, self.resolution
         ids = np.arange(n * n).reshape(n, n)
         rows, cols, weights = [], [], []

@@ -45,3 +45,21 @@ def test_trees_are_the_undirected_searchs_trees_predecessor_for_predecessor():
             # the grid has many equal-length paths: the trees must agree where ties were broken
             ties += int(np.isclose(dist[free][:, None], dist[free][None, :50]).sum() > 60)
     assert compared == 18 and ties > 0
+
+
+def test_the_graph_built_row_by_row_has_the_arrays_of_the_one_built_from_its_edges():
+    rng = np.random.default_rng(2)
+    for room, res, m in ((5.0, 0.05, 20), (6.0, 0.05, 40), (4.0, 0.025, 12), (3.0, 0.05, 0)):
+        grid = _grid(rng, m, room, res)
+        for g in (grid, grid.finer()):
+            got, want = g._graph(g.free), g._graph_from_edges(g.free)
+            assert got.shape == want.shape and got.nnz == want.nnz > 0
+            for name in ("indptr", "indices", "data"):
+                a, b = getattr(got, name), getattr(want, name)
+                assert a.dtype == b.dtype and np.array_equal(a, b), name
+    # a free mask with single free cells, pinches and diagonal-only contacts
+    grid = _grid(rng, 0, 1.0, 0.05)
+    free = rng.random((grid.n, grid.n)) < 0.6
+    got, want = grid._graph(free), grid._graph_from_edges(free)
+    for name in ("indptr", "indices", "data"):
+        assert np.array_equal(getattr(got, name), getattr(want, name)), name
