@@ -16,7 +16,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from afford.planner.domain import Domain
-from afford.planner.evaluate import Evaluator, FactIndex, _typed
+from afford.planner.evaluate import Evaluator, FactIndex, normalize, typed_normal
 from afford.planner.logic import Fact, Formula
 
 # distinct states generated before the search gives up (work, not time): tasks 1-5 needed at most
@@ -45,7 +45,8 @@ def plan_within(
     fluents = domain.fluents
     static = FactIndex(f for f in init if f.predicate not in fluents)
     start = frozenset(f for f in init if f.predicate in fluents)
-    schemas = [(s, _typed(s.parameters, s.precondition)) for s in domain.actions.values()]
+    schemas = [(s, typed_normal(s.parameters, s.precondition)) for s in domain.actions.values()]
+    goal = normalize(goal)
     seen = {start}
     frontier = [start]
     for depth in range(steps + 1):
@@ -54,12 +55,12 @@ def plan_within(
             if check is not None:
                 check()
             ev = Evaluator(domain, [static, FactIndex(state)], object_types)
-            if ev.first(goal) is not None:
+            if next(ev.normal_solutions(goal), None) is not None:
                 return True
             if depth == steps:
                 continue
             for schema, pre in schemas:
-                for b, _ in ev.solutions(pre):
+                for b, _ in ev.normal_solutions(pre):
                     deleted, added = schema.effects(b)
                     after = (state - frozenset(deleted)) | frozenset(added)  # an atom both deleted and added stays (PDDL)
                     if after not in seen:

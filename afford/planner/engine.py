@@ -13,7 +13,7 @@ from typing import Any
 from afford.planner.analysis import relevant_domain
 from afford.planner.backend import FastDownward, SearchBackend, SearchResult, SearchStatus
 from afford.planner.bounded import plan_within
-from afford.planner.evaluate import Evaluator, FactIndex, FactView, _typed, _unify
+from afford.planner.evaluate import Evaluator, FactIndex, FactView, _unify, normalize, typed_normal
 from afford.planner.logic import And, Atom, Fact, Formula, to_pddl
 from afford.planner.problem import Task
 from afford.planner.solution import Stats, StreamStats
@@ -98,10 +98,13 @@ class Engine:
         self._domain_text: str | None = None  # with a compiler (skeletons)
         self._read: dict[str, frozenset[str]] = {}  # domain text -> the predicates it reads
         self._search_domains: dict[str, Any] = {}  # domain text -> what it means (bounded.py)
-        self._triggers: dict[str, list[tuple[StreamSpec, int]]] = {}
+        # per predicate: (stream, the index of its domain atom with that predicate, the rest of
+        # its domain in normal form, made once here rather than per new fact)
+        self._triggers: dict[str, list[tuple[StreamSpec, int, Formula]]] = {}
         for spec in task.streams.values():
             for i, atom in enumerate(spec.domain):
-                self._triggers.setdefault(atom.predicate, []).append((spec, i))
+                rest = normalize(And(spec.domain[:i] + spec.domain[i + 1 :]))
+                self._triggers.setdefault(atom.predicate, []).append((spec, i, rest))
         self.sources = [spec for spec in task.streams.values() if not spec.domain]  # no inputs
         self.stream_predicates = frozenset(
             a.predicate for spec in task.streams.values() if not spec.is_test for a in spec.domain
@@ -151,14 +154,13 @@ class Engine:
         """Yield (spec, inputs) for the stream instances over ``index`` that use ``fact``
         (only test streams if ``tests``, none if ``tests is False``)."""
         ev = Evaluator(self.task.domain, [index], self.task.object_types)
-        for spec, i in self._triggers.get(fact.predicate, ()):
+        for spec, i, rest in self._triggers.get(fact.predicate, ()):
             if tests is not None and spec.is_test != tests:
                 continue
             b = _unify(spec.domain[i].args, fact.args, {})
             if b is None:
                 continue
-            rest = And(spec.domain[:i] + spec.domain[i + 1 :])
-            for b2, _ in ev.solutions(rest, b):
+            for b2, _ in ev.normal_solutions(rest, b):
                 yield spec, tuple(b2[x] for x in spec.inputs)
 
     def call(self, inst: StreamInstance) -> list[tuple[str, ...]]:
@@ -257,7 +259,7 @@ class Engine:
                 return Check(False, step, (), ())
             binding = schema.bind(args)
             ev = evaluator()
-            sol = ev.first(_typed(schema.parameters, schema.precondition), binding)
+            sol = next(ev.normal_solutions(typed_normal(schema.parameters, schema.precondition), binding), None)
             if sol is None:
                 return Check(False, step, (), self._culprits(ev, schema.precondition, binding))
             support.update((f, None) for f in sol[1])

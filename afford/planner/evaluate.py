@@ -112,6 +112,26 @@ def _typed(params: tuple[Param, ...], body: Formula) -> Formula:
     return And((body, *(type_atom(n, t) for n, t in params)))
 
 
+_NORMAL_CACHE = 4096
+_NORMAL: dict[tuple[int, tuple[Param, ...]], tuple[Formula, Formula]] = {}
+
+
+def typed_normal(params: tuple[Param, ...], body: Formula) -> Formula:
+    """``normalize(_typed(params, body))``, kept per ``body`` object (by identity, the object
+    kept with it so that its id stays its own). Why: a schema's precondition or an axiom's body
+    is looked up once per plan step, state or derived atom, and normalize's cache hashed the
+    whole new conjunction each time (a frozen dataclass's hash is not kept)."""
+    key = (id(body), params)
+    hit = _NORMAL.get(key)
+    if hit is not None and hit[0] is body:
+        return hit[1]
+    out = normalize(_typed(params, body))
+    if len(_NORMAL) >= _NORMAL_CACHE:
+        _NORMAL.clear()
+    _NORMAL[key] = (body, out)
+    return out
+
+
 @lru_cache(maxsize=4096)
 def normalize(formula: Formula) -> Formula:
     """Make variable types explicit, turn forall into not-exists, order conjunctions for joins."""
@@ -189,6 +209,11 @@ class Evaluator:
 
     def first(self, formula: Formula, binding: Binding | None = None) -> tuple[Binding, Support] | None:
         return next(self.solutions(formula, binding), None)
+
+    def normal_solutions(self, formula: Formula, binding: Binding | None = None) -> Iterator[tuple[Binding, Support]]:
+        """:meth:`solutions` of a formula already in normal form (:func:`normalize`,
+        :func:`typed_normal`), without looking it up again."""
+        return self._solve(formula, dict(binding or {}))
 
     def holds(self, formula: Formula, binding: Binding | None = None) -> bool:
         return self.first(formula, binding) is not None
@@ -357,7 +382,7 @@ class Evaluator:
                 self._memo[fact] = None
                 for ax in self.domain.axioms[atom.predicate]:
                     b0 = {n: v for (n, _), v in zip(ax.parameters, args, strict=True)}
-                    sol = next(self._solve(normalize(_typed(ax.parameters, ax.body)), b0), None)
+                    sol = next(self._solve(typed_normal(ax.parameters, ax.body), b0), None)
                     if sol is not None:
                         self._memo[fact] = sol[1]
                         break
@@ -367,7 +392,7 @@ class Evaluator:
             return
         for ax in self.domain.axioms[atom.predicate]:
             b0 = {n: v for (n, _), v in zip(ax.parameters, args, strict=True) if not is_var(v)}
-            for b2, sup in self._solve(normalize(_typed(ax.parameters, ax.body)), b0):
+            for b2, sup in self._solve(typed_normal(ax.parameters, ax.body), b0):
                 row = tuple(b2[n] for n, _ in ax.parameters)
                 b3 = _unify(args, row, b)
                 if b3 is not None:
