@@ -142,6 +142,7 @@ class FastDownward:
     memory_limit: str = "4G"
     in_process: bool = True
     cost_bound: int | None = None  # A* only: plans must cost less (Fast Downward's bound=)
+    lean_rules: bool = True  # in-process translator: no redundant object-type atoms (see translate)
 
     def __post_init__(self) -> None:
         if self.planner not in SEARCH_CONFIGS and self.planner != OPTIMAL:
@@ -177,7 +178,7 @@ class FastDownward:
         self, d: Path, domain_pddl: str, problem_pddl: str, time_limit: float, start: float
     ) -> SearchResult:
         try:
-            sas = translate(domain_pddl, problem_pddl, time_limit=time_limit)
+            sas = translate(domain_pddl, problem_pddl, time_limit=time_limit, lean_rules=self.lean_rules)
         except TranslateTimeout:
             return SearchResult(SearchStatus.TIMEOUT, None, time.monotonic() - start)
         except MemoryError:
@@ -282,12 +283,14 @@ class TranslateTimeout(Exception):
 _TRANSLATOR_LOCK = threading.Lock()
 
 
-def translate(domain_pddl: str, problem_pddl: str, *, time_limit: float = math.inf) -> str:
+def translate(domain_pddl: str, problem_pddl: str, *, time_limit: float = math.inf, lean_rules: bool = True) -> str:
     """Fast Downward's translator, in this process: PDDL text in, SAS text out.
 
     The translator keeps its options in a module global and prints its progress; both are
     handled here (a lock, captured output). In the main thread a timer interrupts it after
     ``time_limit`` (raising :class:`TranslateTimeout`); elsewhere it runs to completion.
+    ``lean_rules``: its grounding program without the object-type atoms that cannot filter
+    anything (:func:`_lean_rules`); the same SAS text, with less grounding work.
     """
     from fast_downward.translate import main as fd_main
     from fast_downward.translate import normalize, options
@@ -302,7 +305,8 @@ def translate(domain_pddl: str, problem_pddl: str, *, time_limit: float = math.i
                 problem = lisp_parser.parse_nested_list(problem_pddl.splitlines())
                 task = _parse_task(domain_pddl, problem)
                 normalize.normalize(task)
-                sas_task = fd_main.pddl_to_sas(task)
+                with _lean_rules(lean_rules):
+                    sas_task = fd_main.pddl_to_sas(task)
                 out = io.StringIO()
                 sas_task.output(out)
         except (TranslateTimeout, MemoryError):
@@ -313,6 +317,45 @@ def translate(domain_pddl: str, problem_pddl: str, *, time_limit: float = math.i
                 f"{captured.getvalue()[-2000:]}"
             ) from exc
     return out.getvalue()
+
+
+@contextlib.contextmanager
+def _lean_rules(enabled: bool):
+    """Fast Downward's grounding program (its datalog rules) without the ``type@object`` atom
+    of a variable that a positive atom of the same rule body binds, while the translator runs.
+
+    Why: the translator gives every parameter of every action, axiom and existential a type
+    atom, and ``type@object`` holds for every object, so where another atom binds the variable
+    (to an object: the translator's parser rejects a fact naming an undeclared one) it
+    filters nothing, yet each one is one more join per grounding. Task 3's
+    first search: four joins per move instead of two; its translator took 16.4 -> 11.4 ms
+    (hand, 10 seeds) and Task 4's 35 -> 20 ms. The model (the set of reachable atoms, actions
+    and axioms) is the same; only the order atoms are found in changes, which the translator
+    makes no use of: it sorts the SAS operators and axioms, and its variables and mutex groups
+    come from sorted groups (it has to be independent of the order of its hash-ordered sets).
+    A variable bound only by a negated atom keeps its type atom. Measured: the same SAS text
+    as without this on every translator input of tasks 1-5 (seeds 0-9, hand and learned; see
+    docs/planner_speed.md) and in tests/planner/test_speed_translate.py.
+    ``FastDownward(lean_rules=False)`` translates with every type atom."""
+    if not enabled:
+        yield
+        return
+    from fast_downward.translate import normalize
+    from fast_downward.translate.pddl.pddl_types import _get_type_predicate_name
+
+    original = normalize.condition_to_rule_body
+    object_type = _get_type_predicate_name("object")
+
+    def rule_body(parameters, condition, pne=None):
+        body = original(parameters, condition, pne)
+        bound = {a for atom in body if atom.predicate != object_type for a in atom.args}
+        return [atom for atom in body if atom.predicate != object_type or atom.args[0] not in bound]
+
+    normalize.condition_to_rule_body = rule_body
+    try:
+        yield
+    finally:
+        normalize.condition_to_rule_body = original
 
 
 @contextlib.contextmanager
