@@ -17,7 +17,7 @@ from collections.abc import Callable
 
 from afford.planner.domain import Domain
 from afford.planner.evaluate import Evaluator, FactIndex, normalize, typed_normal
-from afford.planner.logic import Fact, Formula
+from afford.planner.logic import And, Atom, Fact, Formula
 
 # distinct states generated before the search gives up (work, not time): tasks 1-5 needed at most
 # 31 (seeds 0-4); at 256 the 1-D blocker toy (16 steps) spent about 60 ms of CPU before giving up
@@ -45,7 +45,8 @@ def plan_within(
     fluents = domain.fluents
     static = FactIndex(f for f in init if f.predicate not in fluents)
     start = frozenset(f for f in init if f.predicate in fluents)
-    schemas = [(s, typed_normal(s.parameters, s.precondition)) for s in domain.actions.values()]
+    schemas = [(s, _fluents_first(typed_normal(s.parameters, s.precondition), fluents, domain))
+               for s in domain.actions.values()]  # fmt: skip
     goal = normalize(goal)
     seen = {start}
     frontier = [start]
@@ -72,3 +73,20 @@ def plan_within(
             return False
         frontier = following
     return False
+
+
+def _fluents_first(pre: Formula, fluents: frozenset[str], domain: Domain) -> Formula:
+    """A normalised precondition with its atoms of fluent (non-derived) predicates joined first,
+    the rest in their order. Why: the state's few fluent facts bind most variables (Task 3's
+    move: its one ``AtConf`` before all 81 ``Motion`` facts), so each state's join tries a
+    handful of rows instead of every static one. The solutions are the same set; only the
+    order of the successors changes, and the answer does not depend on it (see
+    :func:`plan_within`: False only after every state within the bound was expanded)."""
+    if not isinstance(pre, And):
+        return pre
+
+    def leads(p: Formula) -> bool:
+        return isinstance(p, Atom) and p.predicate in fluents and p.predicate not in domain.axioms
+
+    first = [p for p in pre.parts if leads(p)]
+    return And((*first, *(p for p in pre.parts if not leads(p)))) if first else pre

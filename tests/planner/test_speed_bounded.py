@@ -89,3 +89,39 @@ def test_a_proof_that_gives_up_leaves_the_plan_to_the_search(monkeypatch, seed):
         check_plan(world, solution.plan)
         plans.append(([(a.name, a.args) for a in solution.plan], solution.stats.search_calls))
     assert plans[0] == plans[1]
+
+
+def _many_links(n: int) -> tuple[list[Fact], dict[str, str]]:
+    rooms = [f"r{i}" for i in range(n)]
+    init = [Fact("at", ("r0",))] + [Fact("link", (x, y)) for x in rooms for y in rooms if x != y]
+    return init, dict.fromkeys(rooms, "object")
+
+
+def test_the_states_fluent_facts_lead_each_join_and_the_answers_stay(monkeypatch):
+    """The walk's ``(at ?x)`` is joined before the static ``(link ?x ?y)`` written before it:
+    each state's join looks at the links out of one room, not at all of them, and every answer
+    is as with the domain's own order."""
+    from afford.planner import bounded
+    from afford.planner.evaluate import FactIndex
+
+    rows = []
+    original = FactIndex.match
+
+    def counting(self, predicate, pattern):
+        found = original(self, predicate, pattern)
+        rows.append(len(found))
+        return found
+
+    monkeypatch.setattr(FactIndex, "match", counting)
+    text = ROOMS_TEXT.replace("(and (at ?x) (link ?x ?y)", "(and (link ?x ?y) (at ?x)")
+    assert text != ROOMS_TEXT
+    domain = parse_domain(text)
+    init, objects = _many_links(6)
+    cases = [(Atom("visited", ("r5",)), k) for k in (0, 1, 2)] + [(Atom("visited", ("zz",)), 2)]
+    lean = [plan_within(domain, init, goal, objects, k) for goal, k in cases]
+    lean_rows = sum(rows)
+    rows.clear()
+    monkeypatch.setattr(bounded, "_fluents_first", lambda pre, fluents, domain: pre)
+    plain = [plan_within(domain, init, goal, objects, k) for goal, k in cases]
+    assert lean == plain == [False, True, True, False]
+    assert lean_rows * 3 < sum(rows)
