@@ -17,7 +17,7 @@ from afford.affordances.base import AffordanceSampler
 from afford.config import WorldConfig
 from afford.geometry.boxes import bounding_radius, boxes_overlap
 from afford.geometry.collision import agent_collides, object_collides, path_collides
-from afford.geometry.motion import OccupancyGrid, free_components
+from afford.geometry.motion import OccupancyGrid, free_components, obstacle_key
 from afford.geometry.placement import Region, sample_placement, support_bottom_gap, support_pose
 from afford.geometry.poses import AgentPose, Pose
 from afford.scene import ObjectState, Observation
@@ -68,6 +68,7 @@ class StreamContext:
     open_reach: bool = False  # ... and, for an object out of reach, prefer _reachable_opened ones (measured, not kept)
     blocker_opens: bool = True  # _faces_blocker counts only a movable whose removal opens the way
     _grids: dict = field(default_factory=dict)
+    _grids_by_boxes: dict = field(default_factory=dict)  # obstacle_key -> its grid (see grid)
     _placed: list = field(default_factory=list)  # objects at poses the streams made so far
     _start_labels: frozenset | None = None  # components the agent's start reaches (reachable)
     _reach_cache: dict = field(default_factory=dict)  # (object, pose) -> _may_reach
@@ -97,10 +98,16 @@ class StreamContext:
         key = (excluded, placed)
         if key not in self._grids:
             obstacles = [o for o in self.obs.objects if o.name not in excluded] + list(placed)
-            self._grids[key] = OccupancyGrid(
-                obstacles, room_size=self.obs.room_size, radius=self.world.agent_radius,
-                margin=GRID_MARGIN,
-            )
+            # one grid per set of boxes: the state's grid with every movable where it was
+            # perceived is the perceived room's (Task 3: one build a solve of 5.25); a grid's
+            # answers do not depend on the order of its obstacles (OccupancyGrid.exact_clearance)
+            boxes = obstacle_key(obstacles)
+            if boxes not in self._grids_by_boxes:
+                self._grids_by_boxes[boxes] = OccupancyGrid(
+                    obstacles, room_size=self.obs.room_size, radius=self.world.agent_radius,
+                    margin=GRID_MARGIN,
+                )
+            self._grids[key] = self._grids_by_boxes[boxes]
         return self._grids[key]
 
     def in_view(self, q: AgentPose, obj: ObjectState, margin: float = 0.03) -> bool:

@@ -37,6 +37,7 @@ from afford.scene import ObjectState
 log = logging.getLogger(__name__)
 
 _TREE_CACHE = 16  # shortest-path trees kept per grid
+_BOUND_SLACK = 1e-9  # m: exact_clearance skips a footprint only if its lower bound is this far above
 _CONNECT_CELLS = 8  # at most this many nearby free cells are tried to connect start or goal
 _CONNECT_WINDOW = 0.6  # metres searched around start or goal for a free cell
 _DISTANCE_CACHE = 1024
@@ -245,7 +246,10 @@ class OccupancyGrid:
         if best <= 0.0:
             return 0.0
         lower = np.hypot(*(self._centers - p).T) - self._reach  # bounds each footprint's distance
-        for i in np.flatnonzero(lower < best):
+        # every footprint whose bound is not clearly above the best so far is measured (the
+        # slack is far above rounding), so the result is the minimum over all footprints,
+        # whatever order the obstacles come in (StreamContext shares grids of the same boxes)
+        for i in np.flatnonzero(lower < best + _BOUND_SLACK):
             poly = self._polys[i]
             if _points_in_polygon(p, poly)[0]:
                 return 0.0
@@ -524,7 +528,8 @@ _GRID_CACHE = 16
 _GRIDS: LRUCache[OccupancyGrid] = LRUCache(_GRID_CACHE)
 
 
-def _obstacle_key(obstacles: Sequence[ObjectState]) -> tuple:
+def obstacle_key(obstacles: Sequence[ObjectState]) -> tuple:
+    """The obstacles' boxes, sorted: grids of equal keys are the same grid (see exact_clearance)."""
     return tuple(
         sorted(
             (
@@ -548,7 +553,7 @@ def occupancy_grid(
     """The grid for this obstacle set, built once and kept in a small LRU cache (keyed by the
     obstacles' boxes, not their names, and by the other arguments)."""
     key = (
-        _obstacle_key(obstacles),
+        obstacle_key(obstacles),
         float(room_size),
         float(radius),
         float(resolution),

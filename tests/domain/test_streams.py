@@ -76,3 +76,14 @@ def test_collision_tests_see_overlaps_and_allow_touching(task1):
     assert not ctx.test_cfree_pose_pose(inst.target, target.pose, inst.target, target.pose)
     other = next(o for o in obs.movable if o.name != inst.target)
     assert ctx.test_cfree_pose_pose(inst.target, target.pose, other.name, other.pose)
+
+
+def test_grids_of_the_same_boxes_are_one_grid(task1):
+    """The state's grid with every movable where it was perceived is the perceived room's grid
+    (its obstacles listed in another order), built once."""
+    inst, obs, ctx = task1
+    movables = frozenset(o.name for o in obs.movable)
+    state = tuple(reversed(obs.movable))
+    room = ctx.grid(frozenset())
+    assert ctx.grid(movables, state) is room
+    assert ctx.grid(movables) is not room
