@@ -328,8 +328,8 @@ def _lean_rules(enabled: bool):
     atom, and ``type@object`` holds for every object, so where another atom binds the variable
     (to an object: the translator's parser rejects a fact naming an undeclared one) it
     filters nothing, yet each one is one more join per grounding. Task 3's
-    first search: four joins per move instead of two; its translator took 16.4 -> 11.4 ms
-    (hand, 10 seeds) and Task 4's 35 -> 20 ms. The model (the set of reachable atoms, actions
+    first search: two joins per move instead of five; the translator's median over the searches of
+    tasks 1-5 (seeds 0-9) took 13.9 -> 9.4 ms on Task 3's, 28.2 -> 16.8 ms on Task 4's. The model (the set of reachable atoms, actions
     and axioms) is the same; only the order atoms are found in changes, which the translator
     makes no use of: it sorts the SAS operators and axioms, and its variables and mutex groups
     come from sorted groups (it has to be independent of the order of its hash-ordered sets).
