@@ -37,10 +37,13 @@ from afford.scene import ObjectState
 log = logging.getLogger(__name__)
 
 _TREE_CACHE = 16  # shortest-path trees kept per grid
+_BOUND_SLACK = 1e-9  # m: exact_clearance skips a footprint only if its lower bound is this far above
 _CONNECT_CELLS = 8  # at most this many nearby free cells are tried to connect start or goal
 _CONNECT_WINDOW = 0.6  # metres searched around start or goal for a free cell
 _DISTANCE_CACHE = 1024
 _DISTANCES: LRUCache = LRUCache(_DISTANCE_CACHE)  # footprint distance blocks shared by grids (see below)
+# a cell's 8 neighbours (dx, dy), in increasing order of their flat ids (ix * n + iy)
+_NEIGHBOURS = ((-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1))
 
 
 @dataclass(frozen=True, eq=False)
@@ -169,12 +172,45 @@ class OccupancyGrid:
 
     @property
     def graph(self) -> csr_matrix:
-        """The free cells' 8-connected graph (no corner cutting), edge weights their distances."""
+        """The free cells' 8-connected graph (no corner cutting), edge weights their distances;
+        symmetric (each edge in both directions, one weight), which `_tree` relies on."""
         if not self._graph_built:
             self._graph_built.append(self._graph(self.free))
         return self._graph_built[0]
 
     def _graph(self, free: np.ndarray) -> csr_matrix:
+        """The graph in canonical CSR form, built row by row: each cell's 8 neighbours in
+        increasing id order (the order scipy's COO-to-CSR conversion sorts them into), an edge
+        where both cells are free, a diagonal one where the 2x2 square it crosses is free.
+        The same arrays as `_graph_from_edges` (tests/geometry/test_speed_dijkstra.py), without
+        its concatenations and sort (measured: 3.5 -> 0.8 ms a graph, 120 x 120 cells, 24 boxes)."""
+        n, res = self.n, self.resolution
+        pad = np.zeros((n + 2, n + 2), dtype=bool)
+        pad[1:-1, 1:-1] = free
+
+        def at(dx: int, dy: int) -> np.ndarray:
+            return pad[1 + dx : n + 1 + dx, 1 + dy : n + 1 + dy]
+
+        masks = []
+        for dx, dy in _NEIGHBOURS:
+            mask = free & at(dx, dy)
+            if dx and dy:
+                mask = mask & at(dx, 0) & at(0, dy)  # no corner cutting
+            masks.append(mask)
+        mask = np.stack(masks, axis=-1).reshape(n * n, len(_NEIGHBOURS))
+        offsets = np.array([dx * n + dy for dx, dy in _NEIGHBOURS], dtype=np.int32)
+        ids = np.arange(n * n, dtype=np.int32)
+        indices = (ids[:, None] + offsets[None, :])[mask]
+        diagonal = res * math.sqrt(2.0)
+        weights = np.array([diagonal if dx and dy else res for dx, dy in _NEIGHBOURS])
+        data = np.broadcast_to(weights, mask.shape)[mask]
+        indptr = np.zeros(n * n + 1, dtype=np.int32)
+        np.cumsum(mask.sum(axis=1), out=indptr[1:])
+        return csr_matrix((data, indices, indptr), shape=(n * n, n * n))
+
+    def _graph_from_edges(self, free: np.ndarray) -> csr_matrix:
+        """The graph as it was built before `_graph` (kept as its reference in the tests): every
+        edge listed once per direction, converted by scipy."""
         n, res = self.n, self.resolution
         ids = np.arange(n * n).reshape(n, n)
         rows, cols, weights = [], [], []
@@ -210,7 +246,10 @@ class OccupancyGrid:
         if best <= 0.0:
             return 0.0
         lower = np.hypot(*(self._centers - p).T) - self._reach  # bounds each footprint's distance
-        for i in np.flatnonzero(lower < best):
+        # every footprint whose bound is not clearly above the best so far is measured (the
+        # slack is far above rounding), so the result is the minimum over all footprints,
+        # whatever order the obstacles come in (StreamContext shares grids of the same boxes)
+        for i in np.flatnonzero(lower < best + _BOUND_SLACK):
             poly = self._polys[i]
             if _points_in_polygon(p, poly)[0]:
                 return 0.0
@@ -252,7 +291,13 @@ class OccupancyGrid:
     def _tree(self, source: int) -> np.ndarray:
         tree = self._trees.get(source)
         if tree is None:
-            _, tree = dijkstra(self.graph, directed=False, indices=source, return_predecessors=True)
+            # directed=True on the symmetric graph (both directions of every edge, one weight):
+            # scipy's undirected Dijkstra scans a node's row of the graph, then the same row of
+            # its transpose, where every relaxation is then a no-op (an equal distance is not
+            # an improvement), so the heap operations, distances and predecessors are the same,
+            # without building the transpose or scanning each edge twice (measured: 5.3 ->
+            # 3.2 ms a tree; tests/geometry/test_speed_dijkstra.py)
+            _, tree = dijkstra(self.graph, directed=True, indices=source, return_predecessors=True)
             self._trees[source] = tree
             if len(self._trees) > _TREE_CACHE:
                 self._trees.popitem(last=False)
@@ -483,7 +528,8 @@ _GRID_CACHE = 16
 _GRIDS: LRUCache[OccupancyGrid] = LRUCache(_GRID_CACHE)
 
 
-def _obstacle_key(obstacles: Sequence[ObjectState]) -> tuple:
+def obstacle_key(obstacles: Sequence[ObjectState]) -> tuple:
+    """The obstacles' boxes, sorted: grids of equal keys are the same grid (see exact_clearance)."""
     return tuple(
         sorted(
             (
@@ -507,7 +553,7 @@ def occupancy_grid(
     """The grid for this obstacle set, built once and kept in a small LRU cache (keyed by the
     obstacles' boxes, not their names, and by the other arguments)."""
     key = (
-        _obstacle_key(obstacles),
+        obstacle_key(obstacles),
         float(room_size),
         float(radius),
         float(resolution),
