@@ -178,30 +178,38 @@ class Engine:
             self.stats.sampling_time += dt
         if raw:
             st.successes += 1
+        if not raw:
+            return []
         level = inst.base_complexity + inst.calls
+        spec = inst.spec
         # what the outputs descend from (tests have none: a plan check calls one per object)
-        in_roots = frozenset().union(*[self.roots.get(n, frozenset()) for n in inst.inputs]) if inst.spec.outputs else None
+        in_roots = frozenset().union(*[self.roots.get(n, frozenset()) for n in inst.inputs]) if spec.outputs else None
         table = self.task.table
+        add_fact, real, what = self.task.add_fact, self.real, f"output of stream {spec.name}"
         out_names = []
         for values in raw:
-            names = tuple(table.name_of(v) for v in values)
+            names = tuple([table.name_of(v) for v in values])
             for n in names:
                 self.roots.setdefault(n, in_roots)
                 self.made_by.setdefault(n, inst.key)
             out_names.append(names)
             inst.results.append(names)
-            binding = dict(zip(inst.spec.inputs, inst.inputs, strict=True))
-            binding.update(zip(inst.spec.outputs, names, strict=True))
-            for atom in inst.spec.certified:
-                args = tuple(binding.get(x, x) for x in atom.args)
-                fact = self.task.add_fact(atom.predicate, args, f"output of stream {inst.spec.name}")
-                if self.real.add(fact):
+            binding = dict(zip(spec.inputs, inst.inputs, strict=True))
+            binding.update(zip(spec.outputs, names, strict=True))
+            for atom in spec.certified:
+                fact = add_fact(atom.predicate, tuple([binding.get(x, x) for x in atom.args]), what)
+                if real.add(fact):
                     self.complexity[fact] = level
                     self.log.append(fact)
         return out_names
 
     def test_oracle(self, fact: Fact) -> None:
-        """Lazily evaluate the test instances that could certify ``fact`` (for plan checks)."""
+        """Lazily evaluate the test instances that could certify ``fact`` (for plan checks).
+
+        A plan check asks this once per object for each checked move (``UnsafeTraj`` ranges
+        over every ``AtPose`` fact), so it is written for few Python calls: the domain facts are
+        built once and reused to make the instance (as :meth:`instance` would make it)."""
+        real = self.real
         for spec, atom in self._tests_by_predicate.get(fact.predicate, ()):
             binding: dict[str, str] = {}
             ok = True
@@ -211,17 +219,35 @@ class Engine:
                         ok = False
                 elif var != val:
                     ok = False
-            if not ok or any(i not in binding for i in spec.inputs):
+            if not ok:
                 continue
-            inputs = tuple([binding[i] for i in spec.inputs])
-            real = self.real
-            if not all([Fact(a.predicate, tuple([binding.get(x, x) for x in a.args])) in real for a in spec.domain]):
+            inputs = tuple([binding.get(i) for i in spec.inputs])
+            if None in inputs:
                 continue
-            inst = self.instance(spec, inputs)
+            dom = [Fact(a.predicate, tuple([binding.get(x, x) for x in a.args])) for a in spec.domain]
+            if not all([f in real for f in dom]):
+                continue
+            inst = self._test_instance(spec, inputs, dom)
             if inst.calls == 0 and self.remaining() > 0 and self.streams_left():
                 self.call(inst)
-            if fact in self.real:
+            if fact in real:
                 return
+
+    def _test_instance(self, spec: StreamSpec, inputs: tuple[str, ...], dom: list[Fact]) -> StreamInstance:
+        """:meth:`instance` for a test whose domain facts ``dom`` the caller has built (the same
+        instance, made the same way when new)."""
+        if spec.fluents:
+            return self.instance(spec, inputs)
+        key = (spec.name, inputs)
+        inst = self.instances.get(key)
+        if inst is None:
+            complexity = self.complexity
+            base = max([complexity.get(f, 0) for f in dom], default=0)
+            value_of = self.task.table.value_of
+            values = tuple([value_of(n) for n in inputs])
+            inst = StreamInstance(spec, inputs, values, self.task.stream_fns[spec.name], base, None)
+            self.instances[key] = inst
+        return inst
 
     # -- checking plans ---------------------------------------------------------------------
     def check_plan(

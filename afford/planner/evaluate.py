@@ -254,6 +254,20 @@ class Evaluator:
         n = len(parts)
         while i < n:
             part = parts[i]
+            if type(part) is Not and type(part.body) is Atom:
+                # a negated ground non-derived atom (a plan check's ``(not (CFreeTrajPose ...))``,
+                # once per object): what _solve's Not would find, without its generators
+                body = part.body
+                pred = body.predicate
+                if pred in self.domain.axioms or pred.startswith(TYPE_PREFIX):
+                    break
+                args = tuple([b.get(a, a) for a in body.args])
+                if any([a.startswith("?") for a in args]):
+                    break
+                if not self.relaxed and self._ground(pred, args) is not None:
+                    return
+                i += 1
+                continue
             if type(part) is not Atom:
                 break
             pred = part.predicate

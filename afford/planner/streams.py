@@ -134,6 +134,15 @@ class StreamInstance:
         """Call the Python function once; return the raw output tuples (validated in shape)."""
         if self.exhausted:
             return []
+        if self._iterator is None and self.fn.kind is StreamKind.TEST and self.fluent_values is None and not self.spec.outputs:
+            # what ``StreamFn.calls`` yields for a test, without a generator per call (a plan
+            # check calls one test per object for each move it checks); an exhausted iterator
+            # stands in for the generator, should the test raise
+            self._iterator = iter(())
+            self.calls += 1
+            holds = self.fn.fn(*self.values)
+            self.exhausted = True
+            return [()] if holds else []
         if self._iterator is None:
             # as PDDLStream passes them: the predicate's name in lower case, then the values
             fluents = None if self.fluent_values is None else [(str(f[0]).lower(), *f[1:]) for f in self.fluent_values]
