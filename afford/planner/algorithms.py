@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import weakref
 from collections import deque
 from dataclasses import dataclass, replace
 
@@ -172,7 +173,7 @@ class Focused:
     def real_view(self) -> FactIndex:
         if self.focus is None:
             return FactIndex(self.engine.real)
-        return FactIndex(f for f in self.engine.real if all(self.in_focus(a) for a in f.args))
+        return real_within(self.engine, self.focus)
 
     def run(self) -> Outcome:
         engine = self.engine
@@ -681,7 +682,12 @@ def seed_focus(engine: Engine) -> set[str]:
     (in facts with no other value, such as an initial configuration or a region).
 
     Everything else (typically distractor objects and their poses) is left out of the search
-    until a plan is blocked by it (then it is added) or nothing can be planned without it."""
+    until a plan is blocked by it (then it is added) or nothing can be planned without it.
+    Made once per engine (:func:`_per_engine`) and copied for each caller, which may widen it."""
+    return set(_per_engine(engine, "seed_focus", _seed_focus))
+
+
+def _seed_focus(engine: Engine) -> frozenset[str]:
     neighbours: dict[str, set[str]] = {}
     for fact in engine.task.init:
         for a in fact.args:
@@ -690,11 +696,16 @@ def seed_focus(engine: Engine) -> set[str]:
     for g in engine.task.goal_names:
         focus |= neighbours.get(g, set())
     focus |= {v for v, n in neighbours.items() if not n}
-    return {r for v in focus for r in engine.roots.get(v, frozenset((v,)))}
+    return frozenset({r for v in focus for r in engine.roots.get(v, frozenset((v,)))})
 
 
 def value_groups(engine: Engine) -> list[frozenset[str]]:
-    """Connected groups of init values (linked by sharing a fact), in order of appearance."""
+    """Connected groups of init values (linked by sharing a fact), in order of appearance (made
+    once per engine, :func:`_per_engine`)."""
+    return list(_per_engine(engine, "value_groups", _value_groups))
+
+
+def _value_groups(engine: Engine) -> tuple[frozenset[str], ...]:
     parent: dict[str, str] = {}
 
     def find(x: str) -> str:
@@ -712,7 +723,44 @@ def value_groups(engine: Engine) -> list[frozenset[str]]:
     groups: dict[str, set[str]] = {}
     for v in parent:
         groups.setdefault(find(v), set()).add(v)
-    return [frozenset(g) for g in groups.values()]
+    return tuple(frozenset(g) for g in groups.values())
+
+
+_PER_ENGINE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _per_engine(engine: Engine, what: str, make):
+    """``make(engine)`` for what depends only on the engine's task: its initial facts, goal and
+    constants, and the roots of their values (set when the engine is made; streams and
+    placeholders only add roots for new values). A focused run and the optimal search after it
+    each start a ``Focused`` and ask for the seed focus again: with 100 extra objects each of
+    these walks over 400 initial facts."""
+    memo = _PER_ENGINE.get(engine)
+    if memo is None or memo[0] is not engine.task:
+        memo = _PER_ENGINE[engine] = (engine.task, {})
+    value = memo[1].get(what)
+    if value is None:
+        value = memo[1][what] = make(engine)
+    return value
+
+
+def real_within(engine: Engine, focus: set[str] | frozenset[str]) -> FactIndex:
+    """The real facts whose values all descend from values in ``focus`` (their roots), in the
+    engine's order: what a focused search sees. Each value's test is made once per call, not
+    once per fact that names it (the real facts of 100 extra objects name about 500 values)."""
+    roots, none = engine.roots, frozenset()
+    inside: dict[str, bool] = {}
+    out = FactIndex()
+    for fact in engine.real:
+        for a in fact.args:
+            ok = inside.get(a)
+            if ok is None:
+                ok = inside[a] = roots.get(a, none) <= focus
+            if not ok:
+                break
+        else:
+            out.add(fact)
+    return out
 
 
 def shorten(engine: Engine, outcome: Outcome) -> Outcome:

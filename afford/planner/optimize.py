@@ -26,7 +26,15 @@ from __future__ import annotations
 import logging
 import math
 
-from afford.planner.algorithms import Closure, Focused, OptNode, Outcome, seed_focus, shorten
+from afford.planner.algorithms import (
+    Closure,
+    Focused,
+    OptNode,
+    Outcome,
+    real_within,
+    seed_focus,
+    shorten,
+)
 from afford.planner.backend import OPTIMAL, FastDownward, SearchStatus
 from afford.planner.costs import COST_SCALE, CostModel
 from afford.planner.engine import BudgetSpent, Engine, TimeUp
@@ -48,7 +56,7 @@ def plan_view(engine: Engine, plan) -> FactIndex:
     for _, args in plan:
         for a in args:
             focus |= engine.roots.get(a, frozenset((a,)))
-    return FactIndex(f for f in engine.real if all(engine.roots.get(a, frozenset()) <= focus for a in f.args))
+    return real_within(engine, focus)
 
 
 def evaluate_tests(engine: Engine, view: FactIndex | None = None) -> tuple[int, bool]:
@@ -76,7 +84,14 @@ def plan_facts(engine: Engine, plan) -> FactIndex:
     """The real facts over the values ``plan`` names (and constants): where a shortcut between
     them, such as the direct motion between two of its configurations, would start."""
     values = {a for _, args in plan for a in args} | set(engine.task.table.constants)
-    return FactIndex(f for f in engine.real if all(a in values for a in f.args))
+    out = FactIndex()
+    for fact in engine.real:  # loops, not a generator per fact: the real facts grow with the objects
+        for a in fact.args:
+            if a not in values:
+                break
+        else:
+            out.add(fact)
+    return out
 
 
 def optimistic_layer(focused: Focused, facts: FactIndex, source: FactIndex) -> Closure:
