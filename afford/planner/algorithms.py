@@ -690,8 +690,14 @@ def seed_focus(engine: Engine) -> set[str]:
 def _seed_focus(engine: Engine) -> frozenset[str]:
     neighbours: dict[str, set[str]] = {}
     for fact in engine.task.init:
-        for a in fact.args:
-            neighbours.setdefault(a, set()).update(x for x in fact.args if x != a)
+        args = fact.args
+        for a in args:
+            near = neighbours.get(a)
+            if near is None:
+                near = neighbours[a] = set()
+            for x in args:
+                if x != a:
+                    near.add(x)
     focus = set(engine.task.goal_names)
     for g in engine.task.goal_names:
         focus |= neighbours.get(g, set())
@@ -748,18 +754,19 @@ def real_within(engine: Engine, focus: set[str] | frozenset[str]) -> FactIndex:
     """The real facts whose values all descend from values in ``focus`` (their roots), in the
     engine's order: what a focused search sees. Each value's test is made once per call, not
     once per fact that names it (the real facts of 100 extra objects name about 500 values)."""
-    roots, none = engine.roots, frozenset()
+    roots, none, real = engine.roots, frozenset(), engine.real
     inside: dict[str, bool] = {}
     out = FactIndex()
-    for fact in engine.real:
-        for a in fact.args:
-            ok = inside.get(a)
-            if ok is None:
-                ok = inside[a] = roots.get(a, none) <= focus
-            if not ok:
-                break
-        else:
-            out.add(fact)
+    for pred in real.predicates():  # the index's own order (as iterating it), no Fact per row
+        for args in real.rows(pred):
+            for a in args:
+                ok = inside.get(a)
+                if ok is None:
+                    ok = inside[a] = roots.get(a, none) <= focus
+                if not ok:
+                    break
+            else:
+                out.add(Fact(pred, args))
     return out
 
 

@@ -82,9 +82,11 @@ class Engine:
         self.complexity: dict[Fact, int] = {f: 0 for f in task.init}
         self.instances: dict[tuple[str, tuple[str, ...]], StreamInstance] = {}
         self.roots: dict[str, frozenset[str]] = {}
-        for fact in task.init:
+        roots, constants = self.roots, task.table.constants
+        for fact in task.init:  # a value's roots made once, not once per fact naming it
             for a in fact.args:
-                self.roots.setdefault(a, frozenset() if a in task.table.constants else frozenset((a,)))
+                if a not in roots:
+                    roots[a] = frozenset() if a in constants else frozenset((a,))
         for a in task.goal_names:
             self.roots.setdefault(a, frozenset() if a in task.table.constants else frozenset((a,)))
         self.fluents = task.domain.fluents

@@ -84,13 +84,14 @@ def plan_facts(engine: Engine, plan) -> FactIndex:
     """The real facts over the values ``plan`` names (and constants): where a shortcut between
     them, such as the direct motion between two of its configurations, would start."""
     values = {a for _, args in plan for a in args} | set(engine.task.table.constants)
-    out = FactIndex()
-    for fact in engine.real:  # loops, not a generator per fact: the real facts grow with the objects
-        for a in fact.args:
-            if a not in values:
-                break
-        else:
-            out.add(fact)
+    out, real = FactIndex(), engine.real
+    for pred in real.predicates():  # loops in the index's order, not a generator per fact
+        for args in real.rows(pred):
+            for a in args:
+                if a not in values:
+                    break
+            else:
+                out.add(Fact(pred, args))
     return out
 
 

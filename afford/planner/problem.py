@@ -277,7 +277,8 @@ def _fact(task: Task, item: Any, where: str) -> Fact:
     pred = _predicate(task, item, where)
     if pred.name in task.domain.axioms:
         raise ProblemError(f"{where}: fact {_show(item)} sets derived predicate {pred.display}")
-    names = tuple(task.table.name_of(v) for v in item[1:])
+    name_of = task.table.name_of
+    names = tuple([name_of(v) for v in item[1:]])
     return task.add_fact(pred.name, names, _Described(where, item))
 
 

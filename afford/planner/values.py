@@ -50,7 +50,15 @@ class ValueTable:
             lowered = value.lower()
             if lowered in self.constants:
                 return lowered
-        key = value_key(value)
+        # value_key's keys, made inline for the two commonest kinds (a problem's init facts
+        # name each object and pose several times)
+        kind = type(value)
+        if kind is str:
+            key: tuple = (str, value)
+        elif kind is np.ndarray:
+            key = ("ndarray", value.dtype.str, value.shape, value.tobytes())
+        else:
+            key = value_key(value)
         name = self._by_key.get(key)
         if name is not None:
             return name
