@@ -249,8 +249,33 @@ class Evaluator:
             raise TypeError(f"unexpected formula {f!r}")
 
     def _and(self, parts, i: int, b: Binding, sup: Support) -> Iterator[tuple[Binding, Support]]:
-        # a run of atoms that are ground under ``b`` (most of a join's later parts) is checked
-        # here in a loop, not through a generator each: the same checks, in the same order
+        # the parts that are checks under the binding (ground atoms, negated ground atoms,
+        # types: most of a join's later parts) are checked by _checks, a plain function, so a
+        # join over n rows makes one generator, not one per row: the same checks, oracle calls
+        # and solutions, in the same order
+        ran = self._checks(parts, i, b, sup)
+        if ran is None:
+            return
+        i, sup = ran
+        n = len(parts)
+        if i == n:
+            yield b, sup
+            return
+        part = parts[i]
+        for b2, s2 in self._atom(part, b) if type(part) is Atom else self._solve(part, b):
+            ran = self._checks(parts, i + 1, b2, sup + s2)
+            if ran is None:
+                continue
+            j, s3 = ran
+            if j == n:
+                yield b2, s3
+            else:  # another part to enumerate (_checks stops at it again, having checked nothing)
+                yield from self._and(parts, j, b2, s3)
+
+    def _checks(self, parts, i: int, b: Binding, sup: Support) -> tuple[int, Support] | None:
+        """Check ``parts[i:]`` while they are checks under ``b`` (a ground atom, a negated
+        ground non-derived atom, a type atom); None if one fails, else the index of the first
+        part left to enumerate (or len(parts)) and the support so far."""
         n = len(parts)
         while i < n:
             part = parts[i]
@@ -265,7 +290,7 @@ class Evaluator:
                 if any([a.startswith("?") for a in args]):
                     break
                 if not self.relaxed and self._ground(pred, args) is not None:
-                    return
+                    return None
                 i += 1
                 continue
             if type(part) is not Atom:
@@ -278,18 +303,14 @@ class Evaluator:
                 break
             if pred.startswith(TYPE_PREFIX):
                 if not self._is_of(args[0], pred[len(TYPE_PREFIX) :]):
-                    return
+                    return None
             else:
                 found = self._ground(pred, args)
                 if found is None:
-                    return
+                    return None
                 sup = sup + found
             i += 1
-        if i == n:
-            yield b, sup
-            return
-        for b2, s2 in self._solve(parts[i], b):
-            yield from self._and(parts, i + 1, b2, sup + s2)
+        return i, sup
 
     def _is_of(self, obj: str, typ: str) -> bool:
         """Whether the object `obj` is of type `typ` (a type atom's test, ground)."""
