@@ -196,10 +196,11 @@ def compile_problem(problem: PDDLProblem) -> Task:
             _function_value(task, item)
             continue
         fact = _fact(task, item, "init")
-        if fact not in seen:
-            seen.add(fact)
+        known = len(seen)
+        seen.add(fact)  # one hash of the fact, not two
+        if len(seen) > known:
             task.init.append(fact)
-    for fact in task.init:  # grows while it is read: (:rule ...) consequences of the init facts
+    for fact in task.init if rules else ():  # grows while it is read: (:rule ...) consequences
         for pred, names in rule_consequences(rules, fact.predicate, fact.args):
             new = task.add_fact(pred, names, f"a (:rule ...) consequence of init fact {fact.pddl()}")
             if new not in seen:
