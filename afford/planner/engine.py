@@ -262,9 +262,9 @@ class Engine:
             facts = FactIndex(facts)
         static = FactView(facts, self.fluents)  # the facts as they are, without the fluents
         tested = FactIndex()  # test results the oracle found that ``facts`` lacks
-        state: dict[Fact, None] = {
-            Fact(p, args): None for p in facts.predicates() if p in self.fluents for args in facts.rows(p)
-        }
+        # the fluent facts, updated step by step (not re-indexed for each step's evaluator:
+        # they include every object's AtPose); the evaluators only join and test membership
+        state = FactIndex(Fact(p, args) for p in facts.predicates() if p in self.fluents for args in facts.rows(p))
         support: dict[Fact, None] = {}
 
         def oracle(fact: Fact) -> None:
@@ -273,7 +273,7 @@ class Engine:
                 tested.add(fact)
 
         def evaluator() -> Evaluator:
-            return Evaluator(domain, [static, tested, FactIndex(state)], self.task.object_types,
+            return Evaluator(domain, [static, tested, state], self.task.object_types,
                              oracle=oracle if lazy_tests else None,
                              oracle_predicates=self.test_predicates,
                              optimistic=self.test_predicates if optimistic else frozenset(),
@@ -291,9 +291,9 @@ class Engine:
             support.update((f, None) for f in sol[1])
             dels, adds = schema.effects(binding)
             for f in dels:
-                state.pop(f, None)
+                state.discard(f)
             for f in adds:
-                state[f] = None
+                state.add(f)
         ev = evaluator()
         sol = ev.first(self.task.goal)
         if sol is None:

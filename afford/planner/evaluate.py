@@ -41,6 +41,17 @@ class FactIndex:
                 index.setdefault((i, a), []).append(fact.args)
         return True
 
+    def discard(self, fact: Fact) -> None:
+        """Remove ``fact`` if present (a later ``add`` puts it last, as in a dict)."""
+        rows = self._by_pred.get(fact.predicate)
+        if rows is None or fact.args not in rows:
+            return
+        del rows[fact.args]
+        index = self._by_pos.get(fact.predicate)
+        if index is not None:
+            for i, a in enumerate(fact.args):
+                index[(i, a)].remove(fact.args)
+
     def _positions(self, predicate: str) -> dict[tuple[int, str], list[tuple[str, ...]]]:
         index = self._by_pos.get(predicate)
         if index is None:
@@ -296,19 +307,24 @@ class Evaluator:
             if type(part) is not Atom:
                 break
             pred = part.predicate
+            if pred.startswith(TYPE_PREFIX):  # one argument (type_atom); never an axiom's
+                (var,) = part.args
+                obj = b.get(var, var)
+                if obj.startswith("?"):
+                    break
+                if not self._is_of(obj, pred[len(TYPE_PREFIX) :]):
+                    return None
+                i += 1
+                continue
             if pred in self.domain.axioms:
                 break
             args = tuple([b.get(a, a) for a in part.args])
             if any([a.startswith("?") for a in args]):
                 break
-            if pred.startswith(TYPE_PREFIX):
-                if not self._is_of(args[0], pred[len(TYPE_PREFIX) :]):
-                    return None
-            else:
-                found = self._ground(pred, args)
-                if found is None:
-                    return None
-                sup = sup + found
+            found = self._ground(pred, args)
+            if found is None:
+                return None
+            sup = sup + found
             i += 1
         return i, sup
 
@@ -331,8 +347,9 @@ class Evaluator:
         if self.oracle is not None and pred in self.oracle_predicates and fact not in self._asked:
             self._asked.add(fact)
             self.oracle(fact)
-            if self.contains(fact):
-                return (fact,)
+            for layer in self.layers:  # self.contains, without a generator (once per test)
+                if fact in layer:
+                    return (fact,)
         return None
 
     def _atom(self, atom: Atom, b: Binding) -> Iterator[tuple[Binding, Support]]:

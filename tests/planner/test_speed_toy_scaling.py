@@ -155,3 +155,22 @@ def test_a_negated_test_in_a_join_is_asked_row_by_row_and_finds_the_first_blocki
     found = [b["?p2"] for b, _ in ev2.solutions(body, {"?t": "t"})]
     assert found == ["p2", "p4"]
     assert asked == ["p2", "p3", "p4", "p5"]  # p0 and p1 were certified free: not asked again
+
+
+def test_a_fact_index_updated_by_discard_and_add_matches_one_built_from_the_same_dict():
+    """check_plan keeps one index of the fluent facts and applies each step's effects to it."""
+    facts = [Fact("at", (f"o{i}", f"p{i % 3}")) for i in range(6)] + [Fact("free", ("p1",))]
+    index, state = FactIndex(facts), dict.fromkeys(facts)
+    index.match("at", (None, "p1"))  # a position index, kept up to date from here on
+    for f in (Fact("at", ("o1", "p1")), Fact("free", ("p1",)), Fact("at", ("o9", "p9"))):
+        index.discard(f)
+        state.pop(f, None)
+    for f in (Fact("at", ("o1", "p1")), Fact("at", ("o2", "p2")), Fact("free", ("p2",))):
+        index.add(f)
+        state[f] = None
+    fresh = FactIndex(state)
+    assert [f for f in index if f.predicate == "at"] == [f for f in fresh if f.predicate == "at"]
+    assert set(index) == set(fresh) and len(index) == len(fresh)
+    for pattern in [(None, "p1"), ("o1", None), (None, "p2"), ("o1", "p1"), (None, None)]:
+        assert index.match("at", pattern) == fresh.match("at", pattern)
+    assert Fact("free", ("p1",)) not in index and Fact("free", ("p2",)) in index
