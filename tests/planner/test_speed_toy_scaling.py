@@ -48,7 +48,7 @@ def _python_calls(problem) -> tuple[int, object]:
 def test_a_holding_solve_makes_few_more_python_calls_per_extra_object():
     """Seed 0 of the afford holding toy, 0 and 100 extra objects: main (e6c5447) made 354 more
     Python calls per extra object (one lazy test each, the seed focus and value groups made
-    twice, generators per fact and per row); this code about 165."""
+    twice, generators per fact and per row); this code about 150."""
     solve(make_problem(make_scene(0, seed=1), "holding", seed=1), "focused", max_time=120)  # imports, caches
     counts = {}
     for n in (0, 100):
