@@ -41,6 +41,17 @@ class FactIndex:
                 index.setdefault((i, a), []).append(fact.args)
         return True
 
+    def discard(self, fact: Fact) -> None:
+        """Remove ``fact`` if present (a later ``add`` puts it last, as in a dict)."""
+        rows = self._by_pred.get(fact.predicate)
+        if rows is None or fact.args not in rows:
+            return
+        del rows[fact.args]
+        index = self._by_pos.get(fact.predicate)
+        if index is not None:
+            for i, a in enumerate(fact.args):
+                index[(i, a)].remove(fact.args)
+
     def _positions(self, predicate: str) -> dict[tuple[int, str], list[tuple[str, ...]]]:
         index = self._by_pos.get(predicate)
         if index is None:
@@ -274,33 +285,73 @@ class Evaluator:
             raise TypeError(f"unexpected formula {f!r}")
 
     def _and(self, parts, i: int, b: Binding, sup: Support) -> Iterator[tuple[Binding, Support]]:
-        # a run of atoms that are ground under ``b`` (most of a join's later parts) is checked
-        # here in a loop, not through a generator each: the same checks, in the same order
+        # the parts that are checks under the binding (ground atoms, negated ground atoms,
+        # types: most of a join's later parts) are checked by _checks, a plain function, so a
+        # join over n rows makes one generator, not one per row: the same checks, oracle calls
+        # and solutions, in the same order
+        ran = self._checks(parts, i, b, sup)
+        if ran is None:
+            return
+        i, sup = ran
+        n = len(parts)
+        if i == n:
+            yield b, sup
+            return
+        part = parts[i]
+        for b2, s2 in self._atom(part, b) if type(part) is Atom else self._solve(part, b):
+            ran = self._checks(parts, i + 1, b2, sup + s2)
+            if ran is None:
+                continue
+            j, s3 = ran
+            if j == n:
+                yield b2, s3
+            else:  # another part to enumerate (_checks stops at it again, having checked nothing)
+                yield from self._and(parts, j, b2, s3)
+
+    def _checks(self, parts, i: int, b: Binding, sup: Support) -> tuple[int, Support] | None:
+        """Check ``parts[i:]`` while they are checks under ``b`` (a ground atom, a negated
+        ground non-derived atom, a type atom); None if one fails, else the index of the first
+        part left to enumerate (or len(parts)) and the support so far."""
         n = len(parts)
         while i < n:
             part = parts[i]
+            if type(part) is Not and type(part.body) is Atom:
+                # a negated ground non-derived atom (a plan check's ``(not (CFreeTrajPose ...))``,
+                # once per object): what _solve's Not would find, without its generators
+                body = part.body
+                pred = body.predicate
+                if pred in self.domain.axioms or pred.startswith(TYPE_PREFIX):
+                    break
+                args = tuple([b.get(a, a) for a in body.args])
+                if any([a.startswith("?") for a in args]):
+                    break
+                if not self.relaxed and self._ground(pred, args) is not None:
+                    return None
+                i += 1
+                continue
             if type(part) is not Atom:
                 break
             pred = part.predicate
+            if pred.startswith(TYPE_PREFIX):  # one argument (type_atom); never an axiom's
+                (var,) = part.args
+                obj = b.get(var, var)
+                if obj.startswith("?"):
+                    break
+                if not self._is_of(obj, pred[len(TYPE_PREFIX) :]):
+                    return None
+                i += 1
+                continue
             if pred in self.domain.axioms:
                 break
             args = tuple([b.get(a, a) for a in part.args])
             if any([a.startswith("?") for a in args]):
                 break
-            if pred.startswith(TYPE_PREFIX):
-                if not self._is_of(args[0], pred[len(TYPE_PREFIX) :]):
-                    return
-            else:
-                found = self._ground(pred, args)
-                if found is None:
-                    return
-                sup = sup + found
+            found = self._ground(pred, args)
+            if found is None:
+                return None
+            sup = sup + found
             i += 1
-        if i == n:
-            yield b, sup
-            return
-        for b2, s2 in self._solve(parts[i], b):
-            yield from self._and(parts, i + 1, b2, sup + s2)
+        return i, sup
 
     def _is_of(self, obj: str, typ: str) -> bool:
         """Whether the object `obj` is of type `typ` (a type atom's test, ground)."""
@@ -321,8 +372,9 @@ class Evaluator:
         if self.oracle is not None and pred in self.oracle_predicates and fact not in self._asked:
             self._asked.add(fact)
             self.oracle(fact)
-            if self.contains(fact):
-                return (fact,)
+            for layer in self.layers:  # self.contains, without a generator (once per test)
+                if fact in layer:
+                    return (fact,)
         return None
 
     def _atom(self, atom: Atom, b: Binding) -> Iterator[tuple[Binding, Support]]:

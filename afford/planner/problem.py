@@ -196,10 +196,11 @@ def compile_problem(problem: PDDLProblem) -> Task:
             _function_value(task, item)
             continue
         fact = _fact(task, item, "init")
-        if fact not in seen:
-            seen.add(fact)
+        known = len(seen)
+        seen.add(fact)  # one hash of the fact, not two
+        if len(seen) > known:
             task.init.append(fact)
-    for fact in task.init:  # grows while it is read: (:rule ...) consequences of the init facts
+    for fact in task.init if rules else ():  # grows while it is read: (:rule ...) consequences
         for pred, names in rule_consequences(rules, fact.predicate, fact.args):
             new = task.add_fact(pred, names, f"a (:rule ...) consequence of init fact {fact.pddl()}")
             if new not in seen:
@@ -277,7 +278,8 @@ def _fact(task: Task, item: Any, where: str) -> Fact:
     pred = _predicate(task, item, where)
     if pred.name in task.domain.axioms:
         raise ProblemError(f"{where}: fact {_show(item)} sets derived predicate {pred.display}")
-    names = tuple(task.table.name_of(v) for v in item[1:])
+    name_of = task.table.name_of
+    names = tuple([name_of(v) for v in item[1:]])
     return task.add_fact(pred.name, names, _Described(where, item))
 
 
