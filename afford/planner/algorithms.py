@@ -9,6 +9,7 @@ from dataclasses import dataclass, replace
 from afford.planner.backend import SearchStatus
 from afford.planner.engine import BudgetSpent, Check, Engine, GroundPlan, TimeUp
 from afford.planner.evaluate import Evaluator, FactIndex, _typed
+from afford.planner.guards import fails_predicate, unchanged_predicate
 from afford.planner.logic import And, Atom, Exists, Fact, Forall, Formula, Not, Or
 from afford.planner.solution import Status
 from afford.planner.streams import StreamInstance, StreamSpec
@@ -130,12 +131,37 @@ class Focused:
     (one search a seed: Task 2, 20 extra objects, 5 -> 4 searches median). ``False`` is the
     behaviour before (2026-12-20); disabling every value's maker on any failed step made the
     afford toy's blocked holding problem worse (seed 1: 7 -> 11 searches), so it is kept to
-    values the search could not see."""
+    values the search could not see.
+
+    ``state_disabling`` (default True): a ``:fluents`` stream instance that fails in the
+    initial state (it gives nothing there, or its value fails the plan step that runs there) is
+    not disabled everywhere but only there (:mod:`afford.planner.guards`: the search may use its
+    placeholder once a step has changed the stream's fluent facts), and it stays so when the
+    disabled instances are re-enabled; only when no plan is left with those re-enabled is it
+    lifted too. Task 2 learned seed 44: the walk from the start to each pick position of the
+    target (behind the blocker) came back after every re-enabling, 18 of 24 optimistic plans.
+    ``False`` is the behaviour before (2026-12-21).
+
+    ``state_family`` (default True, with ``state_disabling``): when a fluent value fails a step
+    in the initial state because of one of the stream's fluent facts (Task 2: the blocker's
+    pose), the same stream on the same inputs but one, that one made by the same (not fluent)
+    instance, is disabled in the initial state too (:meth:`_fail_at_init`): the walk from the
+    start to the target's *next* pick position lies behind the blocker as well. ``False``: only
+    the instance that failed.
+
+    ``results_in_state`` (default True): a bound plan is a solution only if each step that
+    needs a ``:fluents`` stream's certified fact uses one that stream made in that step's state
+    (:func:`fluent_results_hold`): the fluent example's ``Feasible b1`` made after b2 was
+    picked is not a pick of b1 while b2 is on the table (the optimal search after the plan
+    found that one-step "plan"). ``False``: as before (2026-12-21)."""
 
     widen_back: bool = True
     retries: int = 3
     blame_unseen: bool = True
     resample_real: bool = True
+    state_disabling: bool = True
+    state_family: bool = True
+    results_in_state: bool = True
 
     def __init__(self, engine: Engine, *, max_iterations: int | None = None, max_level: int = 64):
         self.engine = engine
@@ -143,6 +169,10 @@ class Focused:
         self.max_level = max_level
         self.disabled: set[tuple[str, tuple[str, ...]]] = set()
         self.failed: set[tuple[str, tuple[str, ...]]] = set()  # disabled once, re-enabled since
+        self.fails_at_init: set[tuple[str, tuple[str, ...]]] = set()  # fluent: disabled in the initial state only
+        self._init_fluents: dict[str, tuple[Fact, ...]] = {}
+        self._families: set[tuple] = set()  # state_family: (stream, input index, other inputs, maker)
+        self._ph_maker: dict[str, tuple[str, tuple[str, ...]]] = {}  # placeholder -> its instance key
         self._ph: dict[tuple, tuple[str, ...]] = {}
         self.focus: set[str] | None = seed_focus(engine)  # None: every value
         self.focus_failures = 0
@@ -199,7 +229,8 @@ class Focused:
             if result.status is SearchStatus.OUT_OF_MEMORY:
                 return Outcome(Status.OUT_OF_MEMORY, message="the search ran out of memory")
             if result.status is not SearchStatus.SOLVED:
-                if self.disabled and closure.capped and raised_with_disabled < 2 and level < self.max_level:
+                held = self.disabled or self.fails_at_init
+                if held and closure.capped and raised_with_disabled < 2 and level < self.max_level:
                     log.debug("focused: no optimistic plan; one level up before re-enabling instances")
                     raised_with_disabled += 1
                     level += 1
@@ -207,6 +238,13 @@ class Focused:
                     log.debug("focused: no optimistic plan; re-enabling %d instance(s)", len(self.disabled))
                     self.failed |= self.disabled
                     self.disabled.clear()
+                    raised_with_disabled = 0
+                elif self.fails_at_init:
+                    log.debug("focused: no optimistic plan; re-enabling %d instance(s) in the initial state",
+                              len(self.fails_at_init))  # fmt: skip
+                    self.failed |= self.fails_at_init
+                    self.fails_at_init.clear()
+                    self._families.clear()
                     raised_with_disabled = 0
                 elif self.focus is not None and self.focus_failures >= 1:
                     self.widen()
@@ -248,7 +286,7 @@ class Focused:
                 return None
         bound = [(name, tuple(mapping.get(a, a) for a in args)) for name, args in plan]
         check = engine.check_plan(bound, engine.real, lazy_tests=True)
-        if check.ok and fluent_tests_hold(engine, bound):
+        if check.ok and fluent_tests_hold(engine, bound) and (not self.results_in_state or fluent_results_hold(engine, bound)):
             return Outcome(Status.SOLVED, bound, check)
         if check.ok:
             return None
@@ -265,22 +303,92 @@ class Focused:
         if check.failed_step is not None and check.failed_step < len(bound):
             args = bound[check.failed_step][1]
             blamed = {a for f in check.culprits for a in f.args}
+            state = states_before(engine.task, bound)[check.failed_step] if self.state_disabling else None
             if unseen and self.blame_unseen:  # every value of the step was chosen blind to them
-                self.disable_makers(args)
+                self.disable_makers(args, state, check.culprits)
             else:
-                self.disable_makers(tuple(a for a in args if a in blamed) or args)
+                self.disable_makers(tuple(a for a in args if a in blamed) or args, state, check.culprits)
         return None
 
-    def disable_makers(self, args: tuple[str, ...]) -> None:
+    def disable_makers(
+        self, args: tuple[str, ...], state: tuple[Fact, ...] | None = None, culprits: tuple[Fact, ...] = ()
+    ) -> None:
         """A bound step failed: stop offering further calls of the instances that made its
         values as placeholders, until no optimistic plan is left (then every instance is
         re-enabled). Without this the search proposes the same step again with the next sample
-        of each instance: in a boxed-in start, one more walk through the blocker per search."""
+        of each instance: in a boxed-in start, one more walk through the blocker per search.
+        With the step's ``state``: a ``:fluents`` instance whose call in the initial state made
+        the value, failing in the initial state because of a fact of its fluent predicates (one
+        of the ``culprits``: the blocker's ``AtPose``, not Task 4's open door, which the motion
+        stream does not see), is disabled there only (:attr:`state_disabling`)."""
         keys = {self.engine.made_by[a] for a in args if a in self.engine.made_by}
-        new = keys - self.disabled
+        at_init = {k for k in keys if state is not None and self._made_at_init(k, args, state, culprits)}
+        if at_init - self.fails_at_init:
+            log.debug("focused: %d fluent instance(s) of the failed step disabled in the initial state",
+                      len(at_init - self.fails_at_init))  # fmt: skip
+        for key in at_init:
+            self._fail_at_init(key, family=True)
+        new = keys - at_init - self.disabled
         if new:
             log.debug("focused: the failed step's values came from %d instance(s); disabling them", len(new))
             self.disabled |= new
+
+    def _fail_at_init(self, key: tuple[str, tuple[str, ...]], *, family: bool = False) -> None:
+        """Disable fluent instance ``key`` in the initial state; with ``family`` (its value failed a
+        step because of a fluent fact, such as the blocker's pose, not a call that gave nothing)
+        and :attr:`state_family`, also its family: the same stream on the same inputs but one,
+        in place of which any other value of the (non-fluent) instance that made that input.
+        (From calls that gave nothing as well, Task 4 changed 6 of 20 plans, hand seed 0: 16 ->
+        22 searches: the motion to one open position of the door gave nothing, the next ones
+        did not.)"""
+        self.fails_at_init.add(key)
+        if not (family and self.state_family):
+            return
+        name, inputs = key
+        for i, x in enumerate(inputs):
+            maker = self.engine.made_by.get(x)
+            if maker is not None and not self.engine.task.streams[maker[0]].fluents:
+                self._families.add((name, i, inputs[:i] + inputs[i + 1 :], maker))
+
+    def _guarded(self, spec: StreamSpec, inputs: tuple[str, ...]) -> bool:
+        """Whether the fluent node ``spec`` on ``inputs`` is disabled in the initial state."""
+        if (spec.name, inputs) in self.fails_at_init:
+            return True
+        if not self._families:
+            return False
+        made_by = self.engine.made_by
+        for i, x in enumerate(inputs):
+            maker = made_by.get(x) or self._ph_maker.get(x)
+            if maker is not None and (spec.name, i, inputs[:i] + inputs[i + 1 :], maker) in self._families:
+                return True
+        return False
+
+    def _initial_fluents(self, spec: StreamSpec) -> tuple[Fact, ...]:
+        """The initial state's facts of ``spec``'s fluent predicates, as the engine keys its
+        instances by them."""
+        out = self._init_fluents.get(spec.name)
+        if out is None:
+            out = self._init_fluents[spec.name] = _fluent_key(spec, self.engine.task.init)
+        return out
+
+    def _at_init(self, spec: StreamSpec, state) -> bool:
+        """Whether ``state`` holds ``spec``'s fluent facts as the initial state does (and
+        ``spec`` is a fluent stream the search domain can guard, :mod:`afford.planner.guards`)."""
+        if not (self.state_disabling and spec.fluents and not spec.is_test):
+            return False
+        if unchanged_predicate(spec.name) not in self.engine.task.domain.predicates:
+            return False
+        return _fluent_key(spec, state) == self._initial_fluents(spec)
+
+    def _made_at_init(self, key: tuple[str, tuple[str, ...]], args: tuple[str, ...], state, culprits) -> bool:
+        """Whether instance ``key`` is a fluent stream's whose call in the initial state made one
+        of ``args``, ``state`` (the failed step's) is the initial one for it, and a culprit of
+        the failure is one of its fluent facts."""
+        spec = self.engine.task.streams[key[0]]
+        if not self._at_init(spec, state) or not any(f.predicate in spec.fluents for f in culprits):
+            return False
+        inst = self.engine.instances.get((*key, self._initial_fluents(spec)))
+        return inst is not None and any(set(r) & set(args) for r in inst.results)
 
     def stream_plan(self, support: tuple[Fact, ...], producer: dict[Fact, OptNode]) -> list[OptNode]:
         order: list[OptNode] = []
@@ -341,6 +449,7 @@ class Focused:
             if any(table.is_placeholder(x) for x in inputs):
                 ok = False
                 continue
+            at_init = False
             if node.spec.fluents:
                 state = tuple(Fact(f.predicate, tuple(mapping.get(a, a) for a in f.args))
                               for f in states.get(id(node), ()))  # fmt: skip
@@ -348,8 +457,10 @@ class Focused:
                     ok = False
                     continue
                 inst = engine.instance(node.spec, inputs, state)
+                at_init = self._at_init(node.spec, state)  # what fails here is disabled here only
             else:
                 inst = engine.instance(node.spec, inputs)
+            off = self._fail_at_init if at_init else self.disabled.add
             dom = [Fact(f.predicate, tuple(mapping.get(x, x) for x in f.args)) for f in node.domain]
             if not all(f in engine.real for f in dom):
                 ok = False
@@ -365,7 +476,7 @@ class Focused:
                 outs = inst.results[node.call_index]
             elif inst.exhausted:
                 if not inst.results:
-                    self.disabled.add(inst.key)
+                    off(inst.key)
                     ok = False
                     continue
                 outs = inst.results[0]
@@ -374,7 +485,7 @@ class Focused:
                 if not new:
                     log.debug("focused: stream %s%s gave nothing", node.spec.name,
                               tuple(f"{engine.task.table.value_of(x)!r:.40}" for x in inputs))  # fmt: skip
-                    self.disabled.add(inst.key)
+                    off(inst.key)
                     new = self._resample(i, order, mapping, made) if self.retries else []
                     if not new:
                         ok = False
@@ -494,11 +605,13 @@ class Focused:
                             for a in spec.domain)  # fmt: skip
                 real_inputs = not any(table.is_placeholder(x) for x in inputs)
                 call_index = None
+                guarded = False
                 if real_inputs and spec.fluents:
                     # its result depends on the state it is used in: one placeholder per input
                     # tuple, evaluated in the plan's state when the plan is refined
                     if key in self.disabled:
                         continue
+                    guarded = self._guarded(spec, inputs)
                     c = 1 + max((comp.get(f, engine.complexity.get(f, 0)) for f in dom), default=0)
                 elif real_inputs:
                     inst = engine.instance(spec, inputs)
@@ -516,6 +629,7 @@ class Focused:
                     continue  # optimistic: the search domain treats it as passing
                 else:
                     c = 1 + max((comp.get(f, engine.complexity.get(f, 0)) for f in dom), default=0)
+                    guarded = bool(spec.fluents) and self._guarded(spec, inputs)
                 if c > level:
                     capped = True
                     continue
@@ -530,6 +644,9 @@ class Focused:
                         comp[new] = c
                         producer[new] = node
                         queue.append(new)
+                    if guarded:  # not in the initial state
+                        db.add(engine.task.add_fact(fails_predicate(atom.predicate), args, "a failure at init"))
+                        db.add(engine.task.add_fact(unchanged_predicate(spec.name), (), "the initial state"))
         return Closure(db, producer, capped, placeholders)
 
     def placeholders_for(self, spec: StreamSpec, inputs: tuple[str, ...], call_index: int | None) -> tuple[str, ...]:
@@ -541,6 +658,7 @@ class Focused:
             engine = self.engine
             outputs = tuple(engine.task.table.placeholder(spec.name) for _ in spec.outputs)
             self._ph[ph_key] = outputs
+            self._ph_maker.update((o, (spec.name, inputs)) for o in outputs)
             in_roots = frozenset().union(*(engine.roots.get(n, frozenset()) for n in inputs))
             for o in outputs:
                 engine.roots[o] = in_roots
@@ -600,7 +718,8 @@ def atoms_of(formula: Formula) -> list[Atom]:
 def states_before(task, plan: GroundPlan) -> list[tuple[Fact, ...]]:
     """The fluent facts before each step of ``plan`` from the initial state, and after its last."""
     domain = task.domain
-    state: dict[Fact, None] = {f: None for f in task.init if f.predicate in domain.fluents}
+    fluents = domain.fluents  # a property over every action's effects: once, not once a fact
+    state: dict[Fact, None] = {f: None for f in task.init if f.predicate in fluents}
     out: list[tuple[Fact, ...]] = []
     for name, args in plan:
         out.append(tuple(state))
@@ -644,6 +763,42 @@ def fluent_tests_hold(engine: Engine, plan: GroundPlan) -> bool:
     return True
 
 
+def fluent_results_hold(engine: Engine, plan: GroundPlan) -> bool:
+    """Whether every precondition fact of ``plan`` that only a ``:fluents`` stream (with outputs)
+    certifies was made by that stream's call in the state of the step that needs it, as
+    PDDLStream reads such a stream: its result holds in the state it was computed for. (afford's
+    motions are re-checked against the state by ``UnsafeTraj``; a domain without such a check,
+    the fluent example's, has only this.)"""
+    task = engine.task
+    domain = task.domain
+    other = {a.predicate for s in task.streams.values() if not s.fluents for a in s.certified}
+    streams = {a.predicate: (spec, a) for spec in task.streams.values() if spec.fluents and not spec.is_test
+               for a in spec.certified if a.predicate not in other}  # fmt: skip
+    if not streams:
+        return True
+    init = set(task.init)
+    for step, ((name, args), state) in enumerate(zip(plan, states_before(task, plan), strict=False)):
+        schema = domain.actions[name]
+        binding = schema.bind(args)
+        pre = schema.precondition
+        for atom in pre.parts if isinstance(pre, And) else (pre,):
+            if not isinstance(atom, Atom) or atom.predicate not in streams:
+                continue
+            ground = tuple(binding.get(x, x) for x in atom.args)
+            if Fact(atom.predicate, ground) in init:
+                continue
+            spec, certified = streams[atom.predicate]
+            values = dict(zip(certified.args, ground, strict=True))
+            if any(v not in values for v in (*spec.inputs, *spec.outputs)):
+                continue  # the atom does not name the whole result: not checked
+            key = (spec.name, tuple(values[i] for i in spec.inputs), _fluent_key(spec, state))
+            inst = engine.instances.get(key)
+            if inst is None or tuple(values[o] for o in spec.outputs) not in inst.results:
+                log.debug("step %d (%s): %s was not made in its state", step, name, atom.predicate)
+                return False
+    return True
+
+
 def assume_tests(formula: Formula, tests: frozenset[str]) -> Formula:
     """``formula`` with every atom of a test predicate replaced by true: the relaxed check
     assumes a test passes on any values, and an assumed atom must not keep its variables from
@@ -674,6 +829,11 @@ def _fluent_last(order: list[OptNode], states: dict[int, tuple[Fact, ...]]) -> l
         else:
             first.append(node)
     return first + last
+
+
+def _fluent_key(spec: StreamSpec, facts) -> tuple[Fact, ...]:
+    """The facts of ``spec``'s fluent predicates in ``facts``, sorted (Engine.instance's key)."""
+    return tuple(sorted({f for f in facts if f.predicate in spec.fluents}, key=lambda f: (f.predicate, f.args)))
 
 
 def seed_focus(engine: Engine) -> set[str]:
@@ -715,8 +875,10 @@ def value_groups(engine: Engine) -> list[frozenset[str]]:
     return [frozenset(g) for g in groups.values()]
 
 
-def shorten(engine: Engine, outcome: Outcome) -> Outcome:
-    """Drop steps the plan does not need (each removal re-checked on the real facts)."""
+def shorten(engine: Engine, outcome: Outcome, *, in_state: bool = False) -> Outcome:
+    """Drop steps the plan does not need (each removal re-checked on the real facts; with
+    ``in_state``, also :func:`fluent_results_hold`: a focused plan's fluent results hold in the
+    states they were made for, and a removal must keep them so)."""
     if outcome.plan is None or outcome.check is None:
         return outcome
     plan, check = list(outcome.plan), outcome.check
@@ -725,7 +887,7 @@ def shorten(engine: Engine, outcome: Outcome) -> Outcome:
         while i >= 0:
             candidate = plan[:i] + plan[i + 1 :]
             c = engine.check_plan(candidate, engine.real, lazy_tests=True)
-            if c.ok and fluent_tests_hold(engine, candidate):
+            if c.ok and fluent_tests_hold(engine, candidate) and (not in_state or fluent_results_hold(engine, candidate)):
                 plan, check = candidate, c
             i -= 1
     except TimeUp:
@@ -741,7 +903,8 @@ def run_algorithm(
     """Run the algorithm ``name``; its plan shortened by :func:`shorten` if ``shorten_plan`` (a
     caller that follows with an optimal search, :func:`afford.planner.optimize.optimize`, skips
     it: that search finds any shorter plan, and shortening an 8-step plan costs 8 plan checks)."""
-    finish = (lambda o: shorten(engine, o)) if shorten_plan else (lambda o: o)
+    in_state = name != "incremental" and Focused.results_in_state  # incremental calls them at init
+    finish = (lambda o: shorten(engine, o, in_state=in_state)) if shorten_plan else (lambda o: o)
     try:
         if name == "incremental":
             return finish(incremental(engine, max_iterations=max_iterations))
@@ -752,7 +915,7 @@ def run_algorithm(
         focused = FOCUSED_VARIANTS.get(name, Focused)
         algorithm = focused(engine, max_iterations=max_iterations)
         outcome = algorithm.run()
-        return finish(replace(outcome, failed=frozenset(algorithm.failed | algorithm.disabled)))
+        return finish(replace(outcome, failed=frozenset(algorithm.failed | algorithm.disabled | algorithm.fails_at_init)))
     except TimeUp:
         return Outcome(Status.TIMEOUT, message="max_time reached (the wall-clock safety limit)")
     except BudgetSpent as spent:

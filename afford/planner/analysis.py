@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 
 from afford.planner.domain import Domain
+from afford.planner.guards import PREFIX as GUARD_PREFIX
 from afford.planner.logic import TRUE, Atom, Formula, Not, Or, atoms_of
 from afford.planner.problem import Task
 
@@ -131,6 +132,14 @@ def relevant_domain(domain: Domain, present: frozenset[str], keep: frozenset[str
         possible = present | keep | {a.predicate for act in actions.values() for a in act.add} | set(axioms)
         now = frozenset(p for p in domain.predicates if p not in possible)
         if now == impossible:
+            # afford.planner.guards' predicates, when no fact has them, leave no trace: deleting
+            # what cannot hold does nothing, and the printed domain is the one without guards
+            guards = {p for p in impossible if p.startswith(GUARD_PREFIX)}
+            if guards:
+                actions = {n: dataclasses.replace(a, delete=tuple(d for d in a.delete if d.predicate not in guards))
+                           for n, a in actions.items()}  # fmt: skip
+                predicates = {k: v for k, v in domain.predicates.items() if k not in guards}
+                return dataclasses.replace(domain, actions=actions, axioms=axioms, predicates=predicates)
             return dataclasses.replace(domain, actions=actions, axioms=axioms)
         impossible = now
 

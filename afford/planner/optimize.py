@@ -116,18 +116,23 @@ def optimistic_layer(focused: Focused, facts: FactIndex, source: FactIndex) -> C
 
 
 def optimize(
-    engine: Engine, outcome: Outcome, costs: CostModel, *, memory_limit: str = "4G", max_shortcuts: int | None = None
+    engine: Engine, outcome: Outcome, costs: CostModel, *, memory_limit: str = "4G", max_shortcuts: int | None = None,
+    in_state: bool | None = None,
 ) -> Outcome:
     """A cheaper plan over the real facts and one optimistic layer than ``outcome``'s, if one
     exists and its streams work out (else ``outcome``, shortened by :func:`shorten` unless the
     optimal search proved it optimal). ``max_shortcuts`` (default :data:`MAX_SHORTCUTS`) of 0
-    searches the real facts alone (the behaviour before the layer, kept as an option)."""
+    searches the real facts alone (the behaviour before the layer, kept as an option).
+    ``in_state`` (default ``Focused.results_in_state``; solve() passes False after incremental,
+    which calls fluent streams at init only): plans must use fluent results in their states."""
     max_shortcuts = MAX_SHORTCUTS if max_shortcuts is None else max_shortcuts
     if outcome.plan is None or not outcome.plan:
         return outcome
     if not math.isfinite(costs.plan_cost(outcome.plan)):
-        return shorten(engine, outcome)
+        return shorten(engine, outcome, in_state=Focused.results_in_state if in_state is None else in_state)
     focused = Focused(engine)
+    if in_state is not None:
+        focused.results_in_state = in_state
     focused.focus = None  # the view below decides which values the search sees
     focused.disabled |= outcome.failed  # what failed the algorithm's plans is not offered again
     best, failures = outcome, 0
@@ -152,18 +157,22 @@ def optimize(
                 if result.status is SearchStatus.UNSOLVABLE and complete:
                     log.debug("the plan (cost %g) is optimal over the sampled values", cost)
                     return best
-                return shorten(engine, best)
+                return shorten(engine, best, in_state=focused.results_in_state)
             found = focused.refine(list(result.plan), closure)
+            if found is None and not closure.producer:
+                # a plan of real facts alone that is no plan (a fluent result used outside the
+                # state it was made for): the search would return it again
+                return shorten(engine, best, in_state=focused.results_in_state)
             if found is None:
                 failures += 1
                 log.debug("a cheaper optimistic plan failed (%d of %d)", failures, max_shortcuts)
                 continue
             if costs.plan_cost(found.plan) >= cost:
-                return shorten(engine, best)
+                return shorten(engine, best, in_state=focused.results_in_state)
             log.debug("optimal search over the sampled values: cost %g instead of %g", costs.plan_cost(found.plan), cost)
             best = Outcome(outcome.status, found.plan, found.check, outcome.message)
     except (TimeUp, BudgetSpent) as stop:
         log.debug("no optimal search after the plan was found (%s)", type(stop).__name__)
-        return shorten(engine, best)
+        return shorten(engine, best, in_state=focused.results_in_state)
     finally:
         engine.backend = saved

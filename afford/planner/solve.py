@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from afford.planner.algorithms import run_algorithm
+from afford.planner.algorithms import Focused, run_algorithm
 from afford.planner.analysis import unreachable_goal_facts
 from afford.planner.backend import OPTIMAL, SEARCH_CONFIGS, FastDownward, SearchBackend
 from afford.planner.compat import check_algorithm, pddlstream_keywords, search_planner
@@ -17,6 +17,7 @@ from afford.planner.compilation import SearchCompiler
 from afford.planner.costs import COST_SCALE, CostModel
 from afford.planner.engine import Budget, Engine
 from afford.planner.errors import PlannerError
+from afford.planner.guards import guard_initial_state
 from afford.planner.optimize import optimize
 from afford.planner.problem import PDDLProblem, compile_problem
 from afford.planner.skeleton import Skeletons
@@ -100,7 +101,7 @@ def solve(
     if algorithm not in ALGORITHMS:
         raise PlannerError(f"unknown algorithm {algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
     start = time.monotonic()
-    task = compile_problem(problem)
+    task = guard_initial_state(compile_problem(problem))  # Focused.state_disabling's guards
     stats = Stats(algorithm=algorithm)
     opt_fns = {str(k).lower(): info.options["opt_fn"] for k, info in dict(stream_info).items()
                if getattr(info, "options", {}).get("opt_fn") is not None}  # fmt: skip
@@ -131,7 +132,7 @@ def solve(
     engine.compiler = compiler
     outcome = run_algorithm(algorithm, engine, max_iterations=max_iterations, shorten_plan=not polish)
     if polish:
-        outcome = optimize(engine, outcome, costs)
+        outcome = optimize(engine, outcome, costs, in_state=algorithm != "incremental" and Focused.results_in_state)
     stats.status = outcome.status
     stats.message = outcome.message
     stats.total_time = time.monotonic() - start

@@ -58,9 +58,20 @@ def test_a_fluent_stream_is_called_in_the_state_of_its_step():
     assert step.name == "pick" and step.args == ("b2", [0, 1])
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "known bug: focused disables the failed fluent instance by (stream, inputs), not by state, "
-    "so it re-plans the one-step pick of b1 forever instead of picking b2 first"))
 def test_a_fluent_stream_that_fails_in_the_initial_state_succeeds_after_the_state_changes():
     solution = solve(problem(WITHOUT_FLUENT_TEST, ("Holding", "b1")), "focused", max_time=5)
     assert [(a.name, a.args[0]) for a in solution.plan] == [("pick", "b2"), ("pick", "b1")]
+    replay(problem(WITHOUT_FLUENT_TEST, ("Holding", "b1")), solution.plan)
+
+
+@pytest.mark.parametrize("option", ["state_disabling", "results_in_state"])
+def test_without_state_disabling_or_results_in_state_the_fluent_pick_is_not_found(monkeypatch, option):
+    """Each half is needed: disabled everywhere (before), the pick of b1 is re-planned in the
+    initial state after every re-enabling; without the check of the state a fluent result
+    was made in, the optimal search afterwards takes b1's pick made after b2's for a
+    one-step plan from the initial state."""
+    from afford.planner.algorithms import Focused
+
+    monkeypatch.setattr(Focused, option, False)
+    solution = solve(problem(WITHOUT_FLUENT_TEST, ("Holding", "b1")), "focused", max_time=5, max_search_calls=12)
+    assert solution.plan is None or [(a.name, a.args[0]) for a in solution.plan] != [("pick", "b2"), ("pick", "b1")]

@@ -1,0 +1,73 @@
+"""Per-state disabling of a failed ``:fluents`` stream (afford.planner.guards, Focused.state_disabling)."""
+
+import pytest
+
+from afford.planner import Status, solve
+from afford.planner.algorithms import Focused
+from afford.planner.analysis import relevant_domain
+from afford.planner.guards import blocked_predicate, guard_initial_state, unchanged_predicate
+from afford.planner.problem import compile_problem
+from afford.planner.writer import domain_text
+from tests.planner.examples.fluent.run import WITHOUT_FLUENT_TEST, problem
+
+
+def _tasks():
+    task = compile_problem(problem(WITHOUT_FLUENT_TEST, ("Holding", "b1")))
+    return task, guard_initial_state(task)
+
+
+def test_the_unchanged_flag_is_deleted_by_the_actions_that_change_the_streams_fluents_only():
+    _, guarded = _tasks()
+    flag = unchanged_predicate("sample-feasible")
+    deleting = {name for name, act in guarded.domain.actions.items() if any(a.predicate == flag for a in act.delete)}
+    assert deleting == {"pick"}  # pick deletes OnTable; clean and cook touch no fluent of the stream
+
+
+def test_an_action_needing_a_fluent_result_is_guarded_in_the_initial_state():
+    task, guarded = _tasks()
+    pick = guarded.domain.actions["pick"]
+    text = str(pick.precondition)
+    assert blocked_predicate("feasible") in text
+    assert "fails-at-init" not in str(task.domain.actions["pick"].precondition)
+
+
+def test_without_failures_the_search_domain_is_printed_as_before():
+    """No fails-at-init fact: the guards and the flag fold away (relevant_domain), and the text
+    handed to Fast Downward is the one of the unguarded domain."""
+    task, guarded = _tasks()
+    present = frozenset(f.predicate for f in task.init) | {"feasible"}
+    before = domain_text(relevant_domain(task.domain, present, task.test_predicates), task.test_predicates)
+    after = domain_text(relevant_domain(guarded.domain, present, task.test_predicates), task.test_predicates)
+    assert after == before
+
+
+def test_a_failure_at_init_keeps_the_result_usable_after_the_state_changes():
+    """The search sees the guard: with the fails-at-init fact and the flag, the one-step pick of
+    b1 is no plan, the pick after b2's is."""
+    solution = solve(problem(WITHOUT_FLUENT_TEST, ("Holding", "b1")), "focused", max_time=5)
+    assert solution.stats.status is Status.SOLVED
+    assert solution.stats.search_calls <= 4
+
+
+def _task2(method: str, seed: int):
+    pytest.importorskip("pybullet")
+    from afford.benchmarks.planner import task_problem
+
+    return task_problem(2, 20, seed, method, None)
+
+
+@pytest.mark.parametrize("option", ["state_disabling", "state_family"])
+def test_task2_walks_to_the_targets_pick_positions_are_not_proposed_again_at_init(monkeypatch, option):
+    """Task 2 (hand, seed 64, 20 extra objects): the walk from the start to a pick position of
+    the target fails in the initial state (the blocker); disabled there only (and, with
+    ``state_family``, for the target's other pick positions too) it is not proposed again
+    after the re-enablings: 7 searches instead of 8 with either option off, the same 6-step plan
+    shape."""
+    runs = {}
+    for on in (True, False):
+        monkeypatch.setattr(Focused, option, on)
+        solution = solve(_task2("hand", 64), "focused", max_time=60)
+        assert solution.stats.status is Status.SOLVED
+        assert [a.name for a in solution.plan] == ["move", "pick", "move", "drop", "move", "pick"]
+        runs[on] = solution.stats.search_calls
+    assert runs[True] < runs[False]
