@@ -140,7 +140,7 @@ class Focused:
     disabled instances are re-enabled; only when no plan is left with those re-enabled is it
     lifted too. Task 2 learned seed 44: the walk from the start to each pick position of the
     target (behind the blocker) came back after every re-enabling, 18 of 24 optimistic plans.
-    ``False`` is the behaviour before (2026-12-21).
+    ``False`` is the behaviour before (2026-12-20).
 
     ``state_family`` (default True, with ``state_disabling``): when a fluent value fails a step
     in the initial state because of one of the stream's fluent facts (Task 2: the blocker's
@@ -153,7 +153,7 @@ class Focused:
     needs a ``:fluents`` stream's certified fact uses one that stream made in that step's state
     (:func:`fluent_results_hold`): the fluent example's ``Feasible b1`` made after b2 was
     picked is not a pick of b1 while b2 is on the table (the optimal search after the plan
-    found that one-step "plan"). ``False``: as before (2026-12-21)."""
+    found that one-step "plan"). ``False``: as before (2026-12-20)."""
 
     widen_back: bool = True
     retries: int = 3
@@ -172,6 +172,7 @@ class Focused:
         self.fails_at_init: set[tuple[str, tuple[str, ...]]] = set()  # fluent: disabled in the initial state only
         self._init_fluents: dict[str, tuple[Fact, ...]] = {}
         self._families: set[tuple] = set()  # state_family: (stream, input index, other inputs, maker)
+        self._at_init_failed: set[tuple[str, tuple[str, ...]]] = set()  # disabled, to fails_at_init when re-enabled
         self._ph_maker: dict[str, tuple[str, tuple[str, ...]]] = {}  # placeholder -> its instance key
         self._ph: dict[tuple, tuple[str, ...]] = {}
         self.focus: set[str] | None = seed_focus(engine)  # None: every value
@@ -237,6 +238,8 @@ class Focused:
                 elif self.disabled:
                     log.debug("focused: no optimistic plan; re-enabling %d instance(s)", len(self.disabled))
                     self.failed |= self.disabled
+                    self.fails_at_init |= self.disabled & self._at_init_failed  # re-enabled but at init
+                    self._at_init_failed -= self.disabled
                     self.disabled.clear()
                     raised_with_disabled = 0
                 elif self.fails_at_init:
@@ -323,9 +326,9 @@ class Focused:
         stream does not see), is disabled there only (:attr:`state_disabling`)."""
         keys = {self.engine.made_by[a] for a in args if a in self.engine.made_by}
         at_init = {k for k in keys if state is not None and self._made_at_init(k, args, state, culprits)}
-        if at_init - self.fails_at_init:
-            log.debug("focused: %d fluent instance(s) of the failed step disabled in the initial state",
-                      len(at_init - self.fails_at_init))  # fmt: skip
+        if at_init - self._at_init_failed:
+            log.debug("focused: %d fluent instance(s) of the failed step failed in the initial state",
+                      len(at_init - self._at_init_failed))  # fmt: skip
         for key in at_init:
             self._fail_at_init(key, family=True)
         new = keys - at_init - self.disabled
@@ -341,7 +344,8 @@ class Focused:
         (From calls that gave nothing as well, Task 4 changed 6 of 20 plans, hand seed 0: 16 ->
         22 searches: the motion to one open position of the door gave nothing, the next ones
         did not.)"""
-        self.fails_at_init.add(key)
+        self.disabled.add(key)  # everywhere until the next re-enabling, then at init only (run)
+        self._at_init_failed.add(key)
         if not (family and self.state_family):
             return
         name, inputs = key

@@ -25,7 +25,7 @@ each fluent stream ``F`` (with outputs):
 :class:`afford.planner.algorithms.Focused` adds ``afford-fails-at-init-P`` facts for the
 placeholders of instances that failed in the initial state. With none, the guards are false
 atoms that :func:`afford.planner.analysis.relevant_domain` folds away, so the search domain is
-the one printed before (2026-12-21).
+the one printed before (2026-12-20).
 """
 
 from __future__ import annotations

@@ -42,11 +42,14 @@ def test_without_failures_the_search_domain_is_printed_as_before():
 
 
 def test_a_failure_at_init_keeps_the_result_usable_after_the_state_changes():
-    """The search sees the guard: with the fails-at-init fact and the flag, the one-step pick of
-    b1 is no plan, the pick after b2's is."""
+    """The search sees the guard: b1's pick, disabled when it gave nothing at init, is re-enabled
+    for the states after a pick (the fails-at-init fact and the flag), so the one-step pick of
+    b1 is no plan, the pick after b2's is: 5 searches (the one-step plan, none with b1's pick
+    disabled, the two-step plan, and two of the optimal search afterwards, whose one-step plans
+    use b1's pick outside the state it was made in)."""
     solution = solve(problem(WITHOUT_FLUENT_TEST, ("Holding", "b1")), "focused", max_time=5)
     assert solution.stats.status is Status.SOLVED
-    assert solution.stats.search_calls <= 4
+    assert solution.stats.search_calls <= 5
 
 
 def _task2(method: str, seed: int):
