@@ -9,7 +9,7 @@ from dataclasses import dataclass, replace
 from afford.planner.backend import SearchStatus
 from afford.planner.engine import BudgetSpent, Check, Engine, GroundPlan, TimeUp
 from afford.planner.evaluate import Evaluator, FactIndex, _typed
-from afford.planner.guards import fails_predicate, unchanged_predicate
+from afford.planner.guards import fails_predicate, guard_initial_state, unchanged_predicate
 from afford.planner.logic import And, Atom, Exists, Fact, Forall, Formula, Not, Or
 from afford.planner.solution import Status
 from afford.planner.streams import StreamInstance, StreamSpec
@@ -134,11 +134,14 @@ class Focused:
     values the search could not see.
 
     ``state_disabling`` (default True): a ``:fluents`` stream instance that fails in the
-    initial state (it gives nothing there, or its value fails the plan step that runs there) is
-    not disabled everywhere but only there (:mod:`afford.planner.guards`: the search may use its
-    placeholder once a step has changed the stream's fluent facts), and it stays so when the
-    disabled instances are re-enabled; only when no plan is left with those re-enabled is it
-    lifted too. Task 2 learned seed 44: the walk from the start to each pick position of the
+    initial state (it gives nothing there, or its value fails the plan step that runs there
+    because of one of the stream's fluent facts) is disabled as any other, but when the
+    disabled instances are re-enabled it stays disabled in the initial state
+    (:mod:`afford.planner.guards`: the search may use its placeholder once a step has changed
+    the stream's fluent facts); only when no plan is left with the rest re-enabled is it lifted
+    too. (Guarded at once instead of disabled, the search domain carried the guard in most
+    Task 2 solves, which never re-enable: 4% more CPU on hand's, for the same searches; kept as
+    ``guard_at_once = True``, measured in docs/planner_speed.md.) Task 2 learned seed 44: the walk from the start to each pick position of the
     target (behind the blocker) came back after every re-enabling, 18 of 24 optimistic plans.
     ``False`` is the behaviour before (2026-12-20).
 
@@ -160,6 +163,7 @@ class Focused:
     blame_unseen: bool = True
     resample_real: bool = True
     state_disabling: bool = True
+    guard_at_once: bool = False
     state_family: bool = True
     results_in_state: bool = True
 
@@ -172,6 +176,7 @@ class Focused:
         self.fails_at_init: set[tuple[str, tuple[str, ...]]] = set()  # fluent: disabled in the initial state only
         self._init_fluents: dict[str, tuple[Fact, ...]] = {}
         self._families: set[tuple] = set()  # state_family: (stream, input index, other inputs, maker)
+        self._pending: set[tuple] = set()  # families of instances still disabled (to _families when re-enabled)
         self._at_init_failed: set[tuple[str, tuple[str, ...]]] = set()  # disabled, to fails_at_init when re-enabled
         self._ph_maker: dict[str, tuple[str, tuple[str, ...]]] = {}  # placeholder -> its instance key
         self._ph: dict[tuple, tuple[str, ...]] = {}
@@ -238,8 +243,11 @@ class Focused:
                 elif self.disabled:
                     log.debug("focused: no optimistic plan; re-enabling %d instance(s)", len(self.disabled))
                     self.failed |= self.disabled
-                    self.fails_at_init |= self.disabled & self._at_init_failed  # re-enabled but at init
+                    if self.disabled & self._at_init_failed and self._guard_domain():
+                        self.fails_at_init |= self.disabled & self._at_init_failed  # re-enabled but at init
+                        self._families |= self._pending
                     self._at_init_failed -= self.disabled
+                    self._pending.clear()
                     self.disabled.clear()
                     raised_with_disabled = 0
                 elif self.fails_at_init:
@@ -344,15 +352,18 @@ class Focused:
         (From calls that gave nothing as well, Task 4 changed 6 of 20 plans, hand seed 0: 16 ->
         22 searches: the motion to one open position of the door gave nothing, the next ones
         did not.)"""
-        self.disabled.add(key)  # everywhere until the next re-enabling, then at init only (run)
-        self._at_init_failed.add(key)
+        if self.guard_at_once and self._guard_domain():
+            self.fails_at_init.add(key)
+        else:
+            self.disabled.add(key)  # everywhere until the next re-enabling, then at init only (run)
+            self._at_init_failed.add(key)
         if not (family and self.state_family):
             return
         name, inputs = key
         for i, x in enumerate(inputs):
             maker = self.engine.made_by.get(x)
             if maker is not None and not self.engine.task.streams[maker[0]].fluents:
-                self._families.add((name, i, inputs[:i] + inputs[i + 1 :], maker))
+                (self._families if key in self.fails_at_init else self._pending).add((name, i, inputs[:i] + inputs[i + 1 :], maker))
 
     def _guarded(self, spec: StreamSpec, inputs: tuple[str, ...]) -> bool:
         """Whether the fluent node ``spec`` on ``inputs`` is disabled in the initial state."""
@@ -367,6 +378,22 @@ class Focused:
                 return True
         return False
 
+    def _guard_domain(self) -> bool:
+        """Give the task's domain the guards of :mod:`afford.planner.guards` (once a solve, when
+        the first is needed: rewritten for every solve, the larger domain cost Tasks 2 and 3
+        about 3% of their CPU in the Python checks, for nothing in most solves); False where
+        the search domain is printed once for the whole solve (skeletons), so cannot change."""
+        engine = self.engine
+        task = engine.task
+        if any(p.startswith(unchanged_predicate("")) for p in task.domain.predicates):
+            return True
+        if getattr(engine.compiler, "skeletons", None) is not None:
+            return False
+        guarded = guard_initial_state(task)
+        task.domain, task.predicates = guarded.domain, guarded.predicates
+        engine.fluents = task.domain.fluents  # the flags are fluents (the plan checks' state)
+        return True
+
     def _initial_fluents(self, spec: StreamSpec) -> tuple[Fact, ...]:
         """The initial state's facts of ``spec``'s fluent predicates, as the engine keys its
         instances by them."""
@@ -379,8 +406,6 @@ class Focused:
         """Whether ``state`` holds ``spec``'s fluent facts as the initial state does (and
         ``spec`` is a fluent stream the search domain can guard, :mod:`afford.planner.guards`)."""
         if not (self.state_disabling and spec.fluents and not spec.is_test):
-            return False
-        if unchanged_predicate(spec.name) not in self.engine.task.domain.predicates:
             return False
         return _fluent_key(spec, state) == self._initial_fluents(spec)
 

@@ -17,7 +17,6 @@ from afford.planner.compilation import SearchCompiler
 from afford.planner.costs import COST_SCALE, CostModel
 from afford.planner.engine import Budget, Engine
 from afford.planner.errors import PlannerError
-from afford.planner.guards import guard_initial_state
 from afford.planner.optimize import optimize
 from afford.planner.problem import PDDLProblem, compile_problem
 from afford.planner.skeleton import Skeletons
@@ -101,7 +100,7 @@ def solve(
     if algorithm not in ALGORITHMS:
         raise PlannerError(f"unknown algorithm {algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
     start = time.monotonic()
-    task = guard_initial_state(compile_problem(problem))  # Focused.state_disabling's guards
+    task = compile_problem(problem)
     stats = Stats(algorithm=algorithm)
     opt_fns = {str(k).lower(): info.options["opt_fn"] for k, info in dict(stream_info).items()
                if getattr(info, "options", {}).get("opt_fn") is not None}  # fmt: skip
