@@ -8,8 +8,11 @@ everywhere when no plan is left is too little: the search proposes it again in t
 it failed (Task 2: the walk from the start to a pick position of the target behind the blocker,
 one search after every re-enabling; learned seed 44, 18 of 24 optimistic plans).
 
-What the search is told here covers the one state every plan starts in. The domain gets, for
-each fluent stream ``F`` (with outputs):
+What the search is told here covers the one state every plan starts in. When the first such
+failure is to be guarded, :meth:`afford.planner.algorithms.Focused._guard_domain` rewrites the
+task's domain (once a solve: rewriting every task cost Tasks 2 and 3 about 3% of their CPU in the
+plan checks, for nothing in most solves). The domain gets, for each fluent stream ``F`` (with
+outputs):
 
 - a nullary fluent ``(afford-unchanged-F)``, put in a search's init facts when a result of ``F``
   failed at init, and deleted by every action that adds or deletes one of ``F``'s fluent
