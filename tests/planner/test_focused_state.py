@@ -74,3 +74,12 @@ def test_task2_walks_to_the_targets_pick_positions_are_not_proposed_again_at_ini
         assert [a.name for a in solution.plan] == ["move", "pick", "move", "drop", "move", "pick"]
         runs[on] = solution.stats.search_calls
     assert runs[True] < runs[False]
+
+
+def test_guard_at_once_guards_the_failed_pick_without_disabling_it_first(monkeypatch):
+    """The first version of state disabling (kept as an option): b1's pick is guarded at init as
+    soon as it gives nothing, so no search is spent with it disabled: 4 searches instead of 5."""
+    monkeypatch.setattr(Focused, "guard_at_once", True)
+    solution = solve(problem(WITHOUT_FLUENT_TEST, ("Holding", "b1")), "focused", max_time=5)
+    assert [(a.name, a.args[0]) for a in solution.plan] == [("pick", "b2"), ("pick", "b1")]
+    assert solution.stats.search_calls == 4
