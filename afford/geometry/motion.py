@@ -182,7 +182,7 @@ class OccupancyGrid:
         """The graph in canonical CSR form, built row by row: each cell's 8 neighbours in
         increasing id order (the order scipy's COO-to-CSR conversion sorts them into), an edge
         where both cells are free, a diagonal one where the 2x2 square it crosses is free.
-        The same arrays as `_graph_from_edges` (tests/geometry/test_speed_dijkstra.py), without
+        The same arrays as the edge-list build it replaced (tests/geometry/test_speed_dijkstra.py), without
         its concatenations and sort (measured: 3.5 -> 0.8 ms a graph, 120 x 120 cells, 24 boxes)."""
         n, res = self.n, self.resolution
         pad = np.zeros((n + 2, n + 2), dtype=bool)
@@ -207,29 +207,6 @@ class OccupancyGrid:
         indptr = np.zeros(n * n + 1, dtype=np.int32)
         np.cumsum(mask.sum(axis=1), out=indptr[1:])
         return csr_matrix((data, indices, indptr), shape=(n * n, n * n))
-
-    def _graph_from_edges(self, free: np.ndarray) -> csr_matrix:
-        """The graph as it was built before `_graph` (kept as its reference in the tests): every
-        edge listed once per direction, converted by scipy."""
-        n, res = self.n, self.resolution
-        ids = np.arange(n * n).reshape(n, n)
-        rows, cols, weights = [], [], []
-
-        def add(a: np.ndarray, b: np.ndarray, mask: np.ndarray, weight: float) -> None:
-            rows.append(a[mask])
-            cols.append(b[mask])
-            weights.append(np.full(int(mask.sum()), weight))
-
-        add(ids[:-1, :], ids[1:, :], free[:-1, :] & free[1:, :], res)
-        add(ids[:, :-1], ids[:, 1:], free[:, :-1] & free[:, 1:], res)
-        side = free[:-1, :-1] & free[1:, 1:] & free[1:, :-1] & free[:-1, 1:]  # no corner cutting
-        add(ids[:-1, :-1], ids[1:, 1:], side, res * math.sqrt(2.0))
-        add(ids[1:, :-1], ids[:-1, 1:], side, res * math.sqrt(2.0))
-        r, c, w = np.concatenate(rows), np.concatenate(cols), np.concatenate(weights)
-        return csr_matrix(
-            (np.concatenate([w, w]), (np.concatenate([r, c]), np.concatenate([c, r]))),
-            shape=(n * n, n * n),
-        )
 
     # -- queries --------------------------------------------------------------------------------
 

@@ -941,17 +941,25 @@ def _per_engine(engine: Engine, what: str, make):
 
 def real_within(engine: Engine, focus: set[str] | frozenset[str]) -> FactIndex:
     """The real facts whose values all descend from values in ``focus`` (their roots), in the
-    engine's order: what a focused search sees. Each value's test is made once per call, not
-    once per fact that names it (the real facts of 100 extra objects name about 500 values)."""
-    roots, none, real = engine.roots, frozenset(), engine.real
+    engine's order: what a focused search sees."""
+    roots, none = engine.roots, frozenset()
+    return real_where(engine, lambda a: roots.get(a, none) <= focus)
+
+
+def real_where(engine: Engine, keep) -> FactIndex:
+    """The real facts all of whose values pass ``keep``, in the engine's order. Each value is
+    tested once per call, not once per fact that names it (the real facts of 100 extra objects
+    name about 500 values), with loops over the index's rows rather than a Fact and a generator
+    per fact."""
+    real = engine.real
     inside: dict[str, bool] = {}
     out = FactIndex()
-    for pred in real.predicates():  # the index's own order (as iterating it), no Fact per row
+    for pred in real.predicates():  # the index's own order (as iterating it)
         for args in real.rows(pred):
             for a in args:
                 ok = inside.get(a)
                 if ok is None:
-                    ok = inside[a] = roots.get(a, none) <= focus
+                    ok = inside[a] = keep(a)
                 if not ok:
                     break
             else:
@@ -981,13 +989,20 @@ def shorten(engine: Engine, outcome: Outcome, *, in_state: bool = False) -> Outc
     return Outcome(outcome.status, plan, check, outcome.message)
 
 
+def results_in_state(name: str) -> bool:
+    """Whether algorithm ``name``'s plans must use fluent results in the states they were made
+    for (:func:`fluent_results_hold`): ``Focused.results_in_state``, except for incremental,
+    which calls fluent streams in the initial state only."""
+    return name != "incremental" and Focused.results_in_state
+
+
 def run_algorithm(
     name: str, engine: Engine, *, max_iterations: int | None, shorten_plan: bool = True
 ) -> Outcome:
     """Run the algorithm ``name``; its plan shortened by :func:`shorten` if ``shorten_plan`` (a
     caller that follows with an optimal search, :func:`afford.planner.optimize.optimize`, skips
     it: that search finds any shorter plan, and shortening an 8-step plan costs 8 plan checks)."""
-    in_state = name != "incremental" and Focused.results_in_state  # incremental calls them at init
+    in_state = results_in_state(name)
     finish = (lambda o: shorten(engine, o, in_state=in_state)) if shorten_plan else (lambda o: o)
     try:
         if name == "incremental":

@@ -130,11 +130,13 @@ class Engine:
 
     # -- streams ----------------------------------------------------------------------------
     def instance(
-        self, spec: StreamSpec, inputs: tuple[str, ...], state: Iterable[Fact] | None = None
+        self, spec: StreamSpec, inputs: tuple[str, ...], state: Iterable[Fact] | None = None,
+        dom: list[Fact] | None = None,
     ) -> StreamInstance:
         """The instance of ``spec`` on ``inputs``; for a ``:fluents`` stream, the instance that
         sees the fluent facts of ``state`` (the initial state if None: the incremental algorithm
-        plans in no particular state, and calls such streams as seen from the initial one)."""
+        plans in no particular state, and calls such streams as seen from the initial one).
+        ``dom``: its domain facts on ``inputs``, when the caller has built them already."""
         fluent: tuple[Fact, ...] | None = None
         if spec.fluents:
             facts = self.task.init if state is None else state
@@ -143,8 +145,9 @@ class Engine:
         key = (spec.name, inputs) if fluent is None else (spec.name, inputs, fluent)
         inst = self.instances.get(key)
         if inst is None:
-            binding = dict(zip(spec.inputs, inputs, strict=True))
-            dom = [Fact(a.predicate, tuple([binding.get(x, x) for x in a.args])) for a in spec.domain]
+            if dom is None:
+                binding = dict(zip(spec.inputs, inputs, strict=True))
+                dom = [Fact(a.predicate, tuple([binding.get(x, x) for x in a.args])) for a in spec.domain]
             base = max([self.complexity.get(f, 0) for f in dom], default=0)
             values = tuple(self.task.table.value_of(n) for n in inputs)
             fluent_values = None if fluent is None else tuple(self.task.display(f) for f in fluent)
@@ -212,7 +215,7 @@ class Engine:
 
         A plan check asks this once per object for each checked move (``UnsafeTraj`` ranges
         over every ``AtPose`` fact), so it is written for few Python calls: the domain facts are
-        built once and reused to make the instance (as :meth:`instance` would make it)."""
+        built once and handed to :meth:`instance`, which makes the instance from them."""
         real = self.real
         for spec, atom in self._tests_by_predicate.get(fact.predicate, ()):
             binding: dict[str, str] = {}
@@ -231,27 +234,11 @@ class Engine:
             dom = [Fact(a.predicate, tuple([binding.get(x, x) for x in a.args])) for a in spec.domain]
             if not all([f in real for f in dom]):
                 continue
-            inst = self._test_instance(spec, inputs, dom)
+            inst = self.instance(spec, inputs, dom=dom)
             if inst.calls == 0 and self.remaining() > 0 and self.streams_left():
                 self.call(inst)
             if fact in real:
                 return
-
-    def _test_instance(self, spec: StreamSpec, inputs: tuple[str, ...], dom: list[Fact]) -> StreamInstance:
-        """:meth:`instance` for a test whose domain facts ``dom`` the caller has built (the same
-        instance, made the same way when new)."""
-        if spec.fluents:
-            return self.instance(spec, inputs)
-        key = (spec.name, inputs)
-        inst = self.instances.get(key)
-        if inst is None:
-            complexity = self.complexity
-            base = max([complexity.get(f, 0) for f in dom], default=0)
-            value_of = self.task.table.value_of
-            values = tuple([value_of(n) for n in inputs])
-            inst = StreamInstance(spec, inputs, values, self.task.stream_fns[spec.name], base, None)
-            self.instances[key] = inst
-        return inst
 
     # -- checking plans ---------------------------------------------------------------------
     def check_plan(

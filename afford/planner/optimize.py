@@ -31,6 +31,7 @@ from afford.planner.algorithms import (
     Focused,
     OptNode,
     Outcome,
+    real_where,
     real_within,
     seed_focus,
     shorten,
@@ -84,15 +85,7 @@ def plan_facts(engine: Engine, plan) -> FactIndex:
     """The real facts over the values ``plan`` names (and constants): where a shortcut between
     them, such as the direct motion between two of its configurations, would start."""
     values = {a for _, args in plan for a in args} | set(engine.task.table.constants)
-    out, real = FactIndex(), engine.real
-    for pred in real.predicates():  # loops in the index's order, not a generator per fact
-        for args in real.rows(pred):
-            for a in args:
-                if a not in values:
-                    break
-            else:
-                out.add(Fact(pred, args))
-    return out
+    return real_where(engine, values.__contains__)
 
 
 def optimistic_layer(focused: Focused, facts: FactIndex, source: FactIndex) -> Closure:

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from afford.planner.algorithms import Focused, run_algorithm
+from afford.planner.algorithms import results_in_state, run_algorithm
 from afford.planner.analysis import unreachable_goal_facts
 from afford.planner.backend import OPTIMAL, SEARCH_CONFIGS, FastDownward, SearchBackend
 from afford.planner.compat import check_algorithm, pddlstream_keywords, search_planner
@@ -131,7 +131,7 @@ def solve(
     engine.compiler = compiler
     outcome = run_algorithm(algorithm, engine, max_iterations=max_iterations, shorten_plan=not polish)
     if polish:
-        outcome = optimize(engine, outcome, costs, in_state=algorithm != "incremental" and Focused.results_in_state)
+        outcome = optimize(engine, outcome, costs, in_state=results_in_state(algorithm))
     stats.status = outcome.status
     stats.message = outcome.message
     stats.total_time = time.monotonic() - start
