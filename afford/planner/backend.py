@@ -58,6 +58,39 @@ SEARCH_CONFIGS: dict[str, str] = {
 OPTIMAL = "optimal"
 OPTIMAL_CONFIGS = {False: "astar-lmcut", True: "astar-hmax"}
 
+# The plugins of SEARCH_CONFIGS that take Fast Downward's ``verbosity`` option (see silenced).
+LOGGING_PLUGINS = frozenset({"ff", "landmark_sum", "lm_rhw", "lm_reasonable_orders_hps", "lazy_greedy",
+                             "eager_greedy", "lazy_wastar", "astar", "blind", "lmcut", "hmax"})  # fmt: skip
+
+
+def silenced(config: str) -> str:
+    """``config`` with ``verbosity=silent`` as the last argument of each of its plugins that
+    logs (:data:`LOGGING_PLUGINS`; ``let`` and lists are left as they are).
+
+    Why: every line the search binary logs is prefixed with its peak memory, read from
+    ``/proc/self/status`` for that line, and at the default verbosity the search logs each
+    new best heuristic value and each g layer. On Task 3's searches that made the search
+    itself 0.54 ms instead of 0.14 ms and the child's wall 6.1 ms instead of 5.3 ms (median,
+    n = 100, paired; see docs/planner_speed.md). Verbosity changes what is logged, not what is
+    searched: the same plans and exit codes on every search of tasks 1-5 (tested, and the
+    plans check). The search's errors (unsupported features, usage) are still printed."""
+    out: list[str] = []
+    stack: list[tuple[str, bool]] = []  # (plugin name, has arguments) of each open parenthesis
+    for i, char in enumerate(config):
+        if char == "(":
+            j = len(out)
+            while j > 0 and (out[j - 1].isalnum() or out[j - 1] == "_"):
+                j -= 1
+            stack.append(("".join(out[j:]), config[i + 1 : i + 2] != ")"))
+        elif char == ")":
+            name, has_args = stack.pop()
+            if name in LOGGING_PLUGINS:
+                out.append(",verbosity=silent" if has_args else "verbosity=silent")
+        out.append(char)
+    if stack:
+        raise BackendError(f"unbalanced search configuration: {config!r}")
+    return "".join(out)
+
 
 def resolve_config(planner: str, domain_pddl: str, problem_pddl: str = "", sas: str | None = None) -> str:
     """The search configuration name for ``planner`` on this task (``optimal`` resolved: the
@@ -143,6 +176,7 @@ class FastDownward:
     in_process: bool = True
     cost_bound: int | None = None  # A* only: plans must cost less (Fast Downward's bound=)
     lean_rules: bool = True  # in-process translator: no redundant object-type atoms (see translate)
+    quiet: bool = True  # the search logs nothing but its plan and statistics (see silenced)
 
     def __post_init__(self) -> None:
         if self.planner not in SEARCH_CONFIGS and self.planner != OPTIMAL:
@@ -167,11 +201,11 @@ class FastDownward:
 
     def _config(self, domain_pddl: str, problem_pddl: str = "", sas: str | None = None) -> str:
         config = SEARCH_CONFIGS[resolve_config(self.planner, domain_pddl, problem_pddl, sas)]
-        if self.cost_bound is None:
-            return config
-        if not config.startswith("astar("):
-            raise BackendError(f"a cost bound needs an A* search, not {self.planner!r}")
-        return f"{config[:-1]},bound={self.cost_bound})"
+        if self.cost_bound is not None:
+            if not config.startswith("astar("):
+                raise BackendError(f"a cost bound needs an A* search, not {self.planner!r}")
+            config = f"{config[:-1]},bound={self.cost_bound})"
+        return silenced(config) if self.quiet else config
 
     # -- translator in this process, search binary as a subprocess ---------------------------
     def _search_in_process(
