@@ -17,6 +17,7 @@ import contextlib
 import gc
 import importlib.util
 import io
+import itertools
 import logging
 import math
 import os
@@ -177,6 +178,7 @@ class FastDownward:
     cost_bound: int | None = None  # A* only: plans must cost less (Fast Downward's bound=)
     lean_rules: bool = True  # in-process translator: no redundant object-type atoms (see translate)
     quiet: bool = True  # the search logs nothing but its plan and statistics (see silenced)
+    known_invariants: bool = True  # in-process translator: invariants once per domain (see translate)
 
     def __post_init__(self) -> None:
         if self.planner not in SEARCH_CONFIGS and self.planner != OPTIMAL:
@@ -212,7 +214,8 @@ class FastDownward:
         self, d: Path, domain_pddl: str, problem_pddl: str, time_limit: float, start: float
     ) -> SearchResult:
         try:
-            sas = translate(domain_pddl, problem_pddl, time_limit=time_limit, lean_rules=self.lean_rules)
+            sas = translate(domain_pddl, problem_pddl, time_limit=time_limit, lean_rules=self.lean_rules,
+                            known_invariants=self.known_invariants)  # fmt: skip
         except TranslateTimeout:
             return SearchResult(SearchStatus.TIMEOUT, None, time.monotonic() - start)
         except MemoryError:
@@ -317,7 +320,10 @@ class TranslateTimeout(Exception):
 _TRANSLATOR_LOCK = threading.Lock()
 
 
-def translate(domain_pddl: str, problem_pddl: str, *, time_limit: float = math.inf, lean_rules: bool = True) -> str:
+def translate(
+    domain_pddl: str, problem_pddl: str, *, time_limit: float = math.inf, lean_rules: bool = True,
+    known_invariants: bool = True,
+) -> str:  # fmt: skip
     """Fast Downward's translator, in this process: PDDL text in, SAS text out.
 
     The translator keeps its options in a module global and prints its progress; both are
@@ -325,6 +331,8 @@ def translate(domain_pddl: str, problem_pddl: str, *, time_limit: float = math.i
     ``time_limit`` (raising :class:`TranslateTimeout`); elsewhere it runs to completion.
     ``lean_rules``: its grounding program without the object-type atoms that cannot filter
     anything (:func:`_lean_rules`); the same SAS text, with less grounding work.
+    ``known_invariants``: the invariant synthesis done once per domain and set of inequality
+    preconditions (:func:`_known_invariants`); the same SAS text.
     """
     from fast_downward.translate import main as fd_main
     from fast_downward.translate import normalize, options
@@ -339,7 +347,7 @@ def translate(domain_pddl: str, problem_pddl: str, *, time_limit: float = math.i
                 problem = lisp_parser.parse_nested_list(problem_pddl.splitlines())
                 task = _parse_task(domain_pddl, problem)
                 normalize.normalize(task)
-                with _lean_rules(lean_rules):
+                with _lean_rules(lean_rules), _known_invariants(domain_pddl, known_invariants):
                     sas_task = fd_main.pddl_to_sas(task)
                 out = io.StringIO()
                 sas_task.output(out)
@@ -390,6 +398,64 @@ def _lean_rules(enabled: bool):
         yield
     finally:
         normalize.condition_to_rule_body = original
+
+
+INVARIANTS_CACHED = 16  # invariant sets kept by the translator front end (see _known_invariants)
+_INVARIANTS: LRUCache[tuple] = LRUCache(INVARIANTS_CACHED)
+
+
+@contextlib.contextmanager
+def _known_invariants(domain_pddl: str, enabled: bool):
+    """Fast Downward's invariant synthesis (``invariant_finder.find_invariants``) run once per
+    domain text and set of inequality preconditions, while the translator runs.
+
+    Why: every search of a solve hands the translator the same domain, and the synthesis was
+    6-7% of its time on Task 3's searches. What it finds depends on the normalised task's
+    actions and predicates, which come from the domain text alone (the problem adds objects,
+    facts and a goal, which normalisation turns into axioms, not actions), and on the
+    reachable action parameters only through the inequality preconditions it adds to an action
+    whose two parameters are never equal in any reachable instance
+    (``BalanceChecker.add_inequality_preconds``, mirrored in :func:`_inequalities`); its random
+    order of checking actions is seeded afresh for each call. So the key is (domain text,
+    those inequalities), and a cached result is the sequence the synthesis yields for it. The
+    invariants are only read afterwards (instantiated with the problem's initial facts). Measured:
+    the same SAS text as without this on every translator input of tasks 1-5 (seeds 0-9, hand
+    and learned; docs/planner_speed.md) and in tests/planner/test_known_invariants.py.
+    ``FastDownward(known_invariants=False)`` synthesises them for every call."""
+    if not enabled:
+        yield
+        return
+    from fast_downward.translate import invariant_finder
+
+    original = invariant_finder.find_invariants
+
+    def find_invariants(task, reachable_action_params):
+        key = (domain_pddl, _inequalities(task, reachable_action_params))
+        return iter(_INVARIANTS.get(key, lambda: tuple(original(task, reachable_action_params))))
+
+    invariant_finder.find_invariants = find_invariants
+    try:
+        yield
+    finally:
+        invariant_finder.find_invariants = original
+
+
+def _inequalities(task, reachable_action_params) -> tuple | None:
+    """Per action of ``task`` (in order), the parameter position pairs that no reachable
+    instance binds to the same object: the pairs ``BalanceChecker.add_inequality_preconds``
+    turns into preconditions (none for an action of fewer than two parameters)."""
+    if reachable_action_params is None:
+        return None
+    pairs = []
+    for action in task.actions:
+        arity = len(action.parameters)
+        if arity < 2:
+            pairs.append(())
+            continue
+        instances = reachable_action_params[action]
+        pairs.append(tuple((i, j) for i, j in itertools.combinations(range(arity), 2)
+                           if all(params[i] != params[j] for params in instances)))  # fmt: skip
+    return tuple(pairs)
 
 
 @contextlib.contextmanager
