@@ -35,6 +35,7 @@ from typing import Protocol
 
 from afford.lru import LRUCache
 from afford.planner.errors import BackendError
+from afford.planner.sas_text import sas_text
 
 log = logging.getLogger(__name__)
 
@@ -349,8 +350,7 @@ def translate(
                 normalize.normalize(task)
                 with _lean_rules(lean_rules), _known_invariants(domain_pddl, known_invariants):
                     sas_task = fd_main.pddl_to_sas(task)
-                out = io.StringIO()
-                sas_task.output(out)
+                text = sas_text(sas_task)
         except (TranslateTimeout, MemoryError):
             raise
         except (parse_error.ParseError, SystemExit, Exception) as exc:  # its errors have no family
@@ -358,7 +358,7 @@ def translate(
                 f"Fast Downward's translator rejected the generated PDDL: {exc!r}\n"
                 f"{captured.getvalue()[-2000:]}"
             ) from exc
-    return out.getvalue()
+    return text
 
 
 @contextlib.contextmanager
