@@ -171,6 +171,16 @@ class FastDownward:
     ``in_process`` (default): the translator runs in this process (its output captured), then
     the search binary runs as a subprocess with CPU-time and memory limits. Otherwise the whole
     driver (``fast-downward.py``) runs as a subprocess, as the planner's first version did.
+
+    ``early_start`` (default, in process): the search child is started before the translator
+    runs and handed the SAS text on a pipe when it is done. Why: half of the child's wall time
+    was its own start (exec, loading, static initialisation, before it reads its input), which
+    now overlaps the translator on the other core (see docs/planner_speed.md). Its command is
+    the one it would get after the translator (for ``optimal``, guessed from the PDDL text; if
+    the SAS task says otherwise the child is ended and a new one started), and its CPU-time
+    limit is set anew from the time then left, so the search runs as it would have. A child
+    the translator's failure or timeout leaves unused is killed. ``early_start=False`` starts
+    it after the translator, reading the SAS text from a file.
     """
 
     planner: str = "lazy-greedy-ff-lm"
@@ -180,6 +190,7 @@ class FastDownward:
     lean_rules: bool = True  # in-process translator: no redundant object-type atoms (see translate)
     quiet: bool = True  # the search logs nothing but its plan and statistics (see silenced)
     known_invariants: bool = True  # in-process translator: invariants once per domain (see translate)
+    early_start: bool = True  # in-process: the search child starts while the translator runs
 
     def __post_init__(self) -> None:
         if self.planner not in SEARCH_CONFIGS and self.planner != OPTIMAL:
@@ -214,24 +225,39 @@ class FastDownward:
     def _search_in_process(
         self, d: Path, domain_pddl: str, problem_pddl: str, time_limit: float, start: float
     ) -> SearchResult:
+        memory = _memory_bytes(self.memory_limit)
+        early = None  # (its command, the child): started before the translator (see early_start)
+        if self.early_start:
+            cmd = self._search_command(self._config(domain_pddl, problem_pddl))
+            early = (cmd, self._spawn(cmd, d, (_cpu_seconds(time_limit), memory), stdin=subprocess.PIPE))
         try:
             sas = translate(domain_pddl, problem_pddl, time_limit=time_limit, lean_rules=self.lean_rules,
                             known_invariants=self.known_invariants)  # fmt: skip
         except TranslateTimeout:
+            _kill(early)
             return SearchResult(SearchStatus.TIMEOUT, None, time.monotonic() - start)
         except MemoryError:
+            _kill(early)
             return SearchResult(SearchStatus.OUT_OF_MEMORY, None, time.monotonic() - start)
+        except BaseException:
+            _kill(early)
+            raise
         remaining = time_limit - (time.monotonic() - start)
         if remaining <= 0:
+            _kill(early)
             return SearchResult(SearchStatus.TIMEOUT, None, time.monotonic() - start)
+        cmd = self._search_command(self._config(domain_pddl, problem_pddl, sas))
+        limits = (_cpu_seconds(remaining), memory)
+        if early is not None and early[0] == cmd:  # the limits it would have got if started now
+            return self._run(cmd, d, remaining, start, limits=limits, proc=early[1], sas=sas)
+        _kill(early)  # "optimal" guessed from the text, and the SAS task said otherwise
         (d / "output.sas").write_text(sas)
-        config = self._config(domain_pddl, problem_pddl, sas)
-        cmd = [str(_search_binary()), "--search", config,
-               "--internal-plan-file", "sas_plan"]  # fmt: skip
-        cpu = math.ceil(remaining) if math.isfinite(remaining) else None
         with open(d / "output.sas") as stdin:
-            return self._run(cmd, d, remaining, start, stdin=stdin,
-                             limits=(cpu, _memory_bytes(self.memory_limit)))  # fmt: skip
+            return self._run(cmd, d, remaining, start, stdin=stdin, limits=limits)
+
+    @staticmethod
+    def _search_command(config: str) -> list[str]:
+        return [str(_search_binary()), "--search", config, "--internal-plan-file", "sas_plan"]
 
     # -- the whole driver as a subprocess ----------------------------------------------------
     def _search_driver(
@@ -252,18 +278,29 @@ class FastDownward:
         ]  # fmt: skip
         return self._run(cmd, d, time_limit, start)
 
-    def _run(
-        self, cmd: list[str], d: Path, time_limit: float, start: float,
-        limits: tuple[int | None, int] | None = None, **popen,
-    ) -> SearchResult:  # fmt: skip
+    @staticmethod
+    def _spawn(cmd: list[str], d: Path, limits: tuple[int | None, int] | None = None, **popen) -> subprocess.Popen:
         proc = subprocess.Popen(
             cmd, cwd=d, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
             start_new_session=True, **popen,
         )  # fmt: skip
         if limits is not None:
             _limit(proc.pid, *limits)
+        return proc
+
+    def _run(
+        self, cmd: list[str], d: Path, time_limit: float, start: float,
+        limits: tuple[int | None, int] | None = None, proc: subprocess.Popen | None = None,
+        sas: str | None = None, **popen,
+    ) -> SearchResult:  # fmt: skip
+        """Runs ``cmd`` (or waits for ``proc``, already started with it, after handing it
+        ``sas`` on its standard input and setting ``limits`` anew) and reads its answer."""
+        if proc is None:
+            proc = self._spawn(cmd, d, limits, **popen)
+        elif limits is not None:
+            _limit(proc.pid, *limits)
         try:
-            out, _ = proc.communicate(timeout=time_limit + 0.5 if math.isfinite(time_limit) else None)
+            out, _ = proc.communicate(sas, timeout=time_limit + 0.5 if math.isfinite(time_limit) else None)
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, signal.SIGKILL)
             proc.communicate()
@@ -286,6 +323,21 @@ class FastDownward:
         kind = {31: "rejected the generated PDDL", 33: "rejected the search configuration",
                 34: "does not support a feature of this domain"}.get(code, "failed")  # fmt: skip
         raise BackendError(f"Fast Downward {kind} (exit {code}):\n{out[-3000:]}")
+
+
+def _cpu_seconds(time_limit: float) -> int | None:
+    return math.ceil(time_limit) if math.isfinite(time_limit) else None
+
+
+def _kill(early: tuple[list[str], subprocess.Popen] | None) -> None:
+    """Ends a search child started before the translator that will not be used (its whole
+    process group, as a timed-out search is ended) and reaps it."""
+    if early is None:
+        return
+    proc = early[1]
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(proc.pid, signal.SIGKILL)
+    proc.communicate()
 
 
 def _memory_bytes(limit: str) -> int:
