@@ -14,6 +14,7 @@ driver subprocess.
 from __future__ import annotations
 
 import contextlib
+import functools
 import gc
 import importlib.util
 import io
@@ -552,7 +553,7 @@ def _parse_task(domain_pddl: str, problem: list):
     blob = _DOMAINS.get(domain_pddl, parse)
     (domain_name, domain_requirements, types, type_dict, constants, predicates, predicate_dict,
      functions, actions, axioms) = pickle.loads(blob)  # fmt: skip
-    context = pf.Context()
+    context = _context_class()()
     if not isinstance(problem, list):
         context.error("Invalid definition of a PDDL problem.")
     problem_name, problem_domain_name, problem_requirements, objects, init, goal, use_metric = pf.parse_problem_pddl(
@@ -567,6 +568,42 @@ def _parse_task(domain_pddl: str, problem: list):
     init += [pddl.Atom("=", (obj.name, obj.name)) for obj in objects]
     return pddl.Task(domain_name, problem_name, requirements, types, objects, predicates, functions, init, goal, actions,
                      axioms, use_metric)  # fmt: skip
+
+
+@functools.cache
+def _context_class():
+    """The translator parser's ``Context`` with a cheaper ``layer`` (see :class:`_Layer`)."""
+    from fast_downward.translate.pddl_parser import parsing_functions as pf
+
+    class Context(pf.Context):
+        def layer(self, message: str) -> _Layer:
+            return _Layer(self._traceback, message)
+
+    return Context
+
+
+class _Layer:
+    """``Context.layer`` of the translator's parser as a plain context manager.
+
+    Why: the parser enters one layer (the message its errors name) per object and initial
+    fact, through ``contextlib.contextmanager``, whose generator made that about 1 us a layer,
+    some 300 a Task 3 problem; this is a third of that. The same trace: the message is
+    pushed on entry and popped on a normal exit (checked, as the original asserts); when the
+    block raises, the original's generator never resumes, so the message stays, as here."""
+
+    __slots__ = ("message", "trace")
+
+    def __init__(self, trace: list, message: str) -> None:
+        self.trace = trace
+        self.message = message
+
+    def __enter__(self) -> None:
+        self.trace.append(self.message)
+
+    def __exit__(self, kind, value, traceback) -> bool:
+        if kind is None and self.trace.pop() != self.message:
+            raise AssertionError(f"parser layers out of order at {self.message!r}")
+        return False
 
 
 @contextlib.contextmanager
