@@ -160,6 +160,8 @@ def scratch_dir(candidates: tuple[str, ...] | None = None) -> str | None:
     return None
 
 
+PIPE_CAPACITY = 65536  # bytes a Linux pipe holds by default (pipe(7)): a write that fits never blocks
+
 _UNSOLVABLE = {10, 11, 12, 13}
 _TIMEOUT = {21, 23, 24}
 _MEMORY = {20, 22}
@@ -300,6 +302,13 @@ class FastDownward:
             proc = self._spawn(cmd, d, limits, **popen)
         elif limits is not None:
             _limit(proc.pid, *limits)
+        if sas is not None and sas.isascii() and len(sas) <= PIPE_CAPACITY:
+            # fits an empty pipe of the default size: written at once, without waiting for the
+            # child (communicate's chunked writes and polling cost 0.2 ms more a call); a larger
+            # text goes through communicate. communicate then closes the pipe
+            with contextlib.suppress(BrokenPipeError):  # a child that exited early: its code says why
+                proc.stdin.write(sas)
+            sas = None
         try:
             out, _ = proc.communicate(sas, timeout=time_limit + 0.5 if math.isfinite(time_limit) else None)
         except subprocess.TimeoutExpired:

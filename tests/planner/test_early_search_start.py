@@ -86,3 +86,22 @@ def test_a_translator_failure_leaves_no_child_behind(failure, children, monkeypa
         status = search.search(CASES[0][0], CASES[0][1], time_limit=30).status
         assert status is {backend.TranslateTimeout: SearchStatus.TIMEOUT, MemoryError: SearchStatus.OUT_OF_MEMORY}[failure]
     assert len(spawned) == 1 and spawned[0][1].returncode == -signal.SIGKILL
+
+
+def test_a_sas_text_larger_than_the_pipe_goes_through_communicate(monkeypatch):
+    written = []
+    monkeypatch.setattr(backend, "PIPE_CAPACITY", 10)  # every SAS text is larger
+    original = backend.subprocess.Popen.communicate
+
+    def communicate(self, input=None, timeout=None):
+        written.append(input)
+        return original(self, input, timeout)
+
+    monkeypatch.setattr(backend.subprocess.Popen, "communicate", communicate)
+    through_communicate = FastDownward().search(CASES[0][0], CASES[0][1], time_limit=30)
+    assert written[-1].startswith("begin_version")
+    monkeypatch.setattr(backend, "PIPE_CAPACITY", 65536)
+    written_at_once = FastDownward().search(CASES[0][0], CASES[0][1], time_limit=30)
+    assert written[-1] is None  # written before communicate
+    assert (through_communicate.status, through_communicate.plan) == (written_at_once.status, written_at_once.plan)
+    assert written_at_once.status is SearchStatus.SOLVED
