@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import contextlib
 import io
 
 import pytest
@@ -11,7 +10,7 @@ from afford.planner.sas_text import sas_text
 from tests.planner.test_backend import PROBLEM
 from tests.planner.test_known_invariants import TOKENS, tokens
 from tests.planner.test_plain_pddl import BLOCKS
-from tests.planner.test_speed_translate import DOMAIN, problem
+from tests.planner.test_speed_translate import DOMAIN, fd_task, problem
 
 # conditional and universal effects, action costs with a metric, a negative goal, an axiom
 LAMPS = """(define (domain lamps)
@@ -35,20 +34,6 @@ LAMPS_PROBLEM = """(define (problem two) (:domain lamps) (:objects a b s t)
 """
 
 
-def translated(domain: str, task: str):
-    from fast_downward.translate import main as fd_main
-    from fast_downward.translate import normalize, options
-    from fast_downward.translate.pddl_parser import lisp_parser, parsing_functions
-
-    if options.options is None:
-        options.set_options(["domain.pddl", "problem.pddl"])
-    with contextlib.redirect_stdout(io.StringIO()):
-        parsed = parsing_functions.parse_task(lisp_parser.parse_nested_list(domain.splitlines()),
-                                              lisp_parser.parse_nested_list(task.splitlines()))  # fmt: skip
-        normalize.normalize(parsed)
-        return fd_main.pddl_to_sas(parsed)
-
-
 CASES = {
     "rooms (axioms)": (DOMAIN, problem(6)),
     "blocks": (BLOCKS, PROBLEM),
@@ -60,14 +45,14 @@ CASES = {
 
 @pytest.mark.parametrize("name", CASES)
 def test_sas_text_is_the_translators_own_output(name):
-    task = translated(*CASES[name])
+    task = fd_task(*CASES[name])
     own = io.StringIO()
     task.output(own)
     assert sas_text(task) == own.getvalue()
 
 
 def test_the_cases_cover_every_section_of_the_format():
-    texts = [sas_text(translated(*case)) for case in CASES.values()]
+    texts = [sas_text(fd_task(*case)) for case in CASES.values()]
     lamps = texts[-1]
     assert "begin_metric\n1\n" in lamps and "begin_rule" in lamps  # costs and an axiom
     effects = [line.split() for op in lamps.split("begin_operator")[1:] for line in op.splitlines()[4:-2]]

@@ -32,6 +32,13 @@ def problem(n: int) -> str:
 
 def fd_own(domain_pddl: str, problem_pddl: str) -> str:
     """Fast Downward's front end as it is (parse_task on both files)."""
+    out = io.StringIO()
+    fd_task(domain_pddl, problem_pddl).output(out)
+    return out.getvalue()
+
+
+def fd_task(domain_pddl: str, problem_pddl: str):
+    """The SAS task Fast Downward's front end makes, as it is (before its output is written)."""
     from fast_downward.translate import main as fd_main
     from fast_downward.translate import normalize, options
     from fast_downward.translate.pddl_parser import lisp_parser, parsing_functions
@@ -42,9 +49,7 @@ def fd_own(domain_pddl: str, problem_pddl: str) -> str:
         task = parsing_functions.parse_task(lisp_parser.parse_nested_list(domain_pddl.splitlines()),
                                             lisp_parser.parse_nested_list(problem_pddl.splitlines()))  # fmt: skip
         normalize.normalize(task)
-        out = io.StringIO()
-        fd_main.pddl_to_sas(task).output(out)
-    return out.getvalue()
+        return fd_main.pddl_to_sas(task)
 
 
 def test_each_problem_translates_as_fast_downwards_front_end_with_the_domain_parsed_once(monkeypatch):
