@@ -9,7 +9,7 @@ from dataclasses import dataclass, replace
 
 from afford.planner.backend import SearchStatus
 from afford.planner.engine import BudgetSpent, Check, Engine, GroundPlan, TimeUp
-from afford.planner.evaluate import Evaluator, FactIndex, _typed
+from afford.planner.evaluate import Evaluator, FactIndex, _typed, normalize
 from afford.planner.guards import fails_predicate, guard_initial_state, unchanged_predicate
 from afford.planner.logic import And, Atom, Exists, Fact, Forall, Formula, Not, Or
 from afford.planner.solution import Status
@@ -596,7 +596,11 @@ class Focused:
     def closure(self, level: int) -> Closure:
         """Real facts in focus, eager test results, and optimistic results up to ``level``."""
         engine = self.engine
-        table = engine.task.table
+        # the table's placeholder names, read as a set (``isdisjoint``: no placeholder among
+        # the arguments, ``table.is_placeholder`` without a call per argument); the closure's
+        # loop is written for few Python calls, as it runs once per fact and trigger
+        placeholder_names = engine.task.table.placeholders
+        complexity = engine.complexity
         db = self.real_view()
         comp: dict[Fact, int] = {}
         producer: dict[Fact, OptNode] = {}
@@ -614,10 +618,12 @@ class Focused:
             if fact is None:
                 found = [(spec, ()) for spec in engine.sources]
             else:
-                is_real = not any(table.is_placeholder(a) for a in fact.args)
+                is_real = placeholder_names.isdisjoint(fact.args)
                 if is_real:
                     real_db.add(fact)
-                fc = comp.get(fact, engine.complexity.get(fact, 0))
+                fc = comp.get(fact)
+                if fc is None:
+                    fc = complexity.get(fact, 0)
                 if fc < level:
                     found = list(engine.triggered(db, fact, tests=False))
                 else:
@@ -631,9 +637,8 @@ class Focused:
                     continue
                 seen.add(key)
                 binding = dict(zip(spec.inputs, inputs, strict=True))
-                dom = tuple(Fact(a.predicate, tuple(binding[x] if x in binding else x for x in a.args))
-                            for a in spec.domain)  # fmt: skip
-                real_inputs = not any(table.is_placeholder(x) for x in inputs)
+                dom = tuple([Fact(a.predicate, tuple([binding.get(x, x) for x in a.args])) for a in spec.domain])
+                real_inputs = placeholder_names.isdisjoint(inputs)
                 call_index = None
                 guarded = False
                 if real_inputs and spec.fluents:
@@ -642,7 +647,7 @@ class Focused:
                     if key in self.disabled:
                         continue
                     guarded = self._guarded(spec, inputs)
-                    c = 1 + max((comp.get(f, engine.complexity.get(f, 0)) for f in dom), default=0)
+                    c = 1 + _max_complexity(dom, comp, complexity)
                 elif real_inputs:
                     inst = engine.instance(spec, inputs)
                     if spec.is_test:
@@ -658,7 +663,7 @@ class Focused:
                 elif spec.is_test:
                     continue  # optimistic: the search domain treats it as passing
                 else:
-                    c = 1 + max((comp.get(f, engine.complexity.get(f, 0)) for f in dom), default=0)
+                    c = 1 + _max_complexity(dom, comp, complexity)
                     guarded = bool(spec.fluents) and self._guarded(spec, inputs)
                 if c > level:
                     capped = True
@@ -668,7 +673,7 @@ class Focused:
                 node = OptNode(spec, inputs, outputs, dom, call_index)
                 binding.update(zip(spec.outputs, outputs, strict=True))
                 for atom in spec.certified:
-                    args = tuple(binding.get(x, x) for x in atom.args)
+                    args = tuple([binding.get(x, x) for x in atom.args])
                     new = engine.task.add_fact(atom.predicate, args, f"stream {spec.name}")
                     if db.add(new):
                         comp[new] = c
@@ -713,25 +718,60 @@ class Focused:
         after a round with a fresh evaluator adds nothing."""
         engine = self.engine
         domain = engine.task.domain
-        db = FactIndex(facts)
+        db = facts  # read only here (the evaluator may index it by argument, as a copy would be)
         fluent = FactIndex()
+        goal = normalize(engine.task.goal)
+        schemas = [(schema, relaxed_precondition(schema, engine.test_predicates)) for schema in domain.actions.values()]
         while True:
             engine.check_time()
             ev = Evaluator(domain, [db, fluent], engine.task.object_types, relaxed=True,
                            optimistic_args=engine.task.table.is_placeholder,
                            optimistic=engine.test_predicates)  # fmt: skip
-            if ev.holds(engine.task.goal):
+            if next(ev.normal_solutions(goal), None) is not None:
                 return True
             added = 0
-            for schema in domain.actions.values():
-                pre = _typed(schema.parameters, assume_tests(schema.precondition, engine.test_predicates))
-                for b, _ in ev.solutions(pre):
+            for schema, pre in schemas:
+                for b, _ in ev.normal_solutions(pre):
                     for a in schema.add:
                         f = Fact(a.predicate, tuple(b.get(x, x) for x in a.args))
                         if f not in db and fluent.add(f):
                             added += 1
             if not added:
                 return False
+
+
+_RELAXED_CACHE = 1024
+_RELAXED: dict[tuple[int, tuple, frozenset[str]], tuple[Formula, Formula]] = {}
+
+
+def relaxed_precondition(schema, tests: frozenset[str]) -> Formula:
+    """``normalize(_typed(schema.parameters, assume_tests(schema.precondition, tests)))``, kept
+    per precondition object (by identity, the object kept with it, as ``typed_normal`` does):
+    relaxed_reachable asked for it once per action and round, and normalize's cache hashed the
+    whole new formula each time."""
+    key = (id(schema.precondition), schema.parameters, tests)
+    hit = _RELAXED.get(key)
+    if hit is not None and hit[0] is schema.precondition:
+        return hit[1]
+    out = normalize(_typed(schema.parameters, assume_tests(schema.precondition, tests)))
+    if len(_RELAXED) >= _RELAXED_CACHE:
+        _RELAXED.clear()
+    _RELAXED[key] = (schema.precondition, out)
+    return out
+
+
+def _max_complexity(dom, comp: dict[Fact, int], complexity: dict[Fact, int]) -> int:
+    """``max((comp.get(f, complexity.get(f, 0)) for f in dom), default=0)`` (a closure's
+    optimistic facts first, then the real ones'; complexities are never negative), in one loop
+    rather than a generator."""
+    best = 0
+    for f in dom:
+        c = comp.get(f)
+        if c is None:
+            c = complexity.get(f, 0)
+        if c > best:
+            best = c
+    return best
 
 
 def atoms_of(formula: Formula) -> list[Atom]:

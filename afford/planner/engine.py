@@ -100,13 +100,16 @@ class Engine:
         self._domain_text: str | None = None  # with a compiler (skeletons)
         self._read: dict[str, frozenset[str]] = {}  # domain text -> the predicates it reads
         self._search_domains: dict[str, Any] = {}  # domain text -> what it means (bounded.py)
-        # per predicate: (stream, the index of its domain atom with that predicate, the rest of
-        # its domain in normal form, made once here rather than per new fact)
-        self._triggers: dict[str, list[tuple[StreamSpec, int, Formula]]] = {}
+        # per kind asked (None: any, False: no tests, True: tests only) and predicate: (stream,
+        # the arguments of its domain atom with that predicate, the rest of its domain in normal
+        # form), made once here rather than per new fact; a closure asks about each fact twice
+        self._triggers: dict[bool | None, dict[str, list[tuple[StreamSpec, tuple[str, ...], Formula]]]] = {
+            kind: {} for kind in (None, False, True)}  # fmt: skip
         for spec in task.streams.values():
             for i, atom in enumerate(spec.domain):
                 rest = normalize(And(spec.domain[:i] + spec.domain[i + 1 :]))
-                self._triggers.setdefault(atom.predicate, []).append((spec, i, rest))
+                for kind in (None, spec.is_test):
+                    self._triggers[kind].setdefault(atom.predicate, []).append((spec, atom.args, rest))
         self.sources = [spec for spec in task.streams.values() if not spec.domain]  # no inputs
         self.stream_predicates = frozenset(
             a.predicate for spec in task.streams.values() if not spec.is_test for a in spec.domain
@@ -158,15 +161,19 @@ class Engine:
     def triggered(self, index: FactIndex, fact: Fact, *, tests: bool | None = None):
         """Yield (spec, inputs) for the stream instances over ``index`` that use ``fact``
         (only test streams if ``tests``, none if ``tests is False``)."""
-        ev = Evaluator(self.task.domain, [index], self.task.object_types)
-        for spec, i, rest in self._triggers.get(fact.predicate, ()):
-            if tests is not None and spec.is_test != tests:
-                continue
-            b = _unify(spec.domain[i].args, fact.args, {})
+        rows = self._triggers[tests].get(fact.predicate)
+        if rows is None:  # most facts of a closure trigger no stream of the kind asked
+            return
+        ev = None  # made once a trigger matches (one evaluator a call, as before)
+        for spec, pattern, rest in rows:
+            b = _unify(pattern, fact.args, {})
             if b is None:
                 continue
+            if ev is None:
+                ev = Evaluator(self.task.domain, [index], self.task.object_types)
+            inputs = spec.inputs
             for b2, _ in ev.normal_solutions(rest, b):
-                yield spec, tuple(b2[x] for x in spec.inputs)
+                yield spec, tuple([b2[x] for x in inputs])
 
     def call(self, inst: StreamInstance) -> list[tuple[str, ...]]:
         """Call a stream instance once; add its certified facts to the real facts."""

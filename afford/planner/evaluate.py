@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Iterator
 from functools import lru_cache
+from itertools import repeat
 
 from afford.planner.domain import Domain, Param
 from afford.planner.logic import And, Atom, Equals, Exists, Fact, Forall, Formula, Not, Or, is_var
@@ -64,6 +65,11 @@ class FactIndex:
     def __contains__(self, fact: Fact) -> bool:
         return fact.args in self._by_pred.get(fact.predicate, ())
 
+    def has(self, predicate: str, args: tuple[str, ...]) -> bool:
+        """``Fact(predicate, args) in self`` without making the fact (the evaluator's ground
+        checks, most of which find nothing)."""
+        return args in self._by_pred.get(predicate, ())
+
     def __iter__(self) -> Iterator[Fact]:
         for pred, rows in self._by_pred.items():
             for args in rows:
@@ -107,6 +113,9 @@ class FactView:
 
     def __contains__(self, fact: Fact) -> bool:
         return fact.predicate not in self._hidden and fact in self._index
+
+    def has(self, predicate: str, args: tuple[str, ...]) -> bool:
+        return predicate not in self._hidden and args in self._index._by_pred.get(predicate, ())
 
     def __iter__(self) -> Iterator[Fact]:
         return (f for f in self._index if f.predicate not in self._hidden)
@@ -312,44 +321,33 @@ class Evaluator:
         """Check ``parts[i:]`` while they are checks under ``b`` (a ground atom, a negated
         ground non-derived atom, a type atom); None if one fails, else the index of the first
         part left to enumerate (or len(parts)) and the support so far."""
-        n = len(parts)
+        kinds = _check_kinds(parts, self.domain.axioms)
+        n = len(kinds)
+        get = b.get
         while i < n:
-            part = parts[i]
-            if type(part) is Not and type(part.body) is Atom:
-                # a negated ground non-derived atom (a plan check's ``(not (CFreeTrajPose ...))``,
-                # once per object): what _solve's Not would find, without its generators
-                body = part.body
-                pred = body.predicate
-                if pred in self.domain.axioms or pred.startswith(TYPE_PREFIX):
-                    break
-                args = tuple([b.get(a, a) for a in body.args])
-                if any([a.startswith("?") for a in args]):
-                    break
-                if not self.relaxed and self._ground(pred, args) is not None:
-                    return None
-                i += 1
-                continue
-            if type(part) is not Atom:
-                break
-            pred = part.predicate
-            if pred.startswith(TYPE_PREFIX):  # one argument (type_atom); never an axiom's
-                (var,) = part.args
-                obj = b.get(var, var)
+            kind, pred, args = kinds[i]
+            if kind is _TYPE:  # ``args``: its one variable or object; ``pred``: the type
+                obj = get(args, args)
                 if obj.startswith("?"):
                     break
-                if not self._is_of(obj, pred[len(TYPE_PREFIX) :]):
+                if not self._is_of(obj, pred):
                     return None
-                i += 1
-                continue
-            if pred in self.domain.axioms:
+            elif kind is _STOP:
                 break
-            args = tuple([b.get(a, a) for a in part.args])
-            if any([a.startswith("?") for a in args]):
-                break
-            found = self._ground(pred, args)
-            if found is None:
-                return None
-            sup = sup + found
+            else:
+                ground = tuple(map(get, args, args))  # b.get(a, a) for each argument
+                if any(map(str.startswith, ground, _VAR_MARKS)):
+                    break
+                if kind is _NEGATED:
+                    # a negated ground non-derived atom (a plan check's ``(not (CFreeTrajPose
+                    # ...))``, once per object): what _solve's Not would find, without generators
+                    if not self.relaxed and self._ground(pred, ground) is not None:
+                        return None
+                else:
+                    found = self._ground(pred, ground)
+                    if found is None:
+                        return None
+                    sup = sup + found
             i += 1
         return i, sup
 
@@ -361,19 +359,21 @@ class Evaluator:
     def _ground(self, pred: str, args: tuple[str, ...]) -> Support | None:
         """The support of a ground non-derived atom, or None if it is false (the oracle is asked
         about it first when it may certify it)."""
-        fact = Fact(pred, args)
         for layer in self.layers:
-            if fact in layer:
-                return (fact,)
+            if layer.has(pred, args):
+                return (Fact(pred, args),)
         if pred in self.optimistic and (
             self.relaxed or (self.optimistic_args is not None and any(map(self.optimistic_args, args)))
         ):
             return ()
-        if self.oracle is not None and pred in self.oracle_predicates and fact not in self._asked:
+        if self.oracle is not None and pred in self.oracle_predicates:
+            fact = Fact(pred, args)
+            if fact in self._asked:
+                return None
             self._asked.add(fact)
             self.oracle(fact)
             for layer in self.layers:  # self.contains, without a generator (once per test)
-                if fact in layer:
+                if layer.has(pred, args):
                     return (fact,)
         return None
 
@@ -449,6 +449,41 @@ class Evaluator:
                 b3 = _unify(args, row, b)
                 if b3 is not None:
                     yield b3, sup
+
+
+_STOP, _TYPE, _NEGATED, _ATOM = "stop", "type", "negated", "atom"
+_VAR_MARKS = repeat("?")  # str.startswith's second argument, for map()
+_KINDS_CACHE = 4096
+_KINDS: dict[tuple[int, int], tuple[tuple, object, tuple[tuple[str, str, object], ...]]] = {}
+
+
+def _check_kinds(parts: tuple[Formula, ...], axioms: object) -> tuple[tuple[str, str, object], ...]:
+    """What :meth:`Evaluator._checks` needs of each part of a conjunction, decided once per
+    ``parts`` object (kept with it, by identity, as in :func:`typed_normal`) and set of axioms:
+    (``_TYPE``, type, variable) for a type atom; (``_ATOM`` or ``_NEGATED``, predicate, arguments)
+    for a non-derived atom or its negation; (``_STOP``, "", None) for any other part (a derived
+    atom, a negated derived or type atom, an equality, a quantifier, a disjunction). Why: the
+    type and axiom tests were made again for each part of each join row (about 2,700 calls of
+    ``_checks`` a Task 3 solve)."""
+    key = (id(parts), id(axioms))
+    hit = _KINDS.get(key)
+    if hit is not None and hit[0] is parts and hit[1] is axioms:
+        return hit[2]
+    kinds = []
+    for part in parts:
+        negated = type(part) is Not and type(part.body) is Atom
+        atom = part.body if negated else part
+        if type(atom) is not Atom or atom.predicate in axioms:
+            kinds.append((_STOP, "", None))
+        elif atom.predicate.startswith(TYPE_PREFIX):  # one argument (type_atom); never an axiom's
+            kinds.append((_STOP, "", None) if negated else (_TYPE, atom.predicate[len(TYPE_PREFIX) :], atom.args[0]))
+        else:
+            kinds.append((_NEGATED if negated else _ATOM, atom.predicate, atom.args))
+    out = tuple(kinds)
+    if len(_KINDS) >= _KINDS_CACHE:
+        _KINDS.clear()
+    _KINDS[key] = (parts, axioms, out)
+    return out
 
 
 def _unify(args: tuple[str, ...], row: tuple[str, ...], b: Binding) -> Binding | None:
