@@ -993,8 +993,9 @@ def real_where(engine: Engine, keep) -> FactIndex:
     per fact."""
     real = engine.real
     inside: dict[str, bool] = {}
-    out = FactIndex()
+    out: dict[str, dict[tuple[str, ...], None]] = {}
     for pred in real.predicates():  # the index's own order (as iterating it)
+        kept = None
         for args in real.rows(pred):
             for a in args:
                 ok = inside.get(a)
@@ -1003,8 +1004,10 @@ def real_where(engine: Engine, keep) -> FactIndex:
                 if not ok:
                     break
             else:
-                out.add(Fact(pred, args))
-    return out
+                if kept is None:
+                    kept = out[pred] = {}
+                kept[args] = None
+    return FactIndex.of_rows(out)
 
 
 def shorten(engine: Engine, outcome: Outcome, *, in_state: bool = False) -> Outcome:

@@ -26,10 +26,30 @@ class FactIndex:
     asked whether they hold a fact."""
 
     def __init__(self, facts: Iterable[Fact] = ()):
-        self._by_pred: dict[str, dict[tuple[str, ...], None]] = {}
+        # what ``add`` does for each fact (no position index exists yet), in one loop: indexes
+        # are made for every closure, plan check, proof state and search view
+        by_pred: dict[str, dict[tuple[str, ...], None]] = {}
+        self._by_pred = by_pred
         self._by_pos: dict[str, dict[tuple[int, str], list[tuple[str, ...]]]] = {}
+        if type(facts) is FactIndex:  # a copy: its rows as they are, without a Fact per row
+            for pred, rows in facts._by_pred.items():
+                if rows:  # as iterating it (a predicate whose facts were all discarded has none)
+                    by_pred[pred] = dict(rows)
+            return
         for fact in facts:
-            self.add(fact)
+            rows = by_pred.get(fact.predicate)
+            if rows is None:
+                rows = by_pred[fact.predicate] = {}
+            rows[fact.args] = None  # a repeated fact keeps its first place, as add leaves it
+
+    @classmethod
+    def of_rows(cls, rows: dict[str, dict[tuple[str, ...], None]]) -> FactIndex:
+        """The index holding ``rows`` (predicate -> argument tuples -> None, each predicate's
+        dict non-empty, in insertion order), which it takes as its own: what ``FactIndex`` of
+        those facts would be, without a Fact per row."""
+        index = cls()
+        index._by_pred = rows
+        return index
 
     def add(self, fact: Fact) -> bool:
         rows = self._by_pred.setdefault(fact.predicate, {})
@@ -298,7 +318,8 @@ class Evaluator:
         # types: most of a join's later parts) are checked by _checks, a plain function, so a
         # join over n rows makes one generator, not one per row: the same checks, oracle calls
         # and solutions, in the same order
-        ran = self._checks(parts, i, b, sup)
+        kinds = _check_kinds(parts, self.domain.axioms)  # once per join, not once per row
+        ran = self._checks(kinds, i, b, sup)
         if ran is None:
             return
         i, sup = ran
@@ -308,7 +329,7 @@ class Evaluator:
             return
         part = parts[i]
         for b2, s2 in self._atom(part, b) if type(part) is Atom else self._solve(part, b):
-            ran = self._checks(parts, i + 1, b2, sup + s2)
+            ran = self._checks(kinds, i + 1, b2, sup + s2)
             if ran is None:
                 continue
             j, s3 = ran
@@ -317,11 +338,11 @@ class Evaluator:
             else:  # another part to enumerate (_checks stops at it again, having checked nothing)
                 yield from self._and(parts, j, b2, s3)
 
-    def _checks(self, parts, i: int, b: Binding, sup: Support) -> tuple[int, Support] | None:
-        """Check ``parts[i:]`` while they are checks under ``b`` (a ground atom, a negated
-        ground non-derived atom, a type atom); None if one fails, else the index of the first
-        part left to enumerate (or len(parts)) and the support so far."""
-        kinds = _check_kinds(parts, self.domain.axioms)
+    def _checks(self, kinds, i: int, b: Binding, sup: Support) -> tuple[int, Support] | None:
+        """Check a conjunction's parts from ``i`` on (``kinds``: :func:`_check_kinds` of them)
+        while they are checks under ``b`` (a ground atom, a negated ground non-derived atom, a
+        type atom); None if one fails, else the index of the first part left to enumerate (or
+        the number of parts) and the support so far."""
         n = len(kinds)
         get = b.get
         while i < n:
