@@ -6,6 +6,7 @@ as `ObjectState` perceives it. Cylinders are treated as their bounding box.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from functools import lru_cache
 
@@ -112,6 +113,20 @@ def _bounding_radius(half: tuple[float, float, float]) -> float:
     return float(np.linalg.norm(half))
 
 
+_SPHERE_SLACK = 1e-9  # relative: _spheres_apart rejects only pairs this far beyond numpy's test
+
+
+def _spheres_apart(pa, half_a: tuple, pb, half_b: tuple, margin: float) -> bool:
+    """Whether the boxes' bounding spheres are certainly apart, in plain floats: only pairs that
+    `boxes_overlap`'s numpy sphere test rejects too (the slack is far above the few units of
+    rounding by which the two computations can differ), so the answer is unchanged."""
+    dx, dy, dz = (float(pb[0]) - float(pa[0]), float(pb[1]) - float(pa[1]),
+                  float(pb[2]) - float(pa[2]))  # fmt: skip
+    ra = math.sqrt(sum((h + margin) ** 2 for h in half_a))
+    rb = math.sqrt(sum((h + margin) ** 2 for h in half_b))
+    return dx * dx + dy * dy + dz * dz > (ra + rb) ** 2 * (1.0 + _SPHERE_SLACK) + _SPHERE_SLACK
+
+
 def boxes_overlap(
     pose_a: Pose,
     half_a: HalfExtents,
@@ -125,8 +140,11 @@ def boxes_overlap(
     `margin` inflates both boxes' half extents (so boxes closer than 2 * margin overlap). Boxes
     that only touch (a gap of exactly zero) do not overlap.
     """
-    ha = np.asarray(_half(half_a)) + margin
-    hb = np.asarray(_half(half_b)) + margin
+    half_a, half_b = _half(half_a), _half(half_b)
+    if _spheres_apart(pose_a.position, half_a, pose_b.position, half_b, margin):
+        return False  # most pairs (the planner's pose-pose tests): no array built
+    ha = np.asarray(half_a) + margin
+    hb = np.asarray(half_b) + margin
     t_world = np.asarray(pose_b.position, dtype=float) - np.asarray(pose_a.position, dtype=float)
     if float(t_world @ t_world) >= (np.linalg.norm(ha) + np.linalg.norm(hb)) ** 2:
         return False  # bounding spheres apart

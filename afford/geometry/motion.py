@@ -11,6 +11,7 @@ cells with 8-connectivity (no corner cutting).
 
 from __future__ import annotations
 
+import functools
 import logging
 import math
 from collections import OrderedDict
@@ -215,7 +216,7 @@ class OccupancyGrid:
     def cell_of(self, xy: np.ndarray) -> np.ndarray:
         """Integer cell indices (.., 2) of points (.., 2), clipped to the grid."""
         idx = np.floor((np.asarray(xy, dtype=float) - self.origin) / self.resolution).astype(int)
-        return np.clip(idx, 0, self.n - 1)
+        return np.minimum(np.maximum(idx, 0, out=idx), self.n - 1, out=idx)  # np.clip, cheaper
 
     def exact_clearance(self, xy: np.ndarray, cap: float = math.inf) -> float:
         """Distance from a point to the nearest obstacle footprint or wall (0 inside one), or
@@ -253,7 +254,7 @@ class OccupancyGrid:
         cells = self.cell_of(pts)
         clear = self.clearance[cells[:, 0], cells[:, 1]]
         hd = self.half_diagonal
-        if np.any(clear + hd < radius):
+        if (clear + hd < radius).any():
             return False  # certainly in collision (clearance is 1-Lipschitz)
         unsure = clear - hd < radius
         if not unsure.any():
@@ -262,10 +263,10 @@ class OccupancyGrid:
 
     def segment_free(self, a: np.ndarray, b: np.ndarray, radius: float) -> bool:
         """Whether the disc moving straight from a to b is free at points <= resolution/2 apart."""
-        length = float(np.hypot(*(b - a)))
+        step = b - a
+        length = float(np.hypot(step[0], step[1]))  # np.hypot (math.hypot rounds differently)
         count = max(int(math.ceil(length / (0.5 * self.resolution))), 1)
-        t = np.linspace(0.0, 1.0, count + 1)[:, None]
-        return self.points_free(a + t * (b - a), radius)
+        return self.points_free(a + _fractions(count) * step, radius)
 
     def _tree(self, source: int) -> np.ndarray:
         tree = self._trees.get(source)
@@ -314,18 +315,23 @@ class OccupancyGrid:
         centers = self.cell_centers(ix, iy)
         order = np.argsort(np.einsum("ij,ij->i", centers - xy, centers - xy), kind="stable")
         cells = ix[order] * self.n + iy[order]
-        found: list[int] = []
-        seen_labels: set[int] = set()
-        # plain ints for the loop (most cells are skipped: their component is connected already)
-        for k, cell, label in zip(order.tolist(), cells.tolist(), self.labels[cells].tolist(), strict=True):
-            if label in seen_labels:
-                continue  # one (the nearest) connection per component is enough
-            if self.segment_free(xy, centers[k], radius):
-                found.append(cell)
-                seen_labels.add(label)
-                if len(found) >= _CONNECT_CELLS:
+        labels = self.labels[cells]
+        components, first = np.unique(labels, return_index=True)
+        if len(components) > _CONNECT_CELLS:
+            return _connections_in_order(self, xy, radius, centers[order], cells, labels)
+        # one (the nearest) connection per component: each component's cells in order until
+        # one is reached in a straight line, the components' connections then in order of
+        # distance; `segment_free` is pure, so these are the calls and the answer of
+        # `_connections_in_order` (the cell-by-cell loop, kept for more components than
+        # _CONNECT_CELLS), without a Python step per cell of the window
+        found: list[tuple[int, int]] = []
+        for component, at in zip(components.tolist(), first.tolist(), strict=True):
+            same = np.flatnonzero(labels[at:] == component) + at
+            for k in same.tolist():
+                if self.segment_free(xy, centers[order[k]], radius):
+                    found.append((k, int(cells[k])))
                     break
-        return found
+        return [cell for _, cell in sorted(found)]
 
     def components_near(self, xy) -> set[int]:
         """The free-space components (labels) the disc at xy reaches in a straight line."""
@@ -508,6 +514,33 @@ def _distance_blocks(polys: np.ndarray, n: int, res: float, origin: float, cap: 
             block.flags.writeable = False
             blocks[i] = (lo[i], hi[i], block)
     return blocks
+
+
+def _connections_in_order(grid: OccupancyGrid, xy: np.ndarray, radius: float, centers: np.ndarray,
+                          cells: np.ndarray, labels: np.ndarray) -> list[int]:
+    """`OccupancyGrid._connections`' answer cell by cell: the window's free cells nearest first
+    (`centers`, `cells`, `labels` in that order), the first reached in a straight line of each
+    component, at most _CONNECT_CELLS of them."""
+    found: list[int] = []
+    seen_labels: set[int] = set()
+    for k, (cell, label) in enumerate(zip(cells.tolist(), labels.tolist(), strict=True)):
+        if label in seen_labels:
+            continue  # one (the nearest) connection per component is enough
+        if grid.segment_free(xy, centers[k], radius):
+            found.append(cell)
+            seen_labels.add(label)
+            if len(found) >= _CONNECT_CELLS:
+                break
+    return found
+
+
+@functools.lru_cache(maxsize=256)
+def _fractions(count: int) -> np.ndarray:
+    """`np.linspace(0, 1, count + 1)` as a read-only column (segment_free asks for the same few
+    counts thousands of times a solve)."""
+    t = np.linspace(0.0, 1.0, count + 1)[:, None]
+    t.flags.writeable = False
+    return t
 
 
 def _corners_of(centers: np.ndarray) -> list[np.ndarray]:
