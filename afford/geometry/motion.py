@@ -27,7 +27,6 @@ from afford.geometry.boxes import bounding_radius, footprint
 from afford.geometry.collision import (
     _points_in_polygon,
     _segment_distances_sq,
-    discs_hit_polygon,
     discs_hit_walls,
     interpolate_path,
 )
@@ -70,6 +69,7 @@ class OccupancyGrid:
     _polys: tuple = field(init=False, repr=False)  # obstacle footprints
     _centers: np.ndarray = field(init=False, repr=False)  # their boxes' centres (m, 2)
     _reach: np.ndarray = field(init=False, repr=False)  # radii of circles bounding the footprints
+    _groups: list = field(init=False, repr=False)  # [footprints by vertex count] once needed
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "obstacles", tuple(self.obstacles))
@@ -93,6 +93,7 @@ class OccupancyGrid:
         object.__setattr__(self, "_graph_built", [])
         object.__setattr__(self, "_trees", OrderedDict())
         object.__setattr__(self, "_finer", [])
+        object.__setattr__(self, "_groups", [])
 
     # -- construction ---------------------------------------------------------------------------
 
@@ -229,12 +230,48 @@ class OccupancyGrid:
         # every footprint whose bound is not clearly above the best so far is measured (the
         # slack is far above rounding), so the result is the minimum over all footprints,
         # whatever order the obstacles come in (StreamContext shares grids of the same boxes)
-        for i in np.flatnonzero(lower < best + _BOUND_SLACK):
-            poly = self._polys[i]
-            if _points_in_polygon(p, poly)[0]:
-                return 0.0
-            best = min(best, math.sqrt(float(_segment_distances_sq(p, poly).min())))
-        return best
+        candidates = np.flatnonzero(lower < best + _BOUND_SLACK)
+        if not len(candidates):
+            return best
+        # all candidates at once: 0 if p is inside one, else the least of their distances (the
+        # order-free answer of measuring them one by one, element for element the same numbers)
+        dist_sq, inside = self._polygon_tests(np.broadcast_to(p, (len(candidates), 2)), candidates)
+        if inside.any():
+            return 0.0
+        return min(best, math.sqrt(float(dist_sq.min())))
+
+    def _polygon_groups(self) -> dict:
+        """The footprints by vertex count: k -> (ids, polygons (m, k, 2)), and each footprint's
+        group and place in it (built on first need)."""
+        if not self._groups:
+            by_k: dict[int, list[int]] = {}
+            for i, poly in enumerate(self._polys):
+                by_k.setdefault(len(poly), []).append(i)
+            groups = {k: np.stack([self._polys[i] for i in ids]) for k, ids in by_k.items()}
+            kind = np.array([len(p) for p in self._polys], dtype=int)
+            place = np.zeros(len(self._polys), dtype=int)
+            for ids in by_k.values():
+                place[ids] = np.arange(len(ids))
+            self._groups.append((groups, kind, place))
+        return self._groups[0]
+
+    def _polygon_tests(self, pts: np.ndarray, polys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """For pairs of a point (P, 2) and a footprint id (P,): the squared distance from the
+        point to the footprint's boundary and whether it lies inside (False for footprints of
+        fewer than 3 vertices), as `_segment_distances_sq(...).min()` and `_points_in_polygon`
+        give them one footprint at a time (tests/geometry/test_speed_geo8.py)."""
+        groups, kind, place = self._polygon_groups()
+        dist_sq = np.empty(len(pts))
+        inside = np.zeros(len(pts), dtype=bool)
+        for k, stacked in groups.items():
+            sel = np.flatnonzero(kind[polys] == k)
+            if not len(sel):
+                continue
+            d, ins = _pair_tests(pts[sel], stacked[place[polys[sel]]])
+            dist_sq[sel] = d
+            if k >= 3:
+                inside[sel] = ins
+        return dist_sq, inside
 
     def hits(self, pts: np.ndarray, radius: float) -> np.ndarray:
         """For each point (n, 2), whether a disc of `radius` there hits an obstacle or a wall."""
@@ -242,12 +279,27 @@ class OccupancyGrid:
         if len(self._polys) == 0:
             return hit
         d_sq = ((pts[:, None, :] - self._centers[None, :, :]) ** 2).sum(axis=2)  # (n, m)
-        near = d_sq < (self._reach + radius) ** 2
-        for i in np.flatnonzero(near.any(axis=0)):
-            idx = np.flatnonzero(near[:, i] & ~hit)
-            if len(idx):
-                hit[idx] = discs_hit_polygon(pts[idx], radius, self._polys[i])
+        near = (d_sq < (self._reach + radius) ** 2) & ~hit[:, None]
+        at, polys = np.nonzero(near)
+        if len(at):
+            # every (point, nearby footprint) pair at once: `discs_hit_polygon`'s test per pair
+            dist_sq, inside = self._polygon_tests(pts[at], polys)
+            single = np.array([len(p) == 1 for p in self._polys])[polys]
+            if single.any():  # a one-vertex footprint: discs_hit_polygon's point distance
+                diff = pts[at[single]] - np.stack([self._polys[i][0] for i in polys[single]])
+                dist_sq[single] = np.einsum("ij,ij->i", diff, diff)
+            hit[at[(dist_sq < radius * radius) | inside]] = True
         return hit
+
+    def any_hit(self, pts: np.ndarray, radius: float) -> bool:
+        """`hits(pts, radius).any()`, exactly, with the exact tests only where the clearance field
+        leaves the answer open: a point whose cell centre's clearance less half the cell diagonal
+        is at least `radius` (plus a slack far above rounding) is certainly free (clearance is
+        1-Lipschitz, and a point beyond the walls falls in an edge cell, whose clearance is below
+        that). Unlike `points_free`, no point is taken as certainly in collision."""
+        cells = self.cell_of(pts)
+        unsure = self.clearance[cells[:, 0], cells[:, 1]] - self.half_diagonal < radius + _BOUND_SLACK
+        return bool(unsure.any()) and bool(self.hits(pts[unsure], radius).any())
 
     def points_free(self, pts: np.ndarray, radius: float) -> bool:
         """Whether discs of `radius` at all points (n, 2) are collision-free (exact)."""
@@ -451,7 +503,7 @@ class OccupancyGrid:
             yaw = math.atan2(cur[1] - prev[1], cur[0] - prev[0])
             path.append(AgentPose(float(cur[0]), float(cur[1]), yaw))
         path.append(AgentPose(goal.x, goal.y, goal.yaw))
-        if self.hits(interpolate_path(path, 0.05), self.radius).any():
+        if self.any_hit(interpolate_path(path, 0.05), self.radius):
             log.debug("planned path failed exact validation: %s", path)
             return None
         return path
@@ -514,6 +566,26 @@ def _distance_blocks(polys: np.ndarray, n: int, res: float, origin: float, cap: 
             block.flags.writeable = False
             blocks[i] = (lo[i], hi[i], block)
     return blocks
+
+
+def _pair_tests(pts: np.ndarray, polys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per pair of a point (P, 2) and a polygon (P, k, 2): the least squared distance to its
+    edges and the even-odd inside test, with `_segment_distances_sq`'s and `_points_in_polygon`'s
+    operations on the same numbers (as `_distance_blocks`)."""
+    b = np.concatenate([polys[:, 1:], polys[:, :1]], axis=1)
+    ab = b - polys
+    len_sq = np.maximum(np.einsum("mij,mij->mi", ab, ab), 1e-300)
+    x, y = pts[:, 0, None], pts[:, 1, None]
+    ax, ay, bx, by = polys[:, :, 0], polys[:, :, 1], b[:, :, 0], b[:, :, 1]
+    apx, apy = x - ax, y - ay
+    abx, aby = ab[:, :, 0], ab[:, :, 1]
+    t = np.clip((apx * abx + apy * aby) / len_sq, 0.0, 1.0)
+    dx, dy = apx - t * abx, apy - t * aby
+    dist_sq = (dx * dx + dy * dy).min(axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x_cross = ax + (y - ay) * (bx - ax) / (by - ay)
+    crossed = ((ay > y) != (by > y)) & (x < x_cross)
+    return dist_sq, (np.count_nonzero(crossed, axis=1) % 2) == 1
 
 
 def _connections_in_order(grid: OccupancyGrid, xy: np.ndarray, radius: float, centers: np.ndarray,
