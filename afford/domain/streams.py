@@ -75,6 +75,7 @@ class StreamContext:
     _states: dict = field(default_factory=dict)  # (object, pose) -> its ObjectState there (state)
     _loose_labels: np.ndarray | None = None  # _may_reach: the cells (n, n) of the start's looser components
     _opened: tuple | None = None  # _reachable_opened's grid and the start's components in it
+    _cfree_cache: dict = field(default_factory=dict)  # (waypoints, object state) -> _cfree
 
     def state(self, name: str, pose: Pose | None = None) -> ObjectState:
         """The perceived object `name`, at `pose` if given. The moved copies are kept (frozen,
@@ -390,6 +391,16 @@ class StreamContext:
         return self._cfree(t, self.state(o, p))
 
     def _cfree(self, t: Trajectory, obj: ObjectState) -> bool:
+        """Whether the path keeps clear of the object (a pure function of the two, kept: about
+        half the calls of a Task 3 solve repeat one, `_clear_path` and the planner's tests
+        asking about the same movables where they were perceived)."""
+        key = (t.waypoints, obj)
+        free = self._cfree_cache.get(key)
+        if free is None:
+            free = self._cfree_cache[key] = self._path_keeps_clear(t, obj)
+        return free
+
+    def _path_keeps_clear(self, t: Trajectory, obj: ObjectState) -> bool:
         # the clearance keeps the way free of drops that land a little off: an object where it
         # was perceived has not been dropped and needs only the agent's radius (the world's own
         # test), and so does an object beside an end (a configuration the agent stands at,

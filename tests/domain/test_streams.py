@@ -87,3 +87,23 @@ def test_grids_of_the_same_boxes_are_one_grid(task1):
     room = ctx.grid(frozenset())
     assert ctx.grid(movables, state) is room
     assert ctx.grid(movables) is not room
+
+
+def test_path_clearance_answers_are_kept_and_are_the_computed_ones(task1, monkeypatch):
+    """_cfree keeps each (path, object state) answer: asked again (the planner's tests repeat
+    _clear_path's), the kept answer is the one computed, for every movable at every pose asked."""
+    from afford.domain import streams
+
+    inst, obs, ctx = task1
+    target = obs.object(inst.target)
+    q2 = next(out[0] for out in ctx.sample_pickable_position(inst.target, target.pose) if out)
+    (traj,) = next(ctx.plan_motion(obs.agent, q2))
+    moved = [ctx.state(o.name, streams.Pose((o.pose.x + 0.3, o.pose.y, o.pose.z), o.pose.orientation))
+             for o in obs.movable]  # fmt: skip
+    asked = list(obs.movable) + moved
+    first = [ctx._cfree(traj, o) for o in asked]
+    assert first == [ctx._path_keeps_clear(traj, o) for o in asked]
+    assert not all(first) and any(first)  # some movables near the path
+    computed = []
+    monkeypatch.setattr(streams.StreamContext, "_path_keeps_clear", lambda self, t, o: computed.append(o))
+    assert [ctx._cfree(traj, o) for o in asked] == first and not computed
