@@ -252,7 +252,8 @@ class OccupancyGrid:
             place = np.zeros(len(self._polys), dtype=int)
             for ids in by_k.values():
                 place[ids] = np.arange(len(ids))
-            self._groups.append((groups, kind, place))
+            single = kind == 1
+            self._groups.append((groups, kind, place, single if single.any() else None))
         return self._groups[0]
 
     def _polygon_tests(self, pts: np.ndarray, polys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -260,7 +261,11 @@ class OccupancyGrid:
         point to the footprint's boundary and whether it lies inside (False for footprints of
         fewer than 3 vertices), as `_segment_distances_sq(...).min()` and `_points_in_polygon`
         give them one footprint at a time (tests/geometry/test_speed_geo8.py)."""
-        groups, kind, place = self._polygon_groups()
+        groups, kind, place, _ = self._polygon_groups()
+        if len(groups) == 1:  # one vertex count (upright boxes): no selection
+            ((k, stacked),) = groups.items()
+            dist_sq, inside = _pair_tests(pts, stacked[place[polys]])
+            return dist_sq, inside if k >= 3 else np.zeros(len(pts), dtype=bool)
         dist_sq = np.empty(len(pts))
         inside = np.zeros(len(pts), dtype=bool)
         for k, stacked in groups.items():
@@ -284,8 +289,9 @@ class OccupancyGrid:
         if len(at):
             # every (point, nearby footprint) pair at once: `discs_hit_polygon`'s test per pair
             dist_sq, inside = self._polygon_tests(pts[at], polys)
-            single = np.array([len(p) == 1 for p in self._polys])[polys]
-            if single.any():  # a one-vertex footprint: discs_hit_polygon's point distance
+            single = self._polygon_groups()[3]
+            if single is not None and single[polys].any():  # discs_hit_polygon's point distance
+                single = single[polys]
                 diff = pts[at[single]] - np.stack([self._polys[i][0] for i in polys[single]])
                 dist_sq[single] = np.einsum("ij,ij->i", diff, diff)
             hit[at[(dist_sq < radius * radius) | inside]] = True
@@ -303,14 +309,17 @@ class OccupancyGrid:
 
     def points_free(self, pts: np.ndarray, radius: float) -> bool:
         """Whether discs of `radius` at all points (n, 2) are collision-free (exact)."""
+        if not len(pts):
+            return True
         cells = self.cell_of(pts)
         clear = self.clearance[cells[:, 0], cells[:, 1]]
-        hd = self.half_diagonal
-        if (clear + hd < radius).any():
+        hd, least = self.half_diagonal, float(clear.min())
+        # rounding is monotone, so the least clearance decides both "any" tests exactly
+        if least + hd < radius:
             return False  # certainly in collision (clearance is 1-Lipschitz)
+        if not least - hd < radius:
+            return True  # no point in doubt
         unsure = clear - hd < radius
-        if not unsure.any():
-            return True
         return not self.hits(pts[unsure], radius).any()
 
     def segment_free(self, a: np.ndarray, b: np.ndarray, radius: float) -> bool:

@@ -175,3 +175,32 @@ def test_batched_hits_and_clearances_are_the_one_footprint_at_a_time_answers():
                 assert got == want
                 inside += got == 0.0
     assert hit_points > 1000 and inside > 50
+
+
+def _reference_points_free(grid: OccupancyGrid, pts: np.ndarray, radius: float) -> bool:
+    """OccupancyGrid.points_free before geo8: both clearance tests over every point."""
+    cells = grid.cell_of(pts)
+    clear = grid.clearance[cells[:, 0], cells[:, 1]]
+    hd = grid.half_diagonal
+    if np.any(clear + hd < radius):
+        return False
+    unsure = clear - hd < radius
+    if not unsure.any():
+        return True
+    return not _reference_hits(grid, pts[unsure], radius).any()
+
+
+def test_points_free_from_the_least_clearance_is_the_test_over_every_point():
+    rng = np.random.default_rng(11)
+    grid = OccupancyGrid(_boxes(rng, 30, 6.0), 6.0, RADIUS)
+    answers = set()
+    assert grid.points_free(np.empty((0, 2)), RADIUS) and _reference_points_free(grid, np.empty((0, 2)), RADIUS)
+    for _ in range(3000):
+        a, b = rng.uniform(-3.1, 3.1, 2), rng.uniform(-3.1, 3.1, 2)
+        b = a + (b - a) * rng.choice([1.0, 0.1, 0.02])
+        pts = a + np.linspace(0.0, 1.0, int(rng.integers(2, 60)))[:, None] * (b - a)
+        radius = float(rng.choice([RADIUS, 0.1, grid.radius + 0.5 * grid.margin]))
+        got = grid.points_free(pts, radius)
+        assert got == _reference_points_free(grid, pts, radius)
+        answers.add(got)
+    assert answers == {True, False}
