@@ -487,22 +487,53 @@ class OccupancyGrid:
     def _shortcut(
         self, points: list[np.ndarray], inner: float, r_start: float, r_goal: float
     ) -> list[np.ndarray]:
+        """From each kept waypoint, straight on to the farthest later one the disc reaches freely
+        (radius `inner`, less near start and goal). The segments from one waypoint are tested
+        together (`segments_free`): the first free one from the far end is the one the
+        one-at-a-time loop stopped at (most tests fail: 28 of 34 a Task 3 solve)."""
         last = len(points) - 1
         out, i = [points[0]], 0
         while i < last:
-            j = last
-            while j > i + 1:
-                radius = inner
-                if i == 0:
-                    radius = min(radius, r_start)
-                if j == last:
-                    radius = min(radius, r_goal)
-                if self.segment_free(points[i], points[j], radius):
-                    break
-                j -= 1
+            later = list(range(last, i + 1, -1))  # farthest first, as the loop tried them
+            radii = [min(inner, r_start) if i == 0 else inner for _ in later]
+            if later:
+                radii[0] = min(radii[0], r_goal)  # the segment to the goal
+            free = self.segments_free(points[i], [points[j] for j in later], radii)
+            j = next((j for j, ok in zip(later, free, strict=True) if ok), i + 1)
             out.append(points[j])
             i = j
         return out
+
+    def segments_free(self, a: np.ndarray, ends: list[np.ndarray], radii: list[float]) -> list[bool]:
+        """`segment_free(a, end, radius)` for each end and radius, in one pass over all their
+        points: the same points, the same clearance tests per segment and `hits` (a per-point
+        answer) on the same points in doubt, at one radius at a time."""
+        if not ends:
+            return []
+        segments = []
+        for b in ends:
+            step = b - a
+            length = float(np.hypot(step[0], step[1]))
+            count = max(int(math.ceil(length / (0.5 * self.resolution))), 1)
+            segments.append(a + _fractions(count) * step)
+        sizes = np.array([len(p) for p in segments])
+        starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+        pts = np.concatenate(segments)
+        cells = self.cell_of(pts)
+        clear = self.clearance[cells[:, 0], cells[:, 1]]
+        hd, radius = self.half_diagonal, np.array(radii, dtype=float)
+        least = np.minimum.reduceat(clear, starts)
+        blocked = least + hd < radius  # certainly in collision (points_free's first test)
+        doubt = ~blocked & (least - hd < radius)
+        if doubt.any():
+            owner = np.repeat(np.arange(len(segments)), sizes)
+            at_radius = np.repeat(radius, sizes)
+            unsure = (clear - hd < at_radius) & np.repeat(doubt, sizes)
+            for r in np.unique(radius[doubt]).tolist():
+                sel = np.flatnonzero(unsure & (at_radius == r))
+                if len(sel):
+                    blocked[owner[sel[self.hits(pts[sel], r)]]] = True
+        return (~blocked).tolist()
 
     def _finish(
         self, points: list[np.ndarray], start: AgentPose, goal: AgentPose

@@ -204,3 +204,44 @@ def test_points_free_from_the_least_clearance_is_the_test_over_every_point():
         assert got == _reference_points_free(grid, pts, radius)
         answers.add(got)
     assert answers == {True, False}
+
+
+def _reference_shortcut(grid: OccupancyGrid, points, inner, r_start, r_goal):
+    """OccupancyGrid._shortcut before geo8: one segment_free call at a time, farthest first."""
+    last = len(points) - 1
+    out, i = [points[0]], 0
+    while i < last:
+        j = last
+        while j > i + 1:
+            radius = inner
+            if i == 0:
+                radius = min(radius, r_start)
+            if j == last:
+                radius = min(radius, r_goal)
+            if grid.segment_free(points[i], points[j], radius):
+                break
+            j -= 1
+        out.append(points[j])
+        i = j
+    return out
+
+
+def test_segments_tested_together_answer_and_shortcut_as_one_at_a_time():
+    rng = np.random.default_rng(12)
+    grid = OccupancyGrid(_boxes(rng, 30, 6.0), 6.0, RADIUS)
+    inner = grid.radius + 0.5 * grid.margin
+    kept = answers = 0
+    for _ in range(400):
+        a = rng.uniform(-3.0, 3.0, 2)
+        ends = list(rng.uniform(-3.0, 3.0, (int(rng.integers(0, 8)), 2)))
+        radii = [float(r) for r in rng.choice([inner, RADIUS, 0.15, 0.05], len(ends))]
+        got = grid.segments_free(a, ends, radii)
+        assert got == [grid.segment_free(a, b, r) for b, r in zip(ends, radii, strict=True)]
+        answers += sum(got)
+        points = [a, *ends]
+        r_start, r_goal = (float(r) for r in rng.choice([inner, 0.15, 0.1], 2))
+        short = grid._shortcut(points, inner, r_start, r_goal)
+        want = _reference_shortcut(grid, points, inner, r_start, r_goal)
+        assert len(short) == len(want) and all(np.array_equal(p, q) for p, q in zip(short, want, strict=True))
+        kept += len(points) - len(short)
+    assert answers > 100 and kept > 100
