@@ -253,9 +253,11 @@ class StreamContext:
             grid = self.grid(frozenset())
             if self._loose_labels is None:  # from the grid's own clearance field (no new grid)
                 loose = free_components(grid.clearance >= grid.radius - grid.resolution)
-                strict = np.flatnonzero(np.isin(grid.labels, list(self._start_components())))
-                labels = np.unique(loose[strict])
-                self._loose_labels = np.isin(loose, labels[labels >= 0]).reshape(grid.n, grid.n)
+                # a start component's cells are free in the looser mask too and connected there,
+                # so they all lie in one looser component: one cell of each names it (the
+                # labels of all of them, np.unique'd, before: the same set)
+                labels = [int(loose[int(np.argmax(grid.labels == c))]) for c in sorted(self._start_components())]
+                self._loose_labels = np.isin(loose, labels).reshape(grid.n, grid.n)
             bound = self.world.visibility_range + grid.resolution
             # only the cells whose centres can lie within `bound` (a cell wider on each side):
             # the same cells pass as over the whole grid, at a fraction of the cost

@@ -148,12 +148,25 @@ def agent_collides(
     room_size: float | None = None,
 ) -> bool:
     """Whether the agent's disc at `q` overlaps any obstacle's footprint, or a wall when
-    `room_size` is given."""
-    return bool(
-        discs_hit_obstacles(np.array([[q.x, q.y]]), obstacles, radius=radius, room_size=room_size)[
-            0
-        ]
-    )
+    `room_size` is given. `discs_hit_obstacles` for one disc, its wall test in plain floats (the
+    same comparisons) and no array built unless an obstacle passes the bounding-circle reject."""
+    x, y = float(q.x), float(q.y)
+    if room_size is not None:
+        limit = 0.5 * room_size - radius
+        if abs(x) > limit or abs(y) > limit:
+            return True
+    pts = None
+    for obstacle in obstacles:
+        reach = bounding_radius(obstacle.half_extents) + radius
+        position = obstacle.pose.position
+        dx, dy = x - float(position[0]), y - float(position[1])
+        if dx * dx + dy * dy >= (reach + _REJECT_SLACK) ** 2:
+            continue
+        if pts is None:
+            pts = np.array([[x, y]])
+        if bool(_disc_hits_obstacles(pts, np.zeros(1, dtype=bool), (obstacle,), radius)[0]):
+            return True
+    return False
 
 
 def interpolate_path(path: Sequence[AgentPose], step: float = 0.05) -> np.ndarray:

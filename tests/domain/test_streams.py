@@ -107,3 +107,19 @@ def test_path_clearance_answers_are_kept_and_are_the_computed_ones(task1, monkey
     computed = []
     monkeypatch.setattr(streams.StreamContext, "_path_keeps_clear", lambda self, t, o: computed.append(o))
     assert [ctx._cfree(traj, o) for o in asked] == first and not computed
+
+
+def test_the_looser_start_space_is_the_union_of_the_start_cells_looser_components(task1):
+    """_may_reach's looser free space, named by one cell per start component, is the one the
+    labels of every start cell named (the computation before geo8, kept here)."""
+    from afford.geometry.motion import free_components
+
+    inst, obs, ctx = task1
+    ctx._may_reach(obs.object(inst.target))
+    grid = ctx.grid(frozenset())
+    loose = free_components(grid.clearance >= grid.radius - grid.resolution)
+    strict = np.flatnonzero(np.isin(grid.labels, list(ctx._start_components())))
+    labels = np.unique(loose[strict])
+    want = np.isin(loose, labels[labels >= 0]).reshape(grid.n, grid.n)
+    assert ctx._start_components() and want.any()
+    assert np.array_equal(ctx._loose_labels, want)

@@ -245,3 +245,20 @@ def test_segments_tested_together_answer_and_shortcut_as_one_at_a_time():
         assert len(short) == len(want) and all(np.array_equal(p, q) for p, q in zip(short, want, strict=True))
         kept += len(points) - len(short)
     assert answers > 100 and kept > 100
+
+
+def test_one_agent_disc_in_plain_floats_collides_as_the_array_test():
+    from afford.geometry.collision import agent_collides, discs_hit_obstacles
+    from afford.geometry.poses import AgentPose
+
+    rng = np.random.default_rng(13)
+    obstacles = _boxes(rng, 30, 6.0)
+    answers = []
+    for x, y in rng.uniform(-3.2, 3.2, (4000, 2)):
+        q = AgentPose(float(x), float(y), 0.0)
+        radius = float(rng.choice([RADIUS, 0.05]))
+        room = None if rng.random() < 0.3 else 6.0
+        want = bool(discs_hit_obstacles(np.array([[q.x, q.y]]), obstacles, radius=radius, room_size=room)[0])
+        assert agent_collides(q, obstacles, radius=radius, room_size=room) == want
+        answers.append(want)
+    assert 200 < sum(answers) < len(answers) - 200
