@@ -363,23 +363,30 @@ class OccupancyGrid:
             path.reverse()
         return path
 
-    def _connections(self, xy: np.ndarray, radius: float) -> list[int]:
-        """Free cells near xy reachable from it in a straight line, nearest first."""
+    def _window(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """The free cells within _CONNECT_WINDOW of xy's cell, nearest first: their centres,
+        flat ids and component labels (None if there is none)."""
         window = int(math.ceil(_CONNECT_WINDOW / self.resolution))
         c = self.cell_of(xy)
         lo, hi = np.maximum(c - window, 0), np.minimum(c + window + 1, self.n)
-        sub = self.free[lo[0] : hi[0], lo[1] : hi[1]]
-        ix, iy = np.nonzero(sub)
+        ix, iy = np.nonzero(self.free[lo[0] : hi[0], lo[1] : hi[1]])
         if len(ix) == 0:
-            return []
+            return None
         ix, iy = ix + lo[0], iy + lo[1]
         centers = self.cell_centers(ix, iy)
         order = np.argsort(np.einsum("ij,ij->i", centers - xy, centers - xy), kind="stable")
         cells = ix[order] * self.n + iy[order]
-        labels = self.labels[cells]
+        return centers[order], cells, self.labels[cells]
+
+    def _connections(self, xy: np.ndarray, radius: float) -> list[int]:
+        """Free cells near xy reachable from it in a straight line, nearest first."""
+        window = self._window(xy)
+        if window is None:
+            return []
+        centers, cells, labels = window
         components, first = np.unique(labels, return_index=True)
         if len(components) > _CONNECT_CELLS:
-            return _connections_in_order(self, xy, radius, centers[order], cells, labels)
+            return _connections_in_order(self, xy, radius, centers, cells, labels)
         # one (the nearest) connection per component: each component's cells in order until
         # one is reached in a straight line, the components' connections then in order of
         # distance; `segment_free` is pure, so these are the calls and the answer of
@@ -389,7 +396,7 @@ class OccupancyGrid:
         for component, at in zip(components.tolist(), first.tolist(), strict=True):
             same = np.flatnonzero(labels[at:] == component) + at
             for k in same.tolist():
-                if self.segment_free(xy, centers[order[k]], radius):
+                if self.segment_free(xy, centers[k], radius):
                     found.append((k, int(cells[k])))
                     break
         return [cell for _, cell in sorted(found)]

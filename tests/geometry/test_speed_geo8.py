@@ -29,28 +29,10 @@ ROOM, RADIUS = 6.0, 0.2
 
 
 def _reference_connections(grid: OccupancyGrid, xy: np.ndarray, radius: float) -> list[int]:
-    """OccupancyGrid._connections before geo8: one Python step per free cell of the window."""
-    window = int(math.ceil(motion._CONNECT_WINDOW / grid.resolution))
-    c = grid.cell_of(xy)
-    lo, hi = np.maximum(c - window, 0), np.minimum(c + window + 1, grid.n)
-    ix, iy = np.nonzero(grid.free[lo[0] : hi[0], lo[1] : hi[1]])
-    if len(ix) == 0:
-        return []
-    ix, iy = ix + lo[0], iy + lo[1]
-    centers = grid.cell_centers(ix, iy)
-    order = np.argsort(np.einsum("ij,ij->i", centers - xy, centers - xy), kind="stable")
-    cells = ix[order] * grid.n + iy[order]
-    found: list[int] = []
-    seen: set[int] = set()
-    for k, cell, label in zip(order.tolist(), cells.tolist(), grid.labels[cells].tolist(), strict=True):
-        if label in seen:
-            continue
-        if grid.segment_free(xy, centers[k], radius):
-            found.append(cell)
-            seen.add(label)
-            if len(found) >= motion._CONNECT_CELLS:
-                break
-    return found
+    """OccupancyGrid._connections before geo8: one Python step per free cell of the window (the
+    loop motion keeps for windows of more than _CONNECT_CELLS components)."""
+    window = grid._window(xy)
+    return [] if window is None else motion._connections_in_order(grid, xy, radius, *window)
 
 
 class _Counting:
