@@ -75,6 +75,7 @@ class StreamContext:
     _states: dict = field(default_factory=dict)  # (object, pose) -> its ObjectState there (state)
     _loose_labels: np.ndarray | None = None  # _may_reach: the cells (n, n) of the start's looser components
     _opened: tuple | None = None  # _reachable_opened's grid and the start's components in it
+    _cfree_cache: dict = field(default_factory=dict)  # (waypoints, object state) -> _cfree
 
     def state(self, name: str, pose: Pose | None = None) -> ObjectState:
         """The perceived object `name`, at `pose` if given. The moved copies are kept (frozen,
@@ -252,9 +253,11 @@ class StreamContext:
             grid = self.grid(frozenset())
             if self._loose_labels is None:  # from the grid's own clearance field (no new grid)
                 loose = free_components(grid.clearance >= grid.radius - grid.resolution)
-                strict = np.flatnonzero(np.isin(grid.labels, list(self._start_components())))
-                labels = np.unique(loose[strict])
-                self._loose_labels = np.isin(loose, labels[labels >= 0]).reshape(grid.n, grid.n)
+                # a start component's cells are free in the looser mask too and connected there,
+                # so they all lie in one looser component: one cell of each names it (the
+                # labels of all of them, np.unique'd, before: the same set)
+                labels = [int(loose[int(np.argmax(grid.labels == c))]) for c in sorted(self._start_components())]
+                self._loose_labels = np.isin(loose, labels).reshape(grid.n, grid.n)
             bound = self.world.visibility_range + grid.resolution
             # only the cells whose centres can lie within `bound` (a cell wider on each side):
             # the same cells pass as over the whole grid, at a fraction of the cost
@@ -390,6 +393,16 @@ class StreamContext:
         return self._cfree(t, self.state(o, p))
 
     def _cfree(self, t: Trajectory, obj: ObjectState) -> bool:
+        """Whether the path keeps clear of the object (a pure function of the two, kept: about
+        half the calls of a Task 3 solve repeat one, `_clear_path` and the planner's tests
+        asking about the same movables where they were perceived)."""
+        key = (t.waypoints, obj)
+        free = self._cfree_cache.get(key)
+        if free is None:
+            free = self._cfree_cache[key] = self._path_keeps_clear(t, obj)
+        return free
+
+    def _path_keeps_clear(self, t: Trajectory, obj: ObjectState) -> bool:
         # the clearance keeps the way free of drops that land a little off: an object where it
         # was perceived has not been dropped and needs only the agent's radius (the world's own
         # test), and so does an object beside an end (a configuration the agent stands at,

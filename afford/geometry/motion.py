@@ -11,6 +11,7 @@ cells with 8-connectivity (no corner cutting).
 
 from __future__ import annotations
 
+import functools
 import logging
 import math
 from collections import OrderedDict
@@ -26,7 +27,6 @@ from afford.geometry.boxes import bounding_radius, footprint
 from afford.geometry.collision import (
     _points_in_polygon,
     _segment_distances_sq,
-    discs_hit_polygon,
     discs_hit_walls,
     interpolate_path,
 )
@@ -69,6 +69,7 @@ class OccupancyGrid:
     _polys: tuple = field(init=False, repr=False)  # obstacle footprints
     _centers: np.ndarray = field(init=False, repr=False)  # their boxes' centres (m, 2)
     _reach: np.ndarray = field(init=False, repr=False)  # radii of circles bounding the footprints
+    _groups: list = field(init=False, repr=False)  # [footprints by vertex count] once needed
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "obstacles", tuple(self.obstacles))
@@ -92,6 +93,7 @@ class OccupancyGrid:
         object.__setattr__(self, "_graph_built", [])
         object.__setattr__(self, "_trees", OrderedDict())
         object.__setattr__(self, "_finer", [])
+        object.__setattr__(self, "_groups", [])
 
     # -- construction ---------------------------------------------------------------------------
 
@@ -182,8 +184,10 @@ class OccupancyGrid:
         """The graph in canonical CSR form, built row by row: each cell's 8 neighbours in
         increasing id order (the order scipy's COO-to-CSR conversion sorts them into), an edge
         where both cells are free, a diagonal one where the 2x2 square it crosses is free.
-        The same arrays as the edge-list build it replaced (tests/geometry/test_speed_dijkstra.py), without
-        its concatenations and sort (measured: 3.5 -> 0.8 ms a graph, 120 x 120 cells, 24 boxes)."""
+        The same arrays as the edge-list build it replaced (tests/geometry/test_speed_dijkstra.py).
+        The 8 neighbour masks are contiguous planes, read cell by cell through one transposed
+        copy (writing them interleaved, and summing the rows of the interleaved array, were
+        most of the cost: measured 1.8 -> 0.4 ms a graph, 120 x 120 cells, 24 boxes)."""
         n, res = self.n, self.resolution
         pad = np.zeros((n + 2, n + 2), dtype=bool)
         pad[1:-1, 1:-1] = free
@@ -191,29 +195,29 @@ class OccupancyGrid:
         def at(dx: int, dy: int) -> np.ndarray:
             return pad[1 + dx : n + 1 + dx, 1 + dy : n + 1 + dy]
 
-        masks = []
-        for dx, dy in _NEIGHBOURS:
-            mask = free & at(dx, dy)
-            if dx and dy:
-                mask = mask & at(dx, 0) & at(0, dy)  # no corner cutting
-            masks.append(mask)
-        mask = np.stack(masks, axis=-1).reshape(n * n, len(_NEIGHBOURS))
+        planes = np.empty((len(_NEIGHBOURS), n, n), dtype=bool)
+        for plane, (dx, dy) in zip(planes, _NEIGHBOURS, strict=True):
+            np.logical_and(free, at(dx, dy), out=plane)
+            if dx and dy:  # no corner cutting
+                plane &= at(dx, 0)
+                plane &= at(0, dy)
+        # flat positions cell * 8 + neighbour, in row-major (cell, then neighbour) order
+        edges = np.flatnonzero(np.ascontiguousarray(planes.reshape(len(_NEIGHBOURS), n * n).T))
+        cells, which = edges >> 3, edges & 7
         offsets = np.array([dx * n + dy for dx, dy in _NEIGHBOURS], dtype=np.int32)
-        ids = np.arange(n * n, dtype=np.int32)
-        indices = (ids[:, None] + offsets[None, :])[mask]
+        indices = cells.astype(np.int32) + offsets[which]
         diagonal = res * math.sqrt(2.0)
         weights = np.array([diagonal if dx and dy else res for dx, dy in _NEIGHBOURS])
-        data = np.broadcast_to(weights, mask.shape)[mask]
         indptr = np.zeros(n * n + 1, dtype=np.int32)
-        np.cumsum(mask.sum(axis=1), out=indptr[1:])
-        return csr_matrix((data, indices, indptr), shape=(n * n, n * n))
+        np.cumsum(planes.view(np.uint8).sum(axis=0, dtype=np.int32).ravel(), out=indptr[1:])
+        return csr_matrix((weights[which], indices, indptr), shape=(n * n, n * n))
 
     # -- queries --------------------------------------------------------------------------------
 
     def cell_of(self, xy: np.ndarray) -> np.ndarray:
         """Integer cell indices (.., 2) of points (.., 2), clipped to the grid."""
         idx = np.floor((np.asarray(xy, dtype=float) - self.origin) / self.resolution).astype(int)
-        return np.clip(idx, 0, self.n - 1)
+        return np.minimum(np.maximum(idx, 0, out=idx), self.n - 1, out=idx)  # np.clip, cheaper
 
     def exact_clearance(self, xy: np.ndarray, cap: float = math.inf) -> float:
         """Distance from a point to the nearest obstacle footprint or wall (0 inside one), or
@@ -226,12 +230,53 @@ class OccupancyGrid:
         # every footprint whose bound is not clearly above the best so far is measured (the
         # slack is far above rounding), so the result is the minimum over all footprints,
         # whatever order the obstacles come in (StreamContext shares grids of the same boxes)
-        for i in np.flatnonzero(lower < best + _BOUND_SLACK):
-            poly = self._polys[i]
-            if _points_in_polygon(p, poly)[0]:
-                return 0.0
-            best = min(best, math.sqrt(float(_segment_distances_sq(p, poly).min())))
-        return best
+        candidates = np.flatnonzero(lower < best + _BOUND_SLACK)
+        if not len(candidates):
+            return best
+        # all candidates at once: 0 if p is inside one, else the least of their distances (the
+        # order-free answer of measuring them one by one, element for element the same numbers)
+        dist_sq, inside = self._polygon_tests(np.broadcast_to(p, (len(candidates), 2)), candidates)
+        if inside.any():
+            return 0.0
+        return min(best, math.sqrt(float(dist_sq.min())))
+
+    def _polygon_groups(self) -> dict:
+        """The footprints by vertex count: k -> (ids, polygons (m, k, 2)), and each footprint's
+        group and place in it (built on first need)."""
+        if not self._groups:
+            by_k: dict[int, list[int]] = {}
+            for i, poly in enumerate(self._polys):
+                by_k.setdefault(len(poly), []).append(i)
+            groups = {k: np.stack([self._polys[i] for i in ids]) for k, ids in by_k.items()}
+            kind = np.array([len(p) for p in self._polys], dtype=int)
+            place = np.zeros(len(self._polys), dtype=int)
+            for ids in by_k.values():
+                place[ids] = np.arange(len(ids))
+            single = kind == 1
+            self._groups.append((groups, kind, place, single if single.any() else None))
+        return self._groups[0]
+
+    def _polygon_tests(self, pts: np.ndarray, polys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """For pairs of a point (P, 2) and a footprint id (P,): the squared distance from the
+        point to the footprint's boundary and whether it lies inside (False for footprints of
+        fewer than 3 vertices), as `_segment_distances_sq(...).min()` and `_points_in_polygon`
+        give them one footprint at a time (tests/geometry/test_speed_geo8.py)."""
+        groups, kind, place, _ = self._polygon_groups()
+        if len(groups) == 1:  # one vertex count (upright boxes): no selection
+            ((k, stacked),) = groups.items()
+            dist_sq, inside = _pair_tests(pts, stacked[place[polys]])
+            return dist_sq, inside if k >= 3 else np.zeros(len(pts), dtype=bool)
+        dist_sq = np.empty(len(pts))
+        inside = np.zeros(len(pts), dtype=bool)
+        for k, stacked in groups.items():
+            sel = np.flatnonzero(kind[polys] == k)
+            if not len(sel):
+                continue
+            d, ins = _pair_tests(pts[sel], stacked[place[polys[sel]]])
+            dist_sq[sel] = d
+            if k >= 3:
+                inside[sel] = ins
+        return dist_sq, inside
 
     def hits(self, pts: np.ndarray, radius: float) -> np.ndarray:
         """For each point (n, 2), whether a disc of `radius` there hits an obstacle or a wall."""
@@ -239,31 +284,50 @@ class OccupancyGrid:
         if len(self._polys) == 0:
             return hit
         d_sq = ((pts[:, None, :] - self._centers[None, :, :]) ** 2).sum(axis=2)  # (n, m)
-        near = d_sq < (self._reach + radius) ** 2
-        for i in np.flatnonzero(near.any(axis=0)):
-            idx = np.flatnonzero(near[:, i] & ~hit)
-            if len(idx):
-                hit[idx] = discs_hit_polygon(pts[idx], radius, self._polys[i])
+        near = (d_sq < (self._reach + radius) ** 2) & ~hit[:, None]
+        at, polys = np.nonzero(near)
+        if len(at):
+            # every (point, nearby footprint) pair at once: `discs_hit_polygon`'s test per pair
+            dist_sq, inside = self._polygon_tests(pts[at], polys)
+            single = self._polygon_groups()[3]
+            if single is not None and single[polys].any():  # discs_hit_polygon's point distance
+                single = single[polys]
+                diff = pts[at[single]] - np.stack([self._polys[i][0] for i in polys[single]])
+                dist_sq[single] = np.einsum("ij,ij->i", diff, diff)
+            hit[at[(dist_sq < radius * radius) | inside]] = True
         return hit
+
+    def any_hit(self, pts: np.ndarray, radius: float) -> bool:
+        """`hits(pts, radius).any()`, exactly, with the exact tests only where the clearance field
+        leaves the answer open: a point whose cell centre's clearance less half the cell diagonal
+        is at least `radius` (plus a slack far above rounding) is certainly free (clearance is
+        1-Lipschitz, and a point beyond the walls falls in an edge cell, whose clearance is below
+        that). Unlike `points_free`, no point is taken as certainly in collision."""
+        cells = self.cell_of(pts)
+        unsure = self.clearance[cells[:, 0], cells[:, 1]] - self.half_diagonal < radius + _BOUND_SLACK
+        return bool(unsure.any()) and bool(self.hits(pts[unsure], radius).any())
 
     def points_free(self, pts: np.ndarray, radius: float) -> bool:
         """Whether discs of `radius` at all points (n, 2) are collision-free (exact)."""
+        if not len(pts):
+            return True
         cells = self.cell_of(pts)
         clear = self.clearance[cells[:, 0], cells[:, 1]]
-        hd = self.half_diagonal
-        if np.any(clear + hd < radius):
+        hd, least = self.half_diagonal, float(clear.min())
+        # rounding is monotone, so the least clearance decides both "any" tests exactly
+        if least + hd < radius:
             return False  # certainly in collision (clearance is 1-Lipschitz)
+        if not least - hd < radius:
+            return True  # no point in doubt
         unsure = clear - hd < radius
-        if not unsure.any():
-            return True
         return not self.hits(pts[unsure], radius).any()
 
     def segment_free(self, a: np.ndarray, b: np.ndarray, radius: float) -> bool:
         """Whether the disc moving straight from a to b is free at points <= resolution/2 apart."""
-        length = float(np.hypot(*(b - a)))
+        step = b - a
+        length = float(np.hypot(step[0], step[1]))  # np.hypot (math.hypot rounds differently)
         count = max(int(math.ceil(length / (0.5 * self.resolution))), 1)
-        t = np.linspace(0.0, 1.0, count + 1)[:, None]
-        return self.points_free(a + t * (b - a), radius)
+        return self.points_free(a + _fractions(count) * step, radius)
 
     def _tree(self, source: int) -> np.ndarray:
         tree = self._trees.get(source)
@@ -299,31 +363,43 @@ class OccupancyGrid:
             path.reverse()
         return path
 
-    def _connections(self, xy: np.ndarray, radius: float) -> list[int]:
-        """Free cells near xy reachable from it in a straight line, nearest first."""
+    def _window(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """The free cells within _CONNECT_WINDOW of xy's cell, nearest first: their centres,
+        flat ids and component labels (None if there is none)."""
         window = int(math.ceil(_CONNECT_WINDOW / self.resolution))
         c = self.cell_of(xy)
         lo, hi = np.maximum(c - window, 0), np.minimum(c + window + 1, self.n)
-        sub = self.free[lo[0] : hi[0], lo[1] : hi[1]]
-        ix, iy = np.nonzero(sub)
+        ix, iy = np.nonzero(self.free[lo[0] : hi[0], lo[1] : hi[1]])
         if len(ix) == 0:
-            return []
+            return None
         ix, iy = ix + lo[0], iy + lo[1]
         centers = self.cell_centers(ix, iy)
         order = np.argsort(np.einsum("ij,ij->i", centers - xy, centers - xy), kind="stable")
         cells = ix[order] * self.n + iy[order]
-        found: list[int] = []
-        seen_labels: set[int] = set()
-        # plain ints for the loop (most cells are skipped: their component is connected already)
-        for k, cell, label in zip(order.tolist(), cells.tolist(), self.labels[cells].tolist(), strict=True):
-            if label in seen_labels:
-                continue  # one (the nearest) connection per component is enough
-            if self.segment_free(xy, centers[k], radius):
-                found.append(cell)
-                seen_labels.add(label)
-                if len(found) >= _CONNECT_CELLS:
+        return centers[order], cells, self.labels[cells]
+
+    def _connections(self, xy: np.ndarray, radius: float) -> list[int]:
+        """Free cells near xy reachable from it in a straight line, nearest first."""
+        window = self._window(xy)
+        if window is None:
+            return []
+        centers, cells, labels = window
+        components, first = np.unique(labels, return_index=True)
+        if len(components) > _CONNECT_CELLS:
+            return _connections_in_order(self, xy, radius, centers, cells, labels)
+        # one (the nearest) connection per component: each component's cells in order until
+        # one is reached in a straight line, the components' connections then in order of
+        # distance; `segment_free` is pure, so these are the calls and the answer of
+        # `_connections_in_order` (the cell-by-cell loop, kept for more components than
+        # _CONNECT_CELLS), without a Python step per cell of the window
+        found: list[tuple[int, int]] = []
+        for component, at in zip(components.tolist(), first.tolist(), strict=True):
+            same = np.flatnonzero(labels[at:] == component) + at
+            for k in same.tolist():
+                if self.segment_free(xy, centers[k], radius):
+                    found.append((k, int(cells[k])))
                     break
-        return found
+        return [cell for _, cell in sorted(found)]
 
     def components_near(self, xy) -> set[int]:
         """The free-space components (labels) the disc at xy reaches in a straight line."""
@@ -418,22 +494,53 @@ class OccupancyGrid:
     def _shortcut(
         self, points: list[np.ndarray], inner: float, r_start: float, r_goal: float
     ) -> list[np.ndarray]:
+        """From each kept waypoint, straight on to the farthest later one the disc reaches freely
+        (radius `inner`, less near start and goal). The segments from one waypoint are tested
+        together (`segments_free`): the first free one from the far end is the one the
+        one-at-a-time loop stopped at (most tests fail: 28 of 34 a Task 3 solve)."""
         last = len(points) - 1
         out, i = [points[0]], 0
         while i < last:
-            j = last
-            while j > i + 1:
-                radius = inner
-                if i == 0:
-                    radius = min(radius, r_start)
-                if j == last:
-                    radius = min(radius, r_goal)
-                if self.segment_free(points[i], points[j], radius):
-                    break
-                j -= 1
+            later = list(range(last, i + 1, -1))  # farthest first, as the loop tried them
+            radii = [min(inner, r_start) if i == 0 else inner for _ in later]
+            if later:
+                radii[0] = min(radii[0], r_goal)  # the segment to the goal
+            free = self.segments_free(points[i], [points[j] for j in later], radii)
+            j = next((j for j, ok in zip(later, free, strict=True) if ok), i + 1)
             out.append(points[j])
             i = j
         return out
+
+    def segments_free(self, a: np.ndarray, ends: list[np.ndarray], radii: list[float]) -> list[bool]:
+        """`segment_free(a, end, radius)` for each end and radius, in one pass over all their
+        points: the same points, the same clearance tests per segment and `hits` (a per-point
+        answer) on the same points in doubt, at one radius at a time."""
+        if not ends:
+            return []
+        segments = []
+        for b in ends:
+            step = b - a
+            length = float(np.hypot(step[0], step[1]))
+            count = max(int(math.ceil(length / (0.5 * self.resolution))), 1)
+            segments.append(a + _fractions(count) * step)
+        sizes = np.array([len(p) for p in segments])
+        starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+        pts = np.concatenate(segments)
+        cells = self.cell_of(pts)
+        clear = self.clearance[cells[:, 0], cells[:, 1]]
+        hd, radius = self.half_diagonal, np.array(radii, dtype=float)
+        least = np.minimum.reduceat(clear, starts)
+        blocked = least + hd < radius  # certainly in collision (points_free's first test)
+        doubt = ~blocked & (least - hd < radius)
+        if doubt.any():
+            owner = np.repeat(np.arange(len(segments)), sizes)
+            at_radius = np.repeat(radius, sizes)
+            unsure = (clear - hd < at_radius) & np.repeat(doubt, sizes)
+            for r in np.unique(radius[doubt]).tolist():
+                sel = np.flatnonzero(unsure & (at_radius == r))
+                if len(sel):
+                    blocked[owner[sel[self.hits(pts[sel], r)]]] = True
+        return (~blocked).tolist()
 
     def _finish(
         self, points: list[np.ndarray], start: AgentPose, goal: AgentPose
@@ -443,52 +550,116 @@ class OccupancyGrid:
             yaw = math.atan2(cur[1] - prev[1], cur[0] - prev[0])
             path.append(AgentPose(float(cur[0]), float(cur[1]), yaw))
         path.append(AgentPose(goal.x, goal.y, goal.yaw))
-        if self.hits(interpolate_path(path, 0.05), self.radius).any():
+        if self.any_hit(interpolate_path(path, 0.05), self.radius):
             log.debug("planned path failed exact validation: %s", path)
             return None
         return path
 
 
+_CHUNK_GROWTH = 1.5  # _distance_blocks: a chunk's windows differ in cell count by at most this factor
+
+
 def _distance_blocks(polys: np.ndarray, n: int, res: float, origin: float, cap: float) -> list:
     """`OccupancyGrid._footprint_distances`' blocks (lo, hi, distances) or None for footprints
     (m, k, 2) of one vertex count at once: the same operations on the same numbers per element
-    (`_segment_distances_sq`, `_points_in_polygon`), over all their windows' cells together."""
+    (`_segment_distances_sq`, `_points_in_polygon`; tests/geometry/test_distance_blocks.py).
+
+    The windows go in chunks of similar size, each padded to its largest window as one
+    (footprints, x cells, y cells) array. A cell centre's x depends only on its row and y only
+    on its column, so `ap` is an (m, x, 1) and an (m, 1, y) array, and the crossing abscissae of
+    the inside test depend only on y: broadcasting does the rest, with no gathered (cells, k, 2)
+    arrays (measured: 5.3 -> 2.0 ms for a Task 3 room's 24 footprints, 10,201 cells)."""
     lo = np.clip(np.floor((polys.min(axis=1) - cap - origin) / res).astype(int), 0, n)
     hi = np.clip(np.ceil((polys.max(axis=1) + cap - origin) / res).astype(int), 0, n)
+    size = hi - lo
     blocks: list = [None] * len(polys)
-    used = [i for i in range(len(polys)) if not np.any(hi[i] <= lo[i])]
-    if not used:
-        return blocks
-    cells = [np.meshgrid(np.arange(lo[i, 0], hi[i, 0]), np.arange(lo[i, 1], hi[i, 1]), indexing="ij")
-             for i in used]  # fmt: skip
-    ix = np.concatenate([c[0].ravel() for c in cells])
-    iy = np.concatenate([c[1].ravel() for c in cells])
-    counts = [c[0].size for c in cells]
-    owner = np.repeat(np.array(used), counts)
-    pts = np.stack([origin + (ix + 0.5) * res, origin + (iy + 0.5) * res], axis=-1)  # cell_centers
-    a = polys[owner]  # (N, k, 2)
+    used = sorted((i for i in range(len(polys)) if not np.any(hi[i] <= lo[i])),
+                  key=lambda i: int(size[i, 0] * size[i, 1]))  # fmt: skip
+    chunks: list[list[int]] = []
+    for i in used:
+        if not chunks or size[i].prod() > _CHUNK_GROWTH * size[chunks[-1][0]].prod():
+            chunks.append([])
+        chunks[-1].append(i)
     b_all = np.concatenate([polys[:, 1:], polys[:, :1]], axis=1)
     ab_all = b_all - polys
-    len_sq = np.maximum(np.einsum("mij,mij->mi", ab_all, ab_all), 1e-300)[owner]
-    ab = ab_all[owner]
-    ap = pts[:, None, :] - a
-    t = np.clip(np.einsum("nkj,nkj->nk", ap, ab) / len_sq, 0.0, 1.0)
-    d = ap - t[..., None] * ab
-    dist = np.sqrt(np.einsum("nkj,nkj->nk", d, d).min(axis=1))
-    x, y = pts[:, 0:1], pts[:, 1:2]
-    ax, ay = a[:, :, 0], a[:, :, 1]
-    bx, by = b_all[owner][:, :, 0], b_all[owner][:, :, 1]
-    straddles = (ay > y) != (by > y)
+    len_sq_all = np.maximum(np.einsum("mij,mij->mi", ab_all, ab_all), 1e-300)
+    for chunk in chunks:
+        c = np.array(chunk)
+        x = origin + ((lo[c, 0, None] + np.arange(size[c, 0].max())) + 0.5) * res  # cell_centers
+        y = origin + ((lo[c, 1, None] + np.arange(size[c, 1].max())) + 0.5) * res
+        x, y = x[:, :, None], y[:, None, :]
+        dist_sq = crossings = None
+        for k in range(polys.shape[1]):
+            ax, ay = polys[c, k, 0, None, None], polys[c, k, 1, None, None]
+            bx, by = b_all[c, k, 0, None, None], b_all[c, k, 1, None, None]
+            abx, aby = ab_all[c, k, 0, None, None], ab_all[c, k, 1, None, None]
+            apx, apy = x - ax, y - ay
+            t = apx * abx + apy * aby
+            t /= len_sq_all[c, k, None, None]
+            np.clip(t, 0.0, 1.0, out=t)
+            dx, dy = apx - t * abx, apy - t * aby
+            dx *= dx
+            dy *= dy
+            dx += dy
+            dist_sq = dx if dist_sq is None else np.minimum(dist_sq, dx, out=dist_sq)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                x_cross = ax + (y - ay) * (bx - ax) / (by - ay)
+            crossed = ((ay > y) != (by > y)) & (x < x_cross)
+            crossings = crossed.astype(np.int8) if crossings is None else crossings + crossed
+        dist = np.sqrt(dist_sq)
+        dist[(crossings % 2) == 1] = 0.0
+        for j, i in enumerate(chunk):
+            block = dist[j, : size[i, 0], : size[i, 1]].copy()
+            block.flags.writeable = False
+            blocks[i] = (lo[i], hi[i], block)
+    return blocks
+
+
+def _pair_tests(pts: np.ndarray, polys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per pair of a point (P, 2) and a polygon (P, k, 2): the least squared distance to its
+    edges and the even-odd inside test, with `_segment_distances_sq`'s and `_points_in_polygon`'s
+    operations on the same numbers (as `_distance_blocks`)."""
+    b = np.concatenate([polys[:, 1:], polys[:, :1]], axis=1)
+    ab = b - polys
+    len_sq = np.maximum(np.einsum("mij,mij->mi", ab, ab), 1e-300)
+    x, y = pts[:, 0, None], pts[:, 1, None]
+    ax, ay, bx, by = polys[:, :, 0], polys[:, :, 1], b[:, :, 0], b[:, :, 1]
+    apx, apy = x - ax, y - ay
+    abx, aby = ab[:, :, 0], ab[:, :, 1]
+    t = np.clip((apx * abx + apy * aby) / len_sq, 0.0, 1.0)
+    dx, dy = apx - t * abx, apy - t * aby
+    dist_sq = (dx * dx + dy * dy).min(axis=1)
     with np.errstate(divide="ignore", invalid="ignore"):
         x_cross = ax + (y - ay) * (bx - ax) / (by - ay)
-    dist[(np.count_nonzero(straddles & (x < x_cross), axis=1) % 2) == 1] = 0.0
-    start = 0
-    for i, count in zip(used, counts, strict=True):
-        block = dist[start : start + count].reshape(hi[i, 0] - lo[i, 0], hi[i, 1] - lo[i, 1])
-        block.flags.writeable = False
-        blocks[i] = (lo[i], hi[i], block)
-        start += count
-    return blocks
+    crossed = ((ay > y) != (by > y)) & (x < x_cross)
+    return dist_sq, (np.count_nonzero(crossed, axis=1) % 2) == 1
+
+
+def _connections_in_order(grid: OccupancyGrid, xy: np.ndarray, radius: float, centers: np.ndarray,
+                          cells: np.ndarray, labels: np.ndarray) -> list[int]:
+    """`OccupancyGrid._connections`' answer cell by cell: the window's free cells nearest first
+    (`centers`, `cells`, `labels` in that order), the first reached in a straight line of each
+    component, at most _CONNECT_CELLS of them."""
+    found: list[int] = []
+    seen_labels: set[int] = set()
+    for k, (cell, label) in enumerate(zip(cells.tolist(), labels.tolist(), strict=True)):
+        if label in seen_labels:
+            continue  # one (the nearest) connection per component is enough
+        if grid.segment_free(xy, centers[k], radius):
+            found.append(cell)
+            seen_labels.add(label)
+            if len(found) >= _CONNECT_CELLS:
+                break
+    return found
+
+
+@functools.lru_cache(maxsize=256)
+def _fractions(count: int) -> np.ndarray:
+    """`np.linspace(0, 1, count + 1)` as a read-only column (segment_free asks for the same few
+    counts thousands of times a solve)."""
+    t = np.linspace(0.0, 1.0, count + 1)[:, None]
+    t.flags.writeable = False
+    return t
 
 
 def _corners_of(centers: np.ndarray) -> list[np.ndarray]:
