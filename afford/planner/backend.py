@@ -175,15 +175,18 @@ class FastDownward:
     the search binary runs as a subprocess with CPU-time and memory limits. Otherwise the whole
     driver (``fast-downward.py``) runs as a subprocess, as the planner's first version did.
 
-    ``early_start`` (default, in process): the search child is started before the translator
-    runs and handed the SAS text on a pipe when it is done. Why: half of the child's wall time
-    was its own start (exec, loading, static initialisation, before it reads its input), which
-    now overlaps the translator on the other core (see docs/planner_speed.md). Its command is
+    ``early_start`` (in process; off by default): the search child is started before the
+    translator runs and handed the SAS text on a pipe when it is done. Why it was tried: half of
+    the child's wall time is its own start (exec, loading, static initialisation, before it reads
+    its input), which could overlap the translator on the other core. Measured on a quiet
+    machine with a core free (2026-12-21, interleaved, Task 3, 20 extra, n = 40 each), it was
+    not faster: wall ratio on/off 1.048 (q1-q3 0.93-1.11) hand, 1.019 (0.97-1.11) learned; so
+    the default stays the old order (docs/planner_speed.md, "After round 1"). Its command is
     the one it would get after the translator (for ``optimal``, guessed from the PDDL text; if
     the SAS task says otherwise the child is ended and a new one started), and its CPU-time
     limit is set anew from the time then left, so the search runs as it would have. A child
     the translator's failure or timeout leaves unused is killed. ``early_start=False`` starts
-    it after the translator, reading the SAS text from a file.
+    it after the translator, reading the SAS text from a file (the default).
     """
 
     planner: str = "lazy-greedy-ff-lm"
@@ -193,7 +196,7 @@ class FastDownward:
     lean_rules: bool = True  # in-process translator: no redundant object-type atoms (see translate)
     quiet: bool = True  # the search logs nothing but its plan and statistics (see silenced)
     known_invariants: bool = True  # in-process translator: invariants once per domain (see translate)
-    early_start: bool = True  # in-process: the search child starts while the translator runs
+    early_start: bool = False  # in-process: start the search child while the translator runs (measured, not kept)
 
     def __post_init__(self) -> None:
         if self.planner not in SEARCH_CONFIGS and self.planner != OPTIMAL:

@@ -1,6 +1,7 @@
-"""The search child starts before the translator runs (``FastDownward(early_start=True)``, the
-default): the same answers as a child started after it, its limits set from the time left, and
-no child left behind when the translator fails, times out, or the guessed configuration is wrong."""
+"""The search child started before the translator runs (``FastDownward(early_start=True)``; off
+by default, measured not faster): the same answers as a child started after it, its limits set
+from the time left, and no child left behind when the translator fails, times out, or the guessed
+configuration is wrong."""
 
 from __future__ import annotations
 
@@ -55,7 +56,7 @@ def test_an_early_child_answers_as_a_child_started_after_the_translator(planner,
 
 def test_the_early_child_reads_the_sas_text_from_a_pipe_and_gets_the_time_left_as_its_limit(children):
     spawned, limits = children
-    result = FastDownward().search(CASES[0][0], CASES[0][1], time_limit=30)
+    result = FastDownward(early_start=True).search(CASES[0][0], CASES[0][1], time_limit=30)
     assert result.status is SearchStatus.SOLVED
     assert len(spawned) == 1 and spawned[0][1].returncode == 0
     pid = spawned[0][1].pid
@@ -64,7 +65,7 @@ def test_the_early_child_reads_the_sas_text_from_a_pipe_and_gets_the_time_left_a
 
 def test_a_wrong_guess_of_the_optimal_configuration_ends_the_early_child(children):
     spawned, _ = children
-    result = FastDownward(planner="optimal").search(UNUSED_AXIOM, IDLE, time_limit=30)
+    result = FastDownward(planner="optimal", early_start=True).search(UNUSED_AXIOM, IDLE, time_limit=30)
     assert result.status is SearchStatus.SOLVED and result.plan == (("a", ()), ("b", ()))
     assert [("hmax" in cmd[2], "lmcut" in cmd[2]) for cmd, _ in spawned] == [(True, False), (False, True)]
     assert spawned[0][1].returncode == -signal.SIGKILL and spawned[1][1].returncode == 0
@@ -78,7 +79,7 @@ def test_a_translator_failure_leaves_no_child_behind(failure, children, monkeypa
         raise failure("translator")
 
     monkeypatch.setattr(backend, "translate", failing)
-    search = FastDownward()
+    search = FastDownward(early_start=True)
     if failure is BackendError:
         with pytest.raises(BackendError):
             search.search(CASES[0][0], CASES[0][1], time_limit=30)
@@ -98,10 +99,10 @@ def test_a_sas_text_larger_than_the_pipe_goes_through_communicate(monkeypatch):
         return original(self, input, timeout)
 
     monkeypatch.setattr(backend.subprocess.Popen, "communicate", communicate)
-    through_communicate = FastDownward().search(CASES[0][0], CASES[0][1], time_limit=30)
+    through_communicate = FastDownward(early_start=True).search(CASES[0][0], CASES[0][1], time_limit=30)
     assert written[-1].startswith("begin_version")
     monkeypatch.setattr(backend, "PIPE_CAPACITY", 65536)
-    written_at_once = FastDownward().search(CASES[0][0], CASES[0][1], time_limit=30)
+    written_at_once = FastDownward(early_start=True).search(CASES[0][0], CASES[0][1], time_limit=30)
     assert written[-1] is None  # written before communicate
     assert (through_communicate.status, through_communicate.plan) == (written_at_once.status, written_at_once.plan)
     assert written_at_once.status is SearchStatus.SOLVED
