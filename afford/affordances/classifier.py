@@ -15,6 +15,7 @@ stored as plain numbers in the model's JSON.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -36,10 +37,26 @@ def _base(x: np.ndarray, angular: Sequence[bool]) -> np.ndarray:
     return np.column_stack(cols)
 
 
-def _quadratic(z: np.ndarray) -> np.ndarray:
-    m = z.shape[1]
+@functools.lru_cache(maxsize=16)
+def _pairs(m: int) -> tuple[np.ndarray, np.ndarray]:
     i, j = np.triu_indices(m)
-    return np.column_stack([np.ones(len(z)), z, z[:, i] * z[:, j]])
+    i.setflags(write=False)
+    j.setflags(write=False)
+    return i, j
+
+
+def _quadratic(z: np.ndarray) -> np.ndarray:
+    """[1, z, z_i z_j for i <= j], row by row. Filled in place of ``np.column_stack([ones, z,
+    z[:, i] * z[:, j]])`` with ``np.triu_indices`` computed once per width: the same numbers in
+    the same C-ordered matrix (tested against it), at a third of the cost; ranking a pickup
+    model's 8 draws asked for it on every learned pickup draw."""
+    n, m = z.shape
+    i, j = _pairs(m)
+    out = np.empty((n, 1 + m + i.size))
+    out[:, 0] = 1.0
+    out[:, 1:1 + m] = z
+    np.multiply(z[:, i], z[:, j], out=out[:, 1 + m:])
+    return out
 
 
 @dataclass(frozen=True, eq=False)

@@ -41,7 +41,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import solve_triangular
+from scipy.linalg import get_lapack_funcs, solve_triangular
 from scipy.special import logsumexp as scipy_logsumexp
 from scipy.stats import gaussian_kde
 
@@ -57,6 +57,7 @@ MODE_STEPS = 30  # mean-shift iterations: from a draw inside the data, the mode 
 SPREAD_FLOOR = 1e-9  # m or rad: a data component whose sd is below this is constant (float noise)
 MODES_CACHED = 256  # data-mode tables kept across KDE objects (see _shared_modes)
 _MODES: LRUCache[tuple] = LRUCache(MODES_CACHED)
+_UNSET = object()
 
 
 def _logsumexp_steps(a: np.ndarray, axis: int) -> np.ndarray:
@@ -69,8 +70,13 @@ def _logsumexp_steps(a: np.ndarray, axis: int) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         a_max = np.max(a, axis=axis, keepdims=True)
         is_max = a == a_max
-        m = np.sum(is_max.astype(a.dtype), axis=axis, keepdims=True, dtype=a.dtype)
-        s = np.sum(np.exp(np.where(is_max, -np.inf, a) - a_max), axis=axis, keepdims=True, dtype=a.dtype)
+        # the count of maxima (an exact small integer, as the sum of ones was) and exp(a - max)
+        # with the maxima left out, in place: the numbers scipy's where() gives wherever the
+        # result is finite (a row whose maximum is -inf goes to the direct formula either way)
+        m = np.count_nonzero(is_max, axis=axis, keepdims=True).astype(a.dtype)
+        e = np.subtract(a, a_max)
+        np.copyto(e, -np.inf, where=is_max)
+        s = np.sum(np.exp(e, out=e), axis=axis, keepdims=True, dtype=a.dtype)
         s = np.where(s == 0, s, s / m)
         out = np.log1p(s) + np.log(m) + a_max
         finite = np.isfinite(out)
@@ -123,6 +129,65 @@ def circular_mean(a: np.ndarray) -> float:
     return float(math.atan2(float(np.mean(np.sin(a))), float(np.mean(np.cos(a)))))
 
 
+def _triangular_solver(chol: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+    """``b -> solve_triangular(chol, b, lower=True)`` for a finite (d, m) b: the LAPACK call
+    scipy makes (trtrs, on the factor's transpose when it is not Fortran-ordered, as scipy
+    does), without the wrapper's validation and dispatch, a third of a whitening's cost.
+    The same routine on the same numbers gives the same bits (tested)."""
+    a = np.asarray(chol, dtype=float)
+    (trtrs,) = get_lapack_funcs(("trtrs",), (a,))
+    fortran = bool(a.flags.f_contiguous)
+    a_used = a if fortran else a.T
+
+    def solve(b: np.ndarray) -> np.ndarray:
+        if not np.isfinite(b).all():
+            return solve_triangular(a, b, lower=True)  # scipy's own error
+        x, info = trtrs(a_used, b, overwrite_b=False, lower=fortran, trans=0 if fortran else 1,
+                        unitdiag=False)
+        if info != 0:
+            return solve_triangular(a, b, lower=True)  # scipy's own error
+        return x
+
+    return solve
+
+
+def _resampler(kde: gaussian_kde) -> Callable[[int, np.random.Generator], np.ndarray] | None:
+    """``(n, rng) -> kde.resample(n, seed=rng)`` for a Generator, with what the call computes
+    from the KDE alone (the covariance's SVD and its check, the weights' cumulative sum) done
+    once: the same draws from the generator (n x d normals, then n uniforms) through the same
+    operations (Generator.multivariate_normal's SVD method, Generator.choice with p), so the
+    same bits and the generator left where it was (tested; probed here on this KDE itself, and
+    None, meaning gaussian_kde.resample, where the probe differs or the covariance fails
+    numpy's positive semi-definite check). Why: resample redid the SVD, the check and the
+    cumulative sum on every call, most of a learned draw's sampling cost."""
+    cov = np.array(kde.covariance, dtype=np.double)
+    d = int(kde.d)
+    u, s, vh = np.linalg.svd(cov)
+    if not np.allclose(np.dot(vh.T * s, vh), cov, rtol=1e-8, atol=1e-8):
+        return None  # numpy warns on every draw: leave that to it
+    factor = (u * np.sqrt(s)).T  # a view, as numpy's `x @ _factor.T`
+    mean = np.zeros((d,), float)
+    cdf = np.array(kde.weights, dtype=np.double).cumsum()
+    cdf /= cdf[-1]
+    dataset = kde.dataset
+
+    def draw(n: int, rng: np.random.Generator) -> np.ndarray:
+        x = rng.standard_normal([n, d]).reshape(-1, d)
+        x = mean + x @ factor
+        norm = x.reshape(n, d).T
+        idx = np.asarray(cdf.searchsorted(rng.random(n), side="right"), dtype=np.int64)
+        return dataset[:, idx] + norm
+
+    probe = [np.random.default_rng(seed) for seed in (0, 0)]
+    for size in (1, 128):
+        mine, theirs = draw(size, probe[0]), kde.resample(size, seed=probe[1])
+        if mine.tobytes() != np.asarray(theirs).tobytes():
+            return None
+    if probe[0].bit_generator.state != probe[1].bit_generator.state:
+        return None
+    return draw
+
+
 class AffordanceKDE:
     """A Gaussian KDE over parameter vectors, some of whose components may be angles."""
 
@@ -158,11 +223,13 @@ class AffordanceKDE:
         # component with no spread stays O(1) in kernel units instead of ~1e16), for logpdf.
         chol = getattr(self._kde, "cho_cov", None)
         self._chol = np.linalg.cholesky(self._kde.covariance) if chol is None else np.asarray(chol)
+        self._trtrs = _triangular_solver(self._chol)
         self._mean = self._kde.dataset.mean(axis=1)
         self._white = self._whiten(self._kde.dataset.T)
         self._white2 = (self._white ** 2).sum(axis=1)
         self._lognorm = (-math.log(n) - 0.5 * self._kde.d * math.log(TWO_PI)
                          - float(np.sum(np.log(np.diag(self._chol)))))
+        self._draw: object = _UNSET  # _resampler(self._kde) once sampled (None: resample's own)
 
     @property
     def dimension(self) -> int:
@@ -176,7 +243,13 @@ class AffordanceKDE:
 
     def sample(self, n: int, *, rng: np.random.Generator) -> np.ndarray:
         """n draws, shape (n, d), angles wrapped to [-pi, pi)."""
-        u = self._full(self._kde.resample(n, seed=rng).T)
+        if self._draw is _UNSET:
+            self._draw = _resampler(self._kde)
+        if self._draw is not None and isinstance(rng, np.random.Generator):
+            live = self._draw(int(n), rng)
+        else:
+            live = self._kde.resample(n, seed=rng)
+        u = self._full(live.T)
         a = self.angular
         u[:, a] = wrap_angle(u[:, a] + self.centre[a])
         return u
@@ -188,7 +261,7 @@ class AffordanceKDE:
         return u
 
     def _whiten(self, u: np.ndarray) -> np.ndarray:
-        return solve_triangular(self._chol, (u - self._mean).T, lower=True).T
+        return self._trtrs((u - self._mean).T).T
 
     def logpdf(self, x: np.ndarray) -> np.ndarray:
         """Log density of each row of x (the wrapped density along the angular components).
@@ -197,15 +270,20 @@ class AffordanceKDE:
         difference separately: sharpening asks for the density of 32 x 16 draws per sample call,
         and that cost 0.15 s of CPU per call under load; this whitens each row once."""
         u = self._to_linear(np.atleast_2d(np.asarray(x, dtype=float)))[:, ~self.constant]
-        logs = []
-        for s in self._shifts:
+        m = u.shape[0]
+        # every image's (m, n) squared distances in one array, so that one logsumexp call takes
+        # them all: its reductions run along each row on its own, so a row gets the bits it got
+        # from a call of its own (tested against the loop it replaces), and a sharpened draw
+        # pays one call's overhead instead of three
+        d2 = np.empty((len(self._shifts) * m, self._white.shape[0]))
+        for i, s in enumerate(self._shifts):
             z = self._whiten(u + s)
             # |z - w|^2 by the expansion (one matrix product); about the data's mean the terms
             # are a few hundred at most, so the cancellation costs ~1e-13
-            d2 = np.maximum((z ** 2).sum(axis=1)[:, None] + self._white2[None, :]
-                            - 2.0 * z @ self._white.T, 0.0)  # (m, n)
-            logs.append(logsumexp(-0.5 * d2, axis=1) + self._lognorm)
-        return logsumexp(np.stack(logs), axis=0)
+            np.maximum((z ** 2).sum(axis=1)[:, None] + self._white2[None, :]
+                       - 2.0 * z @ self._white.T, 0.0, out=d2[i * m:(i + 1) * m])
+        logs = logsumexp(np.multiply(d2, -0.5, out=d2), axis=1) + self._lognorm
+        return logsumexp(logs.reshape(len(self._shifts), m), axis=0)
 
     def toward_mode(self, x: np.ndarray, *, factor: float, steps: int = MODE_STEPS) -> np.ndarray:
         """Each row of x moved to the mode that its nearest data point's mean shift climbs to,

@@ -29,6 +29,10 @@ from afford.affordances.kde import (
 )
 from afford.affordances.spaces import SPACES, ActionSpace, success_rule
 from afford.config import Catalogue, ConfigError, WorldConfig
+from afford.lru import LRUCache
+
+KDES_CACHED = 128  # fitted KDEs kept across model objects (see AffordanceModel.kde)
+_KDES: LRUCache[AffordanceKDE] = LRUCache(KDES_CACHED)
 
 
 class ModelError(ConfigError):
@@ -147,9 +151,18 @@ class AffordanceModel:
 
     @cached_property
     def kde(self) -> AffordanceKDE:
+        """The KDE fitted on the successes' features, shared by every model object on the same
+        features and factor. Why: the planner benchmark loads its models afresh per episode, so
+        each model object is new, and fitting (gaussian_kde, Cholesky, whitening) was ~2 ms of a
+        Task 3 learned solve. The fit is a deterministic function of the key (the features'
+        bytes, which components are angles, the factor) and a KDE changes no state of its own
+        but deterministic caches, so sharing it changes no draw (tests/affordances/test_speed_draws.py)."""
         if not self.possible or self.bandwidth is None:
             raise ModelError(f"{self.object_type}.{self.action}: the action is impossible; no KDE")
-        return AffordanceKDE(self.features(self.successes), self.space.angular, self.bandwidth.factor)
+        features = self.features(self.successes)
+        angular, factor = tuple(bool(a) for a in self.space.angular), float(self.bandwidth.factor)
+        key = (features.shape, features.dtype.str, features.tobytes(), angular, factor)
+        return _KDES.get(key, lambda: AffordanceKDE(features, angular, factor))
 
     def sample(self, n: int, *, rng: np.random.Generator, offset: HeldOffset | None = None) -> np.ndarray:
         """n parameter vectors, shape (n, d), in the action's frame (each the densest of
