@@ -312,7 +312,7 @@ class AffordanceKDE:
             u = self._full(np.repeat(modes[:1], x.shape[0], axis=0))
         else:
             z = whiten(self._to_linear(x)[:, ~self.constant])
-            nearest = np.argmin(((z[:, None, :] - white[None, :, :]) ** 2).sum(axis=-1), axis=1)
+            nearest = np.argmin(_squared_distances(z, white), axis=1)
             u = self._full(modes[nearest])
         a = self.angular
         u[:, a] = wrap_angle(u[:, a] + self.centre[a])
@@ -357,10 +357,34 @@ class AffordanceKDE:
         white = whiten(data)
         u = data.copy()
         for _ in range(steps):
-            d2 = ((whiten(u)[:, None, :] - white[None, :, :]) ** 2).sum(axis=-1)  # (n, n)
-            w = np.exp(-0.5 * (d2 - d2.min(axis=1, keepdims=True)))
+            w = _gaussian_weights(whiten(u), white)
             u = (w @ data) / w.sum(axis=1, keepdims=True)
         return whiten, white, u
+
+
+def _squared_distances(z: np.ndarray, white: np.ndarray) -> np.ndarray:
+    """The (m, n) squared distances between the rows of z and of white, bit for bit as
+    ``((z[:, None] - white[None]) ** 2).sum(axis=-1)`` (numpy sums a short last axis in order,
+    so adding the components' squares one by one gives its bits; tested against it), without
+    its (m, n, d) temporaries: a third of a mean-shift step's cost. From 8 components numpy
+    sums in blocks, so there the expression itself is used."""
+    if z.shape[1] >= 8:
+        return ((z[:, None, :] - white[None, :, :]) ** 2).sum(axis=-1)
+    d2 = np.subtract(z[:, :1], white[None, :, 0])
+    d2 *= d2
+    for c in range(1, z.shape[1]):
+        t = np.subtract(z[:, c:c + 1], white[None, :, c])
+        t *= t
+        d2 += t
+    return d2
+
+
+def _gaussian_weights(z: np.ndarray, white: np.ndarray) -> np.ndarray:
+    """``exp(-0.5 * (d2 - d2.min(axis=1)))`` of :func:`_squared_distances`, in place."""
+    d2 = _squared_distances(z, white)
+    d2 -= d2.min(axis=1, keepdims=True)
+    d2 *= -0.5
+    return np.exp(d2, out=d2)
 
 
 def dense_core(data: np.ndarray, angular: Sequence[bool], drop: float) -> np.ndarray:

@@ -177,3 +177,28 @@ def test_the_logsumexp_matches_scipy_on_every_images_rows_and_on_rows_without_a_
         for axis in (0, 1):
             assert (_logsumexp_steps(a, axis).tobytes()
                     == np.asarray(scipy_logsumexp(a, axis=axis)).tobytes())
+
+
+def _data_modes_broadcast(kde: AffordanceKDE, factor: float, steps: int) -> np.ndarray:
+    """AffordanceKDE._data_modes's mean shift before: the (n, n, d) differences squared and summed."""
+    whiten, white, _ = kde._data_modes(factor, 0)
+    data = kde._kde.dataset.T
+    u = data.copy()
+    for _ in range(steps):
+        d2 = ((whiten(u)[:, None, :] - white[None, :, :]) ** 2).sum(axis=-1)
+        w = np.exp(-0.5 * (d2 - d2.min(axis=1, keepdims=True)))
+        u = (w @ data) / w.sum(axis=1, keepdims=True)
+    return u
+
+
+def test_the_mean_shift_and_the_nearest_point_are_the_broadcast_ones_bit_for_bit():
+    rng = np.random.default_rng(4)
+    for kde in _kdes():
+        for factor in (0.3, 1.07):
+            _, _, modes = kde._data_modes(factor, 30)
+            assert modes.tobytes() == _data_modes_broadcast(kde, factor, 30).tobytes()
+    for d in range(1, 10):
+        for m, n in ((1, 150), (16, 150), (150, 150)):
+            z, white = rng.normal(0.0, 3.0, (m, d)), rng.normal(0.0, 3.0, (n, d))
+            expected = ((z[:, None, :] - white[None, :, :]) ** 2).sum(axis=-1)
+            assert kde_module._squared_distances(z, white).tobytes() == expected.tobytes()
