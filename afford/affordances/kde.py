@@ -58,6 +58,9 @@ SPREAD_FLOOR = 1e-9  # m or rad: a data component whose sd is below this is cons
 MODES_CACHED = 256  # data-mode tables kept across KDE objects (see _shared_modes)
 _MODES: LRUCache[tuple] = LRUCache(MODES_CACHED)
 _UNSET = object()
+NEGLIGIBLE = 800.0
+"""A log density this far below another's adds exactly nothing to their logsumexp: exp(-745.2)
+already rounds to 0.0 (see AffordanceKDE.logpdf)."""
 
 
 def _logsumexp_steps(a: np.ndarray, axis: int) -> np.ndarray:
@@ -218,6 +221,7 @@ class AffordanceKDE:
             raise KDEError(f"the data's covariance is singular ({exc})") from None
         images = [(-TWO_PI, 0.0, TWO_PI) if a else (0.0,) for a in self.angular[~self.constant]]
         self._shifts = np.array(list(itertools.product(*images)))  # (m, d)
+        self._centre_image = int(np.flatnonzero((self._shifts == 0.0).all(axis=1))[0])
         self._modes: dict = {}  # (factor, steps) -> _data_modes(...)
         # The kernel's Cholesky factor and the data whitened by it, about the data's mean (so a
         # component with no spread stays O(1) in kernel units instead of ~1e16), for logpdf.
@@ -282,8 +286,26 @@ class AffordanceKDE:
             # are a few hundred at most, so the cancellation costs ~1e-13
             np.maximum((z ** 2).sum(axis=1)[:, None] + self._white2[None, :]
                        - 2.0 * z @ self._white.T, 0.0, out=d2[i * m:(i + 1) * m])
-        logs = logsumexp(np.multiply(d2, -0.5, out=d2), axis=1) + self._lognorm
-        return logsumexp(logs.reshape(len(self._shifts), m), axis=0)
+        a = np.multiply(d2, -0.5, out=d2)
+        images = len(self._shifts)
+        if images == 1:
+            return logsumexp(logsumexp(a, axis=1)[None, :] + self._lognorm, axis=0)
+        # An image's log density is at most its row's largest term + log n (+ the norm). One
+        # whose bound is NEGLIGIBLE below the unshifted image's density adds exactly nothing to
+        # the sum over images (its exp(log - max) underflows to 0.0, as exp(-inf) does, and it
+        # is not the maximum), so its logsumexp, most of a density's cost for a heading far
+        # from the cut, is not computed: -inf stands for it. Rows whose images may count (near
+        # the cut, or NaN) are computed as before; tested against the loop over every image.
+        c = self._centre_image
+        centre = slice(c * m, (c + 1) * m)
+        logs = np.full(images * m, -np.inf)
+        logs[centre] = logsumexp(a[centre], axis=1) + self._lognorm
+        bound = a.max(axis=1) + (self._lognorm + math.log(self._white.shape[0]) + 1.0)
+        need = ~(np.tile(logs[centre], images) - bound > NEGLIGIBLE)
+        need[centre] = False
+        if need.any():
+            logs[need] = logsumexp(a[need], axis=1) + self._lognorm
+        return logsumexp(logs.reshape(images, m), axis=0)
 
     def toward_mode(self, x: np.ndarray, *, factor: float, steps: int = MODE_STEPS) -> np.ndarray:
         """Each row of x moved to the mode that its nearest data point's mean shift climbs to,

@@ -82,6 +82,10 @@ def test_the_density_is_the_loops_bit_for_bit():
             assert kde.logpdf(x).tobytes() == _logpdf_loop(kde, x).tobytes()
         full = kde._full(data)
         assert kde.logpdf(full).tobytes() == _logpdf_loop(kde, full).tobytes()
+        # anywhere, headings all round the circle (so some rows need the shifted images)
+        x = np.c_[rng.normal(0.0, 0.2, (200, 2)), rng.uniform(-math.pi, math.pi, 200),
+                  rng.normal(0.2, 0.05, 200)][:, :kde.dimension]
+        assert kde.logpdf(x).tobytes() == _logpdf_loop(kde, x).tobytes()
 
 
 def test_the_whitening_is_scipys_solve_triangular_bit_for_bit():
@@ -202,3 +206,31 @@ def test_the_mean_shift_and_the_nearest_point_are_the_broadcast_ones_bit_for_bit
             z, white = rng.normal(0.0, 3.0, (m, d)), rng.normal(0.0, 3.0, (n, d))
             expected = ((z[:, None, :] - white[None, :, :]) ** 2).sum(axis=-1)
             assert kde_module._squared_distances(z, white).tobytes() == expected.tobytes()
+
+
+def test_images_are_left_out_only_where_they_add_nothing(monkeypatch):
+    """A heading spread near the cut: some rows need the shifted images, some do not; the
+    densities are the loop's either way, also at points far out and on the cut."""
+    rng = np.random.default_rng(5)
+    data = np.c_[rng.normal(0.0, 0.05, (120, 2)), rng.normal(0.0, 1.2, 120)]
+    data[:, 2] = (data[:, 2] + math.pi) % (2 * math.pi) - math.pi
+    kde = AffordanceKDE(data, ANGULAR[:3], 0.2 * scott_factor(120, 3))
+    rows = []
+    original = kde_module.logsumexp
+
+    def spy(a, axis):
+        rows.append(a.shape[0])
+        return original(a, axis)
+
+    monkeypatch.setattr(kde_module, "logsumexp", spy)
+    x = np.r_[kde.sample(256, rng=rng), [[0.0, 0.0, math.pi], [0.0, 0.0, -math.pi], [5.0, -5.0, 3.0]]]
+    assert kde.logpdf(x).tobytes() == _logpdf_loop(kde, x).tobytes()
+    assert rows[0] == len(x) and 0 < rows[1] < 2 * len(x)  # the centre, then only some rows
+    rows.clear()
+    narrow = next(_kdes())
+    x = narrow.sample(64, rng=rng)
+    assert narrow.logpdf(x).tobytes() == _logpdf_loop(narrow, x).tobytes()
+    assert rows == [64, 3]  # no shifted image computed at all
+    for bad in (narrow.logpdf, lambda x: _logpdf_loop(narrow, x)):  # NaN: scipy's error, as before
+        with pytest.raises(ValueError):
+            bad(np.full((1, 4), np.nan))
