@@ -231,6 +231,8 @@ class AffordanceKDE:
         self._mean = self._kde.dataset.mean(axis=1)
         self._white = self._whiten(self._kde.dataset.T)
         self._white2 = (self._white ** 2).sum(axis=1)
+        self._white_lo, self._white_hi = self._white.min(axis=0), self._white.max(axis=0)
+        self._white2_max = float(self._white2.max())
         self._lognorm = (-math.log(n) - 0.5 * self._kde.d * math.log(TWO_PI)
                          - float(np.sum(np.log(np.diag(self._chol)))))
         self._draw: object = _UNSET  # _resampler(self._kde) once sampled (None: resample's own)
@@ -274,38 +276,39 @@ class AffordanceKDE:
         difference separately: sharpening asks for the density of 32 x 16 draws per sample call,
         and that cost 0.15 s of CPU per call under load; this whitens each row once."""
         u = self._to_linear(np.atleast_2d(np.asarray(x, dtype=float)))[:, ~self.constant]
-        m = u.shape[0]
-        # every image's (m, n) squared distances in one array, so that one logsumexp call takes
-        # them all: its reductions run along each row on its own, so a row gets the bits it got
-        # from a call of its own (tested against the loop it replaces), and a sharpened draw
-        # pays one call's overhead instead of three
-        d2 = np.empty((len(self._shifts) * m, self._white.shape[0]))
+        images, c = len(self._shifts), self._centre_image
+        logs = np.full((images, u.shape[0]), -np.inf)  # (image, row), as np.stack gave them
+        logs[c] = logsumexp(self._terms(self._whiten(u + self._shifts[c])), axis=1) + self._lognorm
+        # A shifted image's log density is at most its row's largest term + log n (+ the norm).
+        # One NEGLIGIBLE below the unshifted image's adds exactly nothing to the sum over images
+        # (its exp(log - max) underflows to 0.0, as exp(-inf) does, and it is not the maximum),
+        # so for a heading far from the cut it is not computed and -inf stands for it: not at all
+        # when the whitened data's bounding box is far enough from every row (a lower bound on
+        # each row's nearest squared distance, with room for the rounding of both), else only
+        # for the rows whose largest term is. Tested against the loop over every image.
+        slack = self._lognorm + math.log(self._white.shape[0]) + 1.0
         for i, s in enumerate(self._shifts):
+            if i == c:
+                continue
             z = self._whiten(u + s)
-            # |z - w|^2 by the expansion (one matrix product); about the data's mean the terms
-            # are a few hundred at most, so the cancellation costs ~1e-13
-            np.maximum((z ** 2).sum(axis=1)[:, None] + self._white2[None, :]
-                       - 2.0 * z @ self._white.T, 0.0, out=d2[i * m:(i + 1) * m])
-        a = np.multiply(d2, -0.5, out=d2)
-        images = len(self._shifts)
-        if images == 1:
-            return logsumexp(logsumexp(a, axis=1)[None, :] + self._lognorm, axis=0)
-        # An image's log density is at most its row's largest term + log n (+ the norm). One
-        # whose bound is NEGLIGIBLE below the unshifted image's density adds exactly nothing to
-        # the sum over images (its exp(log - max) underflows to 0.0, as exp(-inf) does, and it
-        # is not the maximum), so its logsumexp, most of a density's cost for a heading far
-        # from the cut, is not computed: -inf stands for it. Rows whose images may count (near
-        # the cut, or NaN) are computed as before; tested against the loop over every image.
-        c = self._centre_image
-        centre = slice(c * m, (c + 1) * m)
-        logs = np.full(images * m, -np.inf)
-        logs[centre] = logsumexp(a[centre], axis=1) + self._lognorm
-        bound = a.max(axis=1) + (self._lognorm + math.log(self._white.shape[0]) + 1.0)
-        need = ~(np.tile(logs[centre], images) - bound > NEGLIGIBLE)
-        need[centre] = False
-        if need.any():
-            logs[need] = logsumexp(a[need], axis=1) + self._lognorm
-        return logsumexp(logs.reshape(images, m), axis=0)
+            out = np.maximum(np.maximum(self._white_lo - z, z - self._white_hi), 0.0)
+            near = ((out ** 2).sum(axis=1) * (1.0 - 1e-9)
+                    - 1e-9 * ((z ** 2).sum(axis=1) + self._white2_max + 1.0))
+            if np.all(logs[c] - (-0.5 * near + slack) > NEGLIGIBLE):
+                continue
+            a = self._terms(z)
+            need = ~(logs[c] - (a.max(axis=1) + slack) > NEGLIGIBLE)
+            if need.any():
+                logs[i, need] = logsumexp(a[need], axis=1) + self._lognorm
+        return logsumexp(logs, axis=0)
+
+    def _terms(self, z: np.ndarray) -> np.ndarray:
+        """-0.5 |z - w|^2 for each whitened row z and data point w, (m, n): by the expansion (one
+        matrix product); about the data's mean the terms are a few hundred at most, so the
+        cancellation costs ~1e-13."""
+        d2 = np.maximum((z ** 2).sum(axis=1)[:, None] + self._white2[None, :]
+                        - 2.0 * z @ self._white.T, 0.0)
+        return np.multiply(d2, -0.5, out=d2)
 
     def toward_mode(self, x: np.ndarray, *, factor: float, steps: int = MODE_STEPS) -> np.ndarray:
         """Each row of x moved to the mode that its nearest data point's mean shift climbs to,
