@@ -6,7 +6,7 @@ import dataclasses
 
 from afford.planner.domain import Domain
 from afford.planner.guards import PREFIX as GUARD_PREFIX
-from afford.planner.logic import TRUE, Atom, Formula, Not, Or, atoms_of
+from afford.planner.logic import TRUE, And, Atom, Exists, Forall, Formula, Not, Or, atoms_of
 from afford.planner.problem import Task
 
 
@@ -145,30 +145,33 @@ def relevant_domain(domain: Domain, present: frozenset[str], keep: frozenset[str
 
 
 def _simplify(formula: Formula, false: frozenset[str]) -> Formula:
-    """``formula`` with the atoms of ``false`` predicates replaced by false, then folded."""
-    from afford.planner.logic import And, Exists, Forall, Or
+    """``formula`` with the atoms of ``false`` predicates replaced by false, then folded.
 
-    if isinstance(formula, Atom):
+    Dispatched on the exact class (the formula classes have no subclasses) with the classes
+    imported once: it runs for every part of every action and axiom, once per round of
+    :func:`relevant_domain` and twice a solve (about 600 calls a Task 3 solve)."""
+    kind = type(formula)
+    if kind is Atom:
         return _FALSE if formula.predicate in false else formula
-    if isinstance(formula, Not):
+    if kind is Not:
         body = _simplify(formula.body, false)
         return TRUE if body == _FALSE else _FALSE if body == TRUE else Not(body)
-    if isinstance(formula, And):
+    if kind is And:
         parts = [_simplify(p, false) for p in formula.parts]
         if _FALSE in parts:
             return _FALSE
         parts = [p for p in parts if p != TRUE]
         return parts[0] if len(parts) == 1 else And(tuple(parts))
-    if isinstance(formula, Or):
+    if kind is Or:
         parts = [_simplify(p, false) for p in formula.parts]
         if TRUE in parts:
             return TRUE
         parts = [p for p in parts if p != _FALSE]
         return parts[0] if len(parts) == 1 else Or(tuple(parts))
-    if isinstance(formula, Exists):
+    if kind is Exists:
         body = _simplify(formula.body, false)
         return _FALSE if body == _FALSE else Exists(formula.variables, body)
-    if isinstance(formula, Forall):
+    if kind is Forall:
         body = _simplify(formula.body, false)
         return TRUE if body == TRUE else Forall(formula.variables, body)
     return formula

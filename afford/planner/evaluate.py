@@ -240,7 +240,7 @@ class Evaluator:
         self.optimistic = optimistic
         self.oracle = oracle
         self.oracle_predicates = oracle_predicates
-        self._memo: dict[Fact, Support | None] = {}
+        self._memo: dict[tuple[str, tuple[str, ...]], Support | None] = {}  # derived atoms
         self._asked: set[Fact] = set()
 
     # -- public -----------------------------------------------------------------------------
@@ -295,10 +295,10 @@ class Evaluator:
                 for obj in self.object_types:
                     yield {**b, left: obj, right: obj}, ()
         elif isinstance(f, Exists):
-            names = [n for n, _ in f.variables]
+            names, free = _exists_parts(f)
             inner = {k: v for k, v in b.items() if k not in names}
             seen2: set = set()
-            closed = free_vars(f) <= set(b)
+            closed = free <= b.keys()
             for b2, sup in self._solve(f.body, inner):
                 out = {k: v for k, v in b2.items() if k not in names}
                 for n in names:
@@ -450,16 +450,20 @@ class Evaluator:
 
     def _derived(self, atom: Atom, args, pattern, b: Binding) -> Iterator[tuple[Binding, Support]]:
         if None not in pattern:
-            fact = Fact(atom.predicate, args)
-            if fact not in self._memo:
-                self._memo[fact] = None
+            # memo keyed by (predicate, arguments): a tuple's hash is C code, a Fact's the
+            # dataclass's Python __hash__ (a plan check asks each step's UnsafeTraj here)
+            key = (atom.predicate, args)
+            memo = self._memo
+            if key in memo:
+                sup = memo[key]
+            else:
+                memo[key] = sup = None
                 for ax in self.domain.axioms[atom.predicate]:
                     b0 = {n: v for (n, _), v in zip(ax.parameters, args, strict=True)}
                     sol = next(self._solve(typed_normal(ax.parameters, ax.body), b0), None)
                     if sol is not None:
-                        self._memo[fact] = sol[1]
+                        memo[key] = sup = sol[1]
                         break
-            sup = self._memo[fact]
             if sup is not None:
                 yield b, sup
             return
@@ -505,6 +509,26 @@ def _check_kinds(parts: tuple[Formula, ...], axioms: object) -> tuple[tuple[str,
         _KINDS.clear()
     _KINDS[key] = (parts, axioms, out)
     return out
+
+
+_EXISTS_CACHE = 4096
+_EXISTS: dict[int, tuple[Exists, tuple[str, ...], frozenset[str]]] = {}
+
+
+def _exists_parts(f: Exists) -> tuple[tuple[str, ...], frozenset[str]]:
+    """The names an ``Exists`` binds and its free variables, kept per formula object (by
+    identity, the object kept with them, as in :func:`typed_normal`). Why: free_vars's lru
+    cache hashed the whole formula (a frozen dataclass's hash is not kept) each time a plan
+    check or proof evaluated a derived atom (``UnsafeTraj``, once per step and object)."""
+    hit = _EXISTS.get(id(f))
+    if hit is not None and hit[0] is f:
+        return hit[1], hit[2]
+    names = tuple([n for n, _ in f.variables])  # in order: a solution's keys keep it
+    free = free_vars(f)
+    if len(_EXISTS) >= _EXISTS_CACHE:
+        _EXISTS.clear()
+    _EXISTS[id(f)] = (f, names, free)
+    return names, free
 
 
 def _unify(args: tuple[str, ...], row: tuple[str, ...], b: Binding) -> Binding | None:
