@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import operator
 
 from afford.planner.domain import Domain
 from afford.planner.guards import PREFIX as GUARD_PREFIX
@@ -122,11 +123,14 @@ def relevant_domain(domain: Domain, present: frozenset[str], keep: frozenset[str
         actions = {}
         for name, act in domain.actions.items():
             pre = _simplify(act.precondition, impossible)
-            if pre != _FALSE:
+            if pre is act.precondition:  # unchanged: the action as it is (an equal copy before)
+                actions[name] = act
+            elif pre != _FALSE:
                 actions[name] = dataclasses.replace(act, precondition=pre)
         axioms = {}
         for pred, axs in domain.axioms.items():
-            kept = [dataclasses.replace(ax, body=b) for ax in axs if (b := _simplify(ax.body, impossible)) != _FALSE]
+            kept = [ax if b is ax.body else dataclasses.replace(ax, body=b)
+                    for ax in axs if (b := _simplify(ax.body, impossible)) != _FALSE]  # fmt: skip
             if kept:
                 axioms[pred] = kept
         possible = present | keep | {a.predicate for act in actions.values() for a in act.add} | set(axioms)
@@ -155,23 +159,33 @@ def _simplify(formula: Formula, false: frozenset[str]) -> Formula:
         return _FALSE if formula.predicate in false else formula
     if kind is Not:
         body = _simplify(formula.body, false)
-        return TRUE if body == _FALSE else _FALSE if body == TRUE else Not(body)
+        return TRUE if body == _FALSE else _FALSE if body == TRUE else formula if body is formula.body else Not(body)
     if kind is And:
         parts = [_simplify(p, false) for p in formula.parts]
         if _FALSE in parts:
             return _FALSE
         parts = [p for p in parts if p != TRUE]
-        return parts[0] if len(parts) == 1 else And(tuple(parts))
+        return parts[0] if len(parts) == 1 else _same_or(formula, parts, And)
     if kind is Or:
         parts = [_simplify(p, false) for p in formula.parts]
         if TRUE in parts:
             return TRUE
         parts = [p for p in parts if p != _FALSE]
-        return parts[0] if len(parts) == 1 else Or(tuple(parts))
+        return parts[0] if len(parts) == 1 else _same_or(formula, parts, Or)
     if kind is Exists:
         body = _simplify(formula.body, false)
-        return _FALSE if body == _FALSE else Exists(formula.variables, body)
+        return _FALSE if body == _FALSE else formula if body is formula.body else Exists(formula.variables, body)
     if kind is Forall:
         body = _simplify(formula.body, false)
-        return TRUE if body == TRUE else Forall(formula.variables, body)
+        return TRUE if body == TRUE else formula if body is formula.body else Forall(formula.variables, body)
     return formula
+
+
+def _same_or(formula: And | Or, parts: list[Formula], kind: type) -> Formula:
+    """``kind(tuple(parts))``, or ``formula`` itself when ``parts`` are its own parts (the same
+    objects): an equal formula, and the callers then keep the action or axiom as it is (no
+    ``dataclasses.replace``), and the evaluator's caches by identity keep their entries."""
+    old = formula.parts
+    if len(parts) == len(old) and all(map(operator.is_, parts, old)):
+        return formula
+    return kind(tuple(parts))
