@@ -351,7 +351,8 @@ class Evaluator:
                 obj = get(args, args)
                 if obj.startswith("?"):
                     break
-                if not self._is_of(obj, pred):
+                t = self.object_types.get(obj)  # not self._is_of(obj, pred), inline (once per row)
+                if t is None or (pred != "object" and not self.domain.is_subtype(t, pred)):
                     return None
             elif kind is _STOP:
                 break
@@ -361,9 +362,14 @@ class Evaluator:
                     break
                 if kind is _NEGATED:
                     # a negated ground non-derived atom (a plan check's ``(not (CFreeTrajPose
-                    # ...))``, once per object): what _solve's Not would find, without generators
-                    if not self.relaxed and self._ground(pred, ground) is not None:
-                        return None
+                    # ...))``, once per object): what _solve's Not would find, without generators;
+                    # ``self._ground(pred, ground) is not None``, without a Fact for a layer's
+                    if not self.relaxed:
+                        for layer in self.layers:
+                            if layer.has(pred, ground):
+                                return None
+                        if self._absent(pred, ground) is not None:
+                            return None
                 else:
                     found = self._ground(pred, ground)
                     if found is None:
@@ -383,6 +389,11 @@ class Evaluator:
         for layer in self.layers:
             if layer.has(pred, args):
                 return (Fact(pred, args),)
+        return self._absent(pred, args)
+
+    def _absent(self, pred: str, args: tuple[str, ...]) -> Support | None:
+        """:meth:`_ground` of an atom that no layer holds: ``()`` if it is optimistic, its
+        fact if the oracle certifies it (asked once), else None."""
         if pred in self.optimistic and (
             self.relaxed or (self.optimistic_args is not None and any(map(self.optimistic_args, args)))
         ):
@@ -433,7 +444,18 @@ class Evaluator:
         pattern = tuple([None if a.startswith("?") else a for a in args])
         layers = self.layers
         if len(layers) == 1:  # no duplicates to skip
-            for row in layers[0].match(pred, pattern):
+            rows = layers[0].match(pred, pattern)
+            free = _free_positions(args, b)
+            if free is not None:
+                # each row agrees with the pattern's objects (``match``) and binds distinct
+                # free variables: _unify's binding, without its tests, in its order
+                for row in rows:
+                    b2 = dict(b)
+                    for name, i in free:
+                        b2[name] = row[i]
+                    yield b2, (Fact(pred, row),)
+                return
+            for row in rows:
                 b2 = _unify(args, row, b)
                 if b2 is not None:
                     yield b2, (Fact(pred, row),)
@@ -529,6 +551,17 @@ def _exists_parts(f: Exists) -> tuple[tuple[str, ...], frozenset[str]]:
         _EXISTS.clear()
     _EXISTS[id(f)] = (f, names, free)
     return names, free
+
+
+def _free_positions(args: tuple[str, ...], b: Binding) -> list[tuple[str, int]] | None:
+    """The (variable, position) pairs of ``args``' variables in order, if they are distinct and
+    none is bound in ``b`` (then :func:`_unify` of a row that ``match`` returned for the pattern
+    binds each to the row's value there and fails nothing); None otherwise."""
+    free = [(a, i) for i, a in enumerate(args) if a.startswith("?")]
+    names = {a for a, _ in free}
+    if len(names) != len(free) or any(a in b for a in names):
+        return None
+    return free
 
 
 def _unify(args: tuple[str, ...], row: tuple[str, ...], b: Binding) -> Binding | None:
