@@ -125,3 +125,61 @@ def test_the_states_fluent_facts_lead_each_join_and_the_answers_stay(monkeypatch
     plain = [plan_within(domain, init, goal, objects, k) for goal, k in cases]
     assert lean == plain == [False, True, True, False]
     assert lean_rows * 3 < sum(rows)
+
+
+def _calls_of_plan_within(monkeypatch, problems) -> list[tuple]:
+    """The arguments of every proof the engine made while solving ``problems``."""
+    from afford.planner import bounded, engine
+
+    calls = []
+    original = bounded.plan_within
+
+    def recording(*args, **kwargs):
+        calls.append((args, {k: v for k, v in kwargs.items() if k != "check"}))
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(engine, "plan_within", recording)
+    for problem in problems:
+        assert solve(problem, "focused", max_time=60).stats.status is Status.SOLVED
+    monkeypatch.undo()
+    return calls
+
+
+def test_states_alike_in_what_the_axioms_read_share_derived_answers_and_every_answer_stays(monkeypatch):
+    """Each derived atom is evaluated once for the states that agree on the fluent facts its
+    axioms read (the afford toy's ``UnsafePose`` over ``AtPose``, not over ``AtConf``), and
+    each proof answers as when every state evaluated its own."""
+    from afford.planner import bounded
+    from afford.planner.evaluate import Evaluator
+    from tests.planner.afford_toy import make_problem as toy_problem
+    from tests.planner.afford_toy import make_scene
+
+    problems = [toy_problem(make_scene(n, seed=s), goal, seed=s) for n, s, goal in
+                [(6, 0, "holding"), (10, 1, "holding"), (4, 2, "midair")]]  # fmt: skip
+    calls = _calls_of_plan_within(monkeypatch, problems)
+    assert len(calls) >= 2  # the toy's optimal checks were proofs
+    init, objects = _rooms("c")
+    calls += [((ROOMS, init, Atom("visited", (r,)), objects, k), {}) for r in "bcd" for k in range(5)]
+
+    evaluated = []
+    original = Evaluator._derived
+
+    def counting(self, atom, args, pattern, b):
+        if None not in pattern and (atom.predicate, args) not in self._memo:
+            evaluated.append(atom.predicate)
+        return original(self, atom, args, pattern, b)
+
+    monkeypatch.setattr(Evaluator, "_derived", counting)
+    shared = [plan_within(*args, **kwargs) for args, kwargs in calls]
+    shared_count = len(evaluated)
+    evaluated.clear()
+
+    class Own(Evaluator):  # every state's evaluator with its own memo, as before
+        def __init__(self, *args, derived_memo=None, **kwargs):
+            super().__init__(*args, **kwargs)
+
+    monkeypatch.setattr(bounded, "Evaluator", Own)
+    own = [plan_within(*args, **kwargs) for args, kwargs in calls]
+    assert shared == own
+    assert False in own and True in own
+    assert shared_count < len(evaluated)
