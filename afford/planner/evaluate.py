@@ -464,11 +464,18 @@ class Evaluator:
                     yield b2, (Fact(pred, row),)
             return
         seen: set = set()
+        free = _free_positions(args, b)
         for layer in layers:
             for row in layer.match(pred, pattern):
                 if row in seen:
                     continue
                 seen.add(row)
+                if free is not None:  # as above: _unify's binding, without its tests
+                    b2 = dict(b)
+                    for name, i in free:
+                        b2[name] = row[i]
+                    yield b2, (Fact(pred, row),)
+                    continue
                 b2 = _unify(args, row, b)
                 if b2 is not None:
                     yield b2, (Fact(pred, row),)

@@ -123,21 +123,25 @@ def test_exists_parts_are_its_variables_in_order_and_its_free_variables():
                     stack.extend(f.parts)
 
 
-def _join_before(ev, atom, b):  # Evaluator._atom's one-layer join as at ffb5b93
+def _join_before(ev, atom, b):  # Evaluator._atom's join of a non-derived atom as at ffb5b93
     from afford.planner.evaluate import _unify
     from afford.planner.logic import Fact
 
     args = tuple(b.get(a, a) for a in atom.args)
     pattern = tuple(None if a.startswith("?") else a for a in args)
-    out = []
-    for row in ev.layers[0].match(atom.predicate, pattern):
-        b2 = _unify(args, row, b)
-        if b2 is not None:
-            out.append((b2, (Fact(atom.predicate, row),)))
+    out, seen = [], set()
+    for layer in ev.layers:
+        for row in layer.match(atom.predicate, pattern):
+            if row in seen:
+                continue
+            seen.add(row)
+            b2 = _unify(args, row, b)
+            if b2 is not None:
+                out.append((b2, (Fact(atom.predicate, row),)))
     return out
 
 
-def test_a_one_layer_join_binds_and_supports_as_before_with_repeated_and_bound_variables():
+def test_a_join_binds_and_supports_as_before_with_repeated_and_bound_variables():
     import random
 
     from afford.planner.evaluate import Evaluator, FactIndex
@@ -148,13 +152,16 @@ def test_a_one_layer_join_binds_and_supports_as_before_with_repeated_and_bound_v
     facts = [Fact("R", (rng.choice(objs), rng.choice(objs), rng.choice(objs))) for _ in range(40)]
     facts += [Fact("R", ("a", "a", "a")), Fact("R", ("b", "c", "b"))]
     domain = dataclasses.replace(AFFORD, predicates={**AFFORD.predicates}, axioms={})
-    ev = Evaluator(domain, [FactIndex(facts)], dict.fromkeys(objs, "object"))
+    one = Evaluator(domain, [FactIndex(facts)], dict.fromkeys(objs, "object"))
+    # three layers that share rows (a plan check's static facts, tests and state)
+    three = Evaluator(domain, [FactIndex(facts[:20]), FactIndex(facts[10:30]), FactIndex(facts[25:])],
+                      dict.fromkeys(objs, "object"))  # fmt: skip
     terms = ["?x", "?y", "?z", "a", "b"]
     bindings = [{}, {"?x": "a"}, {"?y": "c", "?w": "d"}, {"?x": "?y"}, {"?x": "?y", "?y": "b"}]
     seen_free = seen_repeated = 0
     for args in itertools.product(terms, repeat=3):
         atom = Atom("R", args)
-        for b in bindings:
+        for b, ev in itertools.product(bindings, (one, three)):
             got = list(ev._atom(atom, b))
             assert [(list(b2.items()), s) for b2, s in got] == [(list(b2.items()), s) for b2, s in _join_before(ev, atom, b)]
             seen_free += bool(got)
