@@ -17,7 +17,7 @@ from collections.abc import Callable
 
 from afford.planner.domain import Domain
 from afford.planner.evaluate import Evaluator, FactIndex, normalize, typed_normal
-from afford.planner.logic import And, Atom, Fact, Formula, atoms_of
+from afford.planner.logic import And, Atom, Fact, Formula
 
 # distinct states generated before the search gives up (work, not time): tasks 1-5 needed at most
 # 31 (seeds 0-4); at 256 the 1-D blocker toy (16 steps) spent about 60 ms of CPU before giving up
@@ -48,11 +48,6 @@ def plan_within(
     schemas = [(s, _fluents_first(typed_normal(s.parameters, s.precondition), fluents, domain))
                for s in domain.actions.values()]  # fmt: skip
     goal = normalize(goal)
-    # the fluents an axiom reads: states alike in those facts share the derived atoms' answers
-    # (the static facts are the same for all), so each is evaluated once, not once per state;
-    # only whether a derived atom holds is used here (solutions' supports are not)
-    read = frozenset(a.predicate for axs in domain.axioms.values() for ax in axs for a, _ in atoms_of(ax.body)) & fluents
-    memos: dict[frozenset[Fact], dict] = {}
     seen = {start}
     frontier = [start]
     for depth in range(steps + 1):
@@ -60,8 +55,7 @@ def plan_within(
         for state in frontier:
             if check is not None:
                 check()
-            memo = memos.setdefault(frozenset([f for f in state if f.predicate in read]), {})
-            ev = Evaluator(domain, [static, FactIndex(state)], object_types, derived_memo=memo)
+            ev = Evaluator(domain, [static, FactIndex(state)], object_types)
             if next(ev.normal_solutions(goal), None) is not None:
                 return True
             if depth == steps:

@@ -231,7 +231,6 @@ class Evaluator:
         oracle: Callable[[Fact], None] | None = None,
         oracle_predicates: frozenset[str] = frozenset(),
         optimistic_args: Callable[[str], bool] | None = None,
-        derived_memo: dict | None = None,
     ):
         self.optimistic_args = optimistic_args
         self.domain = domain
@@ -241,9 +240,7 @@ class Evaluator:
         self.optimistic = optimistic
         self.oracle = oracle
         self.oracle_predicates = oracle_predicates
-        # derived atoms' supports; ``derived_memo``: a dict shared by evaluators whose layers
-        # hold the same facts of every predicate an axiom reads (so the same derived atoms hold)
-        self._memo: dict[tuple[str, tuple[str, ...]], Support | None] = {} if derived_memo is None else derived_memo
+        self._memo: dict[tuple[str, tuple[str, ...]], Support | None] = {}  # derived atoms
         self._asked: set[Fact] = set()
 
     # -- public -----------------------------------------------------------------------------
