@@ -445,10 +445,11 @@ class Evaluator:
         layers = self.layers
         if len(layers) == 1:  # no duplicates to skip
             rows = layers[0].match(pred, pattern)
-            free = _free_positions(args, b)
+            # each row agrees with the pattern's objects (``match``): with distinct free
+            # variables, _unify's binding without its tests, in its order (worth working out
+            # for more than one row: a proof's joins mostly find one)
+            free = _free_positions(args, b) if len(rows) > 1 else None
             if free is not None:
-                # each row agrees with the pattern's objects (``match``) and binds distinct
-                # free variables: _unify's binding, without its tests, in its order
                 for row in rows:
                     b2 = dict(b)
                     for name, i in free:
@@ -461,12 +462,14 @@ class Evaluator:
                     yield b2, (Fact(pred, row),)
             return
         seen: set = set()
-        free = _free_positions(args, b)
+        free = _UNSET  # worked out at the first row (most joins of a plan check find none)
         for layer in layers:
             for row in layer.match(pred, pattern):
                 if row in seen:
                     continue
                 seen.add(row)
+                if free is _UNSET:
+                    free = _free_positions(args, b)
                 if free is not None:  # as above: _unify's binding, without its tests
                     b2 = dict(b)
                     for name, i in free:
@@ -506,6 +509,7 @@ class Evaluator:
 
 
 _STOP, _TYPE, _NEGATED, _ATOM = "stop", "type", "negated", "atom"
+_UNSET: list = []  # a join's free positions, not worked out yet
 _VAR_MARKS = repeat("?")  # str.startswith's second argument, for map()
 _KINDS_CACHE = 4096
 _KINDS: dict[tuple[int, int], tuple[tuple, object, tuple[tuple[str, str, object], ...]]] = {}
