@@ -240,7 +240,7 @@ class Evaluator:
         self.optimistic = optimistic
         self.oracle = oracle
         self.oracle_predicates = oracle_predicates
-        self._memo: dict[Fact, Support | None] = {}
+        self._memo: dict[tuple[str, tuple[str, ...]], Support | None] = {}  # derived atoms
         self._asked: set[Fact] = set()
 
     # -- public -----------------------------------------------------------------------------
@@ -295,10 +295,10 @@ class Evaluator:
                 for obj in self.object_types:
                     yield {**b, left: obj, right: obj}, ()
         elif isinstance(f, Exists):
-            names = [n for n, _ in f.variables]
+            names, free = _exists_parts(f)
             inner = {k: v for k, v in b.items() if k not in names}
             seen2: set = set()
-            closed = free_vars(f) <= set(b)
+            closed = free <= b.keys()
             for b2, sup in self._solve(f.body, inner):
                 out = {k: v for k, v in b2.items() if k not in names}
                 for n in names:
@@ -351,7 +351,8 @@ class Evaluator:
                 obj = get(args, args)
                 if obj.startswith("?"):
                     break
-                if not self._is_of(obj, pred):
+                t = self.object_types.get(obj)  # not self._is_of(obj, pred), inline (once per row)
+                if t is None or (pred != "object" and not self.domain.is_subtype(t, pred)):
                     return None
             elif kind is _STOP:
                 break
@@ -361,9 +362,14 @@ class Evaluator:
                     break
                 if kind is _NEGATED:
                     # a negated ground non-derived atom (a plan check's ``(not (CFreeTrajPose
-                    # ...))``, once per object): what _solve's Not would find, without generators
-                    if not self.relaxed and self._ground(pred, ground) is not None:
-                        return None
+                    # ...))``, once per object): what _solve's Not would find, without generators;
+                    # ``self._ground(pred, ground) is not None``, without a Fact for a layer's
+                    if not self.relaxed:
+                        for layer in self.layers:
+                            if layer.has(pred, ground):
+                                return None
+                        if self._absent(pred, ground) is not None:
+                            return None
                 else:
                     found = self._ground(pred, ground)
                     if found is None:
@@ -383,6 +389,11 @@ class Evaluator:
         for layer in self.layers:
             if layer.has(pred, args):
                 return (Fact(pred, args),)
+        return self._absent(pred, args)
+
+    def _absent(self, pred: str, args: tuple[str, ...]) -> Support | None:
+        """:meth:`_ground` of an atom that no layer holds: ``()`` if it is optimistic, its
+        fact if the oracle certifies it (asked once), else None."""
         if pred in self.optimistic and (
             self.relaxed or (self.optimistic_args is not None and any(map(self.optimistic_args, args)))
         ):
@@ -433,33 +444,58 @@ class Evaluator:
         pattern = tuple([None if a.startswith("?") else a for a in args])
         layers = self.layers
         if len(layers) == 1:  # no duplicates to skip
-            for row in layers[0].match(pred, pattern):
+            rows = layers[0].match(pred, pattern)
+            # each row agrees with the pattern's objects (``match``): with distinct free
+            # variables, _unify's binding without its tests, in its order (worth working out
+            # for more than one row: a proof's joins mostly find one)
+            free = _free_positions(args, b) if len(rows) > 1 else None
+            if free is not None:
+                for row in rows:
+                    b2 = dict(b)
+                    for name, i in free:
+                        b2[name] = row[i]
+                    yield b2, (Fact(pred, row),)
+                return
+            for row in rows:
                 b2 = _unify(args, row, b)
                 if b2 is not None:
                     yield b2, (Fact(pred, row),)
             return
         seen: set = set()
+        free = _UNSET  # worked out at the first row (most joins of a plan check find none)
         for layer in layers:
             for row in layer.match(pred, pattern):
                 if row in seen:
                     continue
                 seen.add(row)
+                if free is _UNSET:
+                    free = _free_positions(args, b)
+                if free is not None:  # as above: _unify's binding, without its tests
+                    b2 = dict(b)
+                    for name, i in free:
+                        b2[name] = row[i]
+                    yield b2, (Fact(pred, row),)
+                    continue
                 b2 = _unify(args, row, b)
                 if b2 is not None:
                     yield b2, (Fact(pred, row),)
 
     def _derived(self, atom: Atom, args, pattern, b: Binding) -> Iterator[tuple[Binding, Support]]:
         if None not in pattern:
-            fact = Fact(atom.predicate, args)
-            if fact not in self._memo:
-                self._memo[fact] = None
+            # memo keyed by (predicate, arguments): a tuple's hash is C code, a Fact's the
+            # dataclass's Python __hash__ (a plan check asks each step's UnsafeTraj here)
+            key = (atom.predicate, args)
+            memo = self._memo
+            if key in memo:
+                sup = memo[key]
+            else:
+                memo[key] = sup = None
                 for ax in self.domain.axioms[atom.predicate]:
                     b0 = {n: v for (n, _), v in zip(ax.parameters, args, strict=True)}
                     sol = next(self._solve(typed_normal(ax.parameters, ax.body), b0), None)
                     if sol is not None:
-                        self._memo[fact] = sol[1]
+                        memo[key] = sup = sol[1]
                         break
-            sup = self._memo[fact]
             if sup is not None:
                 yield b, sup
             return
@@ -473,6 +509,7 @@ class Evaluator:
 
 
 _STOP, _TYPE, _NEGATED, _ATOM = "stop", "type", "negated", "atom"
+_UNSET: list = []  # a join's free positions, not worked out yet
 _VAR_MARKS = repeat("?")  # str.startswith's second argument, for map()
 _KINDS_CACHE = 4096
 _KINDS: dict[tuple[int, int], tuple[tuple, object, tuple[tuple[str, str, object], ...]]] = {}
@@ -505,6 +542,37 @@ def _check_kinds(parts: tuple[Formula, ...], axioms: object) -> tuple[tuple[str,
         _KINDS.clear()
     _KINDS[key] = (parts, axioms, out)
     return out
+
+
+_EXISTS_CACHE = 4096
+_EXISTS: dict[int, tuple[Exists, tuple[str, ...], frozenset[str]]] = {}
+
+
+def _exists_parts(f: Exists) -> tuple[tuple[str, ...], frozenset[str]]:
+    """The names an ``Exists`` binds and its free variables, kept per formula object (by
+    identity, the object kept with them, as in :func:`typed_normal`). Why: free_vars's lru
+    cache hashed the whole formula (a frozen dataclass's hash is not kept) each time a plan
+    check or proof evaluated a derived atom (``UnsafeTraj``, once per step and object)."""
+    hit = _EXISTS.get(id(f))
+    if hit is not None and hit[0] is f:
+        return hit[1], hit[2]
+    names = tuple([n for n, _ in f.variables])  # in order: a solution's keys keep it
+    free = free_vars(f)
+    if len(_EXISTS) >= _EXISTS_CACHE:
+        _EXISTS.clear()
+    _EXISTS[id(f)] = (f, names, free)
+    return names, free
+
+
+def _free_positions(args: tuple[str, ...], b: Binding) -> list[tuple[str, int]] | None:
+    """The (variable, position) pairs of ``args``' variables in order, if they are distinct and
+    none is bound in ``b`` (then :func:`_unify` of a row that ``match`` returned for the pattern
+    binds each to the row's value there and fails nothing); None otherwise."""
+    free = [(a, i) for i, a in enumerate(args) if a.startswith("?")]
+    names = {a for a, _ in free}
+    if len(names) != len(free) or any(a in b for a in names):
+        return None
+    return free
 
 
 def _unify(args: tuple[str, ...], row: tuple[str, ...], b: Binding) -> Binding | None:
