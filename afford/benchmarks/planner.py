@@ -246,14 +246,14 @@ def report(rows: list[Row], baseline: dict) -> None:
 
 # -- part 2: toys ----------------------------------------------------------------------------
 def _one_d(n: int, seed: int):
-    from tests.planner.one_d import make_problem, make_world
+    from afford.benchmarks.toys.one_d import make_problem, make_world
 
     return make_problem(make_world(n, seed=seed), seed=seed)
 
 
 def _afford(goal: str):
     def build(n: int, seed: int):
-        from tests.planner.afford_toy import make_problem, make_scene
+        from afford.benchmarks.toys.afford_toy import make_problem, make_scene
 
         return make_problem(make_scene(n, seed=seed), goal, seed=seed)
 

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
+from afford.benchmarks.toys.one_d import DOMAIN, STREAMS, check_plan, make_problem, make_world
 from afford.planner import PDDLProblem, Status, from_list_fn, from_sampler, solve
-from tests.planner.one_d import DOMAIN, STREAMS, check_plan, make_problem, make_world
 
 
 def _with(stream_map_changes, goal=None):

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
+from afford.benchmarks.toys.afford_toy import check_plan, make_problem, make_scene
 from afford.planner import Status, solve
-from tests.planner.afford_toy import check_plan, make_problem, make_scene
 
 
 @pytest.mark.parametrize("algorithm", ["incremental", "focused"])

@@ -2,11 +2,11 @@
 
 import pytest
 
+from afford.benchmarks.toys.afford_toy import check_plan as check_toy
+from afford.benchmarks.toys.afford_toy import make_problem as make_toy
+from afford.benchmarks.toys.afford_toy import make_scene
+from afford.benchmarks.toys.one_d import check_plan, make_problem, make_world
 from afford.planner import Status, solve, solve_adaptive, solve_binding
-from tests.planner.afford_toy import check_plan as check_toy
-from tests.planner.afford_toy import make_problem as make_toy
-from tests.planner.afford_toy import make_scene
-from tests.planner.one_d import check_plan, make_problem, make_world
 
 
 @pytest.mark.parametrize("entry", [solve_adaptive, solve_binding])

@@ -7,8 +7,8 @@ import time
 import pytest
 
 import afford.planner.engine as engine_module
+from afford.benchmarks.toys.one_d import check_plan, make_problem, make_world
 from afford.planner import FastDownward, Status, solve
-from tests.planner.one_d import check_plan, make_problem, make_world
 
 
 class SlowClock:

@@ -5,6 +5,7 @@ from pathlib import Path
 
 import pytest
 
+from afford.benchmarks.toys.one_d import DOMAIN, STREAMS, make_problem, make_world
 from afford.planner import (
     PDDLProblem,
     PDDLSyntaxError,
@@ -19,7 +20,6 @@ from afford.planner import (
     from_test,
     solve,
 )
-from tests.planner.one_d import DOMAIN, STREAMS, make_problem, make_world
 
 
 def _problem(**changes):

@@ -2,8 +2,8 @@ import time
 
 import pytest
 
+from afford.benchmarks.toys.one_d import check_plan, make_problem, make_world
 from afford.planner import Status, solve
-from tests.planner.one_d import check_plan, make_problem, make_world
 
 
 @pytest.mark.parametrize("algorithm", ["incremental", "focused"])

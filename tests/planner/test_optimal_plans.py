@@ -2,8 +2,8 @@
 
 import pytest
 
+from afford.benchmarks.toys.one_d import check_plan, make_problem, make_world
 from afford.planner import PDDLProblem, PDDLSyntaxError, Status, solve, solve_from_pddl
-from tests.planner.one_d import check_plan, make_problem, make_world
 from tests.planner.replay import Replayer
 
 

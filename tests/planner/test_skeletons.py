@@ -2,9 +2,9 @@
 
 import pytest
 
+from afford.benchmarks.toys.one_d import check_plan, make_problem, make_world
 from afford.planner import WILD, PlanConstraints, PlannerError, Status, solve
 from tests.planner.examples.discrete_tamp.run import main
-from tests.planner.one_d import check_plan, make_problem, make_world
 
 # the 8-step plan, with the blocker's pick and place tied by the same configuration variable
 SKELETON = [

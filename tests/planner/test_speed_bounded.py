@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import pytest
 
+from afford.benchmarks.toys.one_d import check_plan, make_problem, make_world
 from afford.planner import Status, solve
 from afford.planner.backend import FastDownward
 from afford.planner.bounded import plan_within
 from afford.planner.domain import parse_domain
 from afford.planner.engine import Engine
 from afford.planner.logic import Atom, Fact
-from tests.planner.one_d import check_plan, make_problem, make_world
 from tests.planner.test_speed_translate import DOMAIN as ROOMS_TEXT
 
 ROOMS = parse_domain(ROOMS_TEXT)  # walk between rooms; at a jammed room the walk out is blocked

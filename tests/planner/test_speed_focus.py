@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+from afford.benchmarks.toys.afford_toy import check_plan, make_problem, make_scene
 from afford.planner import Status, solve
-from tests.planner.afford_toy import check_plan, make_problem, make_scene
 
 
 def test_widened_focus_plans_at_the_level_the_narrow_focus_failed_from():

@@ -12,6 +12,7 @@ from itertools import islice
 
 import pytest
 
+from afford.benchmarks.toys.afford_toy import make_problem, make_scene
 from afford.planner.algorithms import (
     Closure,
     Focused,
@@ -39,7 +40,6 @@ from afford.planner.evaluate import (
 from afford.planner.logic import And, Atom, Fact, Not
 from afford.planner.problem import compile_problem
 from afford.planner.solution import Stats
-from tests.planner.afford_toy import make_problem, make_scene
 
 
 class BeforeEvaluator(Evaluator):

@@ -8,6 +8,7 @@ import time
 
 import pytest
 
+from afford.benchmarks.toys.afford_toy import DOMAIN, check_plan, make_problem, make_scene
 from afford.planner import Status, from_test, solve
 from afford.planner.algorithms import (
     _seed_focus,
@@ -25,7 +26,6 @@ from afford.planner.optimize import plan_facts
 from afford.planner.problem import compile_problem
 from afford.planner.solution import Stats
 from afford.planner.streams import StreamInstance, StreamSpec
-from tests.planner.afford_toy import DOMAIN, check_plan, make_problem, make_scene
 
 
 def _python_calls(problem) -> tuple[int, object]:
