@@ -9,7 +9,7 @@ from dataclasses import dataclass, replace
 
 from afford.planner.backend import SearchStatus
 from afford.planner.engine import BudgetSpent, Check, Engine, GroundPlan, TimeUp
-from afford.planner.evaluate import Evaluator, FactIndex, _typed, normalize
+from afford.planner.evaluate import ByIdentity, Evaluator, FactIndex, _typed, normalize
 from afford.planner.guards import fails_predicate, guard_initial_state, unchanged_predicate
 from afford.planner.logic import And, Atom, Exists, Fact, Forall, Formula, Not, Or
 from afford.planner.solution import Status
@@ -740,24 +740,19 @@ class Focused:
                 return False
 
 
-_RELAXED_CACHE = 1024
-_RELAXED: dict[tuple[int, tuple, frozenset[str]], tuple[Formula, Formula]] = {}
+_RELAXED = ByIdentity(1024)
 
 
 def relaxed_precondition(schema, tests: frozenset[str]) -> Formula:
     """``normalize(_typed(schema.parameters, assume_tests(schema.precondition, tests)))``, kept
-    per precondition object (by identity, the object kept with it, as ``typed_normal`` does):
-    relaxed_reachable asked for it once per action and round, and normalize's cache hashed the
-    whole new formula each time."""
-    key = (id(schema.precondition), schema.parameters, tests)
-    hit = _RELAXED.get(key)
-    if hit is not None and hit[0] is schema.precondition:
-        return hit[1]
-    out = normalize(_typed(schema.parameters, assume_tests(schema.precondition, tests)))
-    if len(_RELAXED) >= _RELAXED_CACHE:
-        _RELAXED.clear()
-    _RELAXED[key] = (schema.precondition, out)
-    return out
+    per precondition object (:class:`ByIdentity`): relaxed_reachable asked for it once per
+    action and round, and normalize's cache hashed the whole new formula each time."""
+    return _RELAXED.get((id(schema.precondition), schema.parameters, tests), (schema.precondition,),
+                        _relaxed, schema, tests)  # fmt: skip
+
+
+def _relaxed(schema, tests: frozenset[str]) -> Formula:
+    return normalize(_typed(schema.parameters, assume_tests(schema.precondition, tests)))
 
 
 def _max_complexity(dom, comp: dict[Fact, int], complexity: dict[Fact, int]) -> int:

@@ -152,24 +152,44 @@ def _typed(params: tuple[Param, ...], body: Formula) -> Formula:
     return And((body, *(type_atom(n, t) for n, t in params)))
 
 
-_NORMAL_CACHE = 4096
-_NORMAL: dict[tuple[int, tuple[Param, ...]], tuple[Formula, Formula]] = {}
+class ByIdentity:
+    """Values computed from objects, kept per object identity: the planner's formulas are frozen
+    dataclasses whose hash is not kept, so a cache keyed by the formula hashed its whole tree
+    on every lookup. The caller's key holds the objects' ids; the objects are kept with their
+    value (so their ids stay their own while the entry lives) and compared on a hit (by
+    identity first, as tuples compare; an equal object has the same value). Cleared whole once
+    `limit` entries are kept."""
+
+    __slots__ = ("_entries", "_limit")
+
+    def __init__(self, limit: int) -> None:
+        self._entries: dict = {}
+        self._limit = limit
+
+    def get(self, key, owners: tuple, compute, *args):
+        """The value kept for ``key`` and ``owners``, else ``compute(*args)``, kept."""
+        hit = self._entries.get(key)
+        if hit is not None and hit[0] == owners:
+            return hit[1]
+        value = compute(*args)
+        if len(self._entries) >= self._limit:
+            self._entries.clear()
+        self._entries[key] = (owners, value)
+        return value
+
+
+_NORMAL = ByIdentity(4096)
 
 
 def typed_normal(params: tuple[Param, ...], body: Formula) -> Formula:
-    """``normalize(_typed(params, body))``, kept per ``body`` object (by identity, the object
-    kept with it so that its id stays its own). Why: a schema's precondition or an axiom's body
-    is looked up once per plan step, state or derived atom, and normalize's cache hashed the
-    whole new conjunction each time (a frozen dataclass's hash is not kept)."""
-    key = (id(body), params)
-    hit = _NORMAL.get(key)
-    if hit is not None and hit[0] is body:
-        return hit[1]
-    out = normalize(_typed(params, body))
-    if len(_NORMAL) >= _NORMAL_CACHE:
-        _NORMAL.clear()
-    _NORMAL[key] = (body, out)
-    return out
+    """``normalize(_typed(params, body))``, kept per ``body`` object (:class:`ByIdentity`). Why:
+    a schema's precondition or an axiom's body is looked up once per plan step, state or derived
+    atom, and normalize's cache hashed the whole new conjunction each time."""
+    return _NORMAL.get((id(body), params), (body,), _typed_normal, params, body)
+
+
+def _typed_normal(params: tuple[Param, ...], body: Formula) -> Formula:
+    return normalize(_typed(params, body))
 
 
 @lru_cache(maxsize=4096)
@@ -511,22 +531,21 @@ class Evaluator:
 _STOP, _TYPE, _NEGATED, _ATOM = "stop", "type", "negated", "atom"
 _UNSET: list = []  # a join's free positions, not worked out yet
 _VAR_MARKS = repeat("?")  # str.startswith's second argument, for map()
-_KINDS_CACHE = 4096
-_KINDS: dict[tuple[int, int], tuple[tuple, object, tuple[tuple[str, str, object], ...]]] = {}
+_KINDS = ByIdentity(4096)
 
 
 def _check_kinds(parts: tuple[Formula, ...], axioms: object) -> tuple[tuple[str, str, object], ...]:
     """What :meth:`Evaluator._checks` needs of each part of a conjunction, decided once per
-    ``parts`` object (kept with it, by identity, as in :func:`typed_normal`) and set of axioms:
+    ``parts`` object and set of axioms (:class:`ByIdentity`):
     (``_TYPE``, type, variable) for a type atom; (``_ATOM`` or ``_NEGATED``, predicate, arguments)
     for a non-derived atom or its negation; (``_STOP``, "", None) for any other part (a derived
     atom, a negated derived or type atom, an equality, a quantifier, a disjunction). Why: the
     type and axiom tests were made again for each part of each join row (about 2,700 calls of
     ``_checks`` a Task 3 solve)."""
-    key = (id(parts), id(axioms))
-    hit = _KINDS.get(key)
-    if hit is not None and hit[0] is parts and hit[1] is axioms:
-        return hit[2]
+    return _KINDS.get((id(parts), id(axioms)), (parts, axioms), _part_kinds, parts, axioms)
+
+
+def _part_kinds(parts: tuple[Formula, ...], axioms: object) -> tuple[tuple[str, str, object], ...]:
     kinds = []
     for part in parts:
         negated = type(part) is Not and type(part.body) is Atom
@@ -537,31 +556,22 @@ def _check_kinds(parts: tuple[Formula, ...], axioms: object) -> tuple[tuple[str,
             kinds.append((_STOP, "", None) if negated else (_TYPE, atom.predicate[len(TYPE_PREFIX) :], atom.args[0]))
         else:
             kinds.append((_NEGATED if negated else _ATOM, atom.predicate, atom.args))
-    out = tuple(kinds)
-    if len(_KINDS) >= _KINDS_CACHE:
-        _KINDS.clear()
-    _KINDS[key] = (parts, axioms, out)
-    return out
+    return tuple(kinds)
 
 
-_EXISTS_CACHE = 4096
-_EXISTS: dict[int, tuple[Exists, tuple[str, ...], frozenset[str]]] = {}
+_EXISTS = ByIdentity(4096)
 
 
 def _exists_parts(f: Exists) -> tuple[tuple[str, ...], frozenset[str]]:
     """The names an ``Exists`` binds and its free variables, kept per formula object (by
-    identity, the object kept with them, as in :func:`typed_normal`). Why: free_vars's lru
+    identity: :class:`ByIdentity`). Why: free_vars's lru
     cache hashed the whole formula (a frozen dataclass's hash is not kept) each time a plan
     check or proof evaluated a derived atom (``UnsafeTraj``, once per step and object)."""
-    hit = _EXISTS.get(id(f))
-    if hit is not None and hit[0] is f:
-        return hit[1], hit[2]
-    names = tuple([n for n, _ in f.variables])  # in order: a solution's keys keep it
-    free = free_vars(f)
-    if len(_EXISTS) >= _EXISTS_CACHE:
-        _EXISTS.clear()
-    _EXISTS[id(f)] = (f, names, free)
-    return names, free
+    return _EXISTS.get(id(f), (f,), _names_and_free, f)
+
+
+def _names_and_free(f: Exists) -> tuple[tuple[str, ...], frozenset[str]]:
+    return tuple([n for n, _ in f.variables]), free_vars(f)  # names in order: a solution's keys keep it
 
 
 def _free_positions(args: tuple[str, ...], b: Binding) -> list[tuple[str, int]] | None:
