@@ -324,10 +324,14 @@ class OccupancyGrid:
 
     def segment_free(self, a: np.ndarray, b: np.ndarray, radius: float) -> bool:
         """Whether the disc moving straight from a to b is free at points <= resolution/2 apart."""
+        return self.points_free(self._segment_points(a, b), radius)
+
+    def _segment_points(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """The points segment_free tests from a to b: both ends, <= resolution/2 apart."""
         step = b - a
         length = float(np.hypot(step[0], step[1]))  # np.hypot (math.hypot rounds differently)
         count = max(int(math.ceil(length / (0.5 * self.resolution))), 1)
-        return self.points_free(a + _fractions(count) * step, radius)
+        return a + _fractions(count) * step
 
     def _tree(self, source: int) -> np.ndarray:
         tree = self._trees.get(source)
@@ -517,12 +521,7 @@ class OccupancyGrid:
         answer) on the same points in doubt, at one radius at a time."""
         if not ends:
             return []
-        segments = []
-        for b in ends:
-            step = b - a
-            length = float(np.hypot(step[0], step[1]))
-            count = max(int(math.ceil(length / (0.5 * self.resolution))), 1)
-            segments.append(a + _fractions(count) * step)
+        segments = [self._segment_points(a, b) for b in ends]
         sizes = np.array([len(p) for p in segments])
         starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
         pts = np.concatenate(segments)
