@@ -13,8 +13,12 @@ target; by default ``--seeds``).
 
 Part 2, toys (the scaling target): the 1-D blocker problem and the afford-shaped toys, with
 0 .. 100 irrelevant objects; median time over ``--reps`` seeds, and the ratio
-focused(100) / focused(0) (target <= 1.5, printed with its verdict). Incremental is only run up to
-``--incremental-max`` extra objects, since its grounding grows quadratically.
+focused(100) / focused(0) (target <= 1.5, printed with its verdict; 100 seeds for the target).
+Under the verdict: the ratio seed by seed (median, q1-q3), over the seeds that made as many
+searches at both sizes, and of the CPU medians. Each seed is solved at every size in turn
+(``--toy-order interleaved``), so a change in the machine's speed reaches both sizes alike.
+Incremental is only run up to ``--incremental-max`` extra objects, since its grounding grows
+quadratically.
 
 ``--csv PATH`` writes one row per solve (both parts); ``--report PATH`` prints the tables of such a
 file without running anything; ``--baseline PATH`` reads such a file from
@@ -36,6 +40,7 @@ import csv
 import math
 import resource
 import statistics
+import sys
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -239,9 +244,10 @@ def report(rows: list[Row], baseline: dict) -> None:
                 b = statistics.median(before)
                 line += f"   baseline {b:.3f} s, now / baseline = {at[n] / b if b > 0 else float('nan'):.2f}"
             print(line)
-        if len(sizes) > 1 and at[sizes[0]] > 0:
-            ratio = at[sizes[-1]] / at[sizes[0]]
-            print(target_line(f"{name} focused({sizes[-1]}) / focused({sizes[0]})", ratio, RATIO_TARGET, unit="x"))
+        if len(sizes) > 1:
+            for line in ratio_lines(name, cells[("toy", name, "focused", sizes[0])],
+                                    cells[("toy", name, "focused", sizes[-1])]):  # fmt: skip
+                print(line)
 
 
 # -- part 2: toys ----------------------------------------------------------------------------
@@ -263,51 +269,99 @@ def _afford(goal: str):
 PROBLEMS = {"1-D blocker": _one_d, "afford mid-air": _afford("midair"), "afford holding": _afford("holding")}
 
 
-def run(
-    problem_builder, algorithm: str, n: int, reps: int, max_time: float, *, name: str = "",
-    rows: list[Row] | None = None,
-) -> tuple[float, int]:  # fmt: skip
-    times, solved = [], 0
-    for seed in range(reps):
-        problem = problem_builder(n, seed)
-        c0, t0 = cpu_time(), time.monotonic()
-        solution = solve(problem, algorithm, max_time=max_time)
-        times.append(time.monotonic() - t0)
-        cpu = cpu_time() - c0
-        ok = solution.stats.status is Status.SOLVED
-        solved += ok
-        if rows is not None:
-            rows.append(Row("toy", name, algorithm, n, seed, times[-1], ok, solution.stats.search_calls, cpu))
-    return statistics.median(times), solved
+def solve_one(problem_builder, algorithm: str, n: int, seed: int, max_time: float, name: str) -> Row:
+    """One timed solve of a toy (wall and CPU seconds, solved, searches)."""
+    problem = problem_builder(n, seed)
+    c0, t0 = cpu_time(), time.monotonic()
+    solution = solve(problem, algorithm, max_time=max_time)
+    wall, cpu = time.monotonic() - t0, cpu_time() - c0
+    ok = solution.stats.status is Status.SOLVED
+    return Row("toy", name, algorithm, n, seed, wall, ok, solution.stats.search_calls, cpu)
+
+
+def toy_schedule(sizes: list[int], reps: int, order: str) -> list[tuple[int, int]]:
+    """The (seed, size) solves of one toy, in the order they run.
+
+    ``interleaved`` (the default): seed by seed, every size, the sizes' order reversed on odd
+    seeds, so that a change in the machine's speed during the run (other jobs, on a shared
+    machine) reaches every size alike. ``blocked``: every seed of one size, then the next size
+    (how the benchmark ran until 2026-12-21; a 100-seed run of it timed mid-air's 100 extra
+    objects 1.8x slower than an interleaved run did, on the same seeds with the same searches,
+    its 0 extra alike: the machine had slowed between the blocks)."""
+    if order == "blocked":
+        return [(seed, n) for n in sizes for seed in range(reps)]
+    return [(seed, n) for seed in range(reps) for n in (sizes if seed % 2 == 0 else sizes[::-1])]
+
+
+def _quartiles(values: list[float]) -> tuple[float, float, float]:
+    q1, q2, q3 = statistics.quantiles(values, n=4, method="inclusive") if len(values) > 1 else values * 3
+    return q1, q2, q3
+
+
+def ratio_lines(name: str, small: list[Row], large: list[Row]) -> list[str]:
+    """The scaling target's verdict for a toy, and what stands behind it.
+
+    The target (issue 10) is the ratio of the median times, focused(large) / focused(small). A
+    toy's seeds are solved with different numbers of searches (its samples differ), so a median
+    can fall between two groups of seeds; the lines under the verdict show the ratio seed by seed
+    (the same seed at both sizes), the ratio of the CPU medians, and the per-seed ratio over the
+    seeds that made as many searches at both sizes (where only the extra objects differ)."""
+    n0, n1 = small[0].extra, large[0].extra
+    t0, t1 = statistics.median(r.time_s for r in small), statistics.median(r.time_s for r in large)
+    ratio = t1 / t0 if t0 > 0 else math.nan
+    lines = [f"{name:<16} focused({n1}) / focused({n0}) = {ratio:.2f}",
+             target_line(f"{name} focused({n1}) / focused({n0})", ratio, RATIO_TARGET, unit="x")]  # fmt: skip
+    by_seed = {r.seed: r for r in small}
+    pairs = [(by_seed[r.seed], r) for r in large if r.seed in by_seed and by_seed[r.seed].time_s > 0]
+    if pairs:
+        q1, q2, q3 = _quartiles([b.time_s / a.time_s for a, b in pairs])
+        line = f"  per seed: median {q2:.2f} (q1-q3 {q1:.2f}-{q3:.2f}, n={len(pairs)})"
+        same = [b.time_s / a.time_s for a, b in pairs if a.searches == b.searches]
+        if same:
+            line += f"; seeds with equal searches: {statistics.median(same):.2f} ({len(same)} of {len(pairs)})"
+        c0, c1 = median_cpu(small), median_cpu(large)
+        if not math.isnan(c0) and c0 > 0:
+            line += f"; cpu medians {c1 / c0:.2f}"
+        lines.append(line)
+    return lines
 
 
 def bench_toys(
     problems, sizes, reps: int, max_time: float, incremental_max: int, *, rows: list[Row] | None = None,
-    baseline: dict | None = None,
+    baseline: dict | None = None, order: str = "interleaved",
 ) -> None:  # fmt: skip
     baseline = baseline or {}
-    print(f"Part 2: toys, median planning time over {reps} seeds (solved/{reps}); max_time {max_time:g} s")
+    rows = [] if rows is None else rows
+    print(f"Part 2: toys, median planning time over {reps} seeds (solved/{reps}); max_time {max_time:g} s; "
+          f"sizes {order}")  # fmt: skip
     print(f"{'problem':<16} {'extra':>5}  {'incremental':>16}  {'focused':>16}")
     for name in problems:
         builder = PROBLEMS[name]
-        focused_at: dict[int, float] = {}
+        cells: dict[tuple[str, int], list[Row]] = {}
+        schedule = toy_schedule(sizes, reps, order)
+        for i, (seed, n) in enumerate(schedule):
+            print(f"  {name}: {i}/{len(schedule)} solves", end="\r", file=sys.stderr, flush=True)
+            for algorithm in ("incremental", "focused") if n <= incremental_max else ("focused",):
+                row = solve_one(builder, algorithm, n, seed, max_time, name)
+                cells.setdefault((algorithm, n), []).append(row)
+                rows.append(row)
         for n in sizes:
-            if n <= incremental_max:
-                t, ok = run(builder, "incremental", n, reps, max_time, name=name, rows=rows)
-                inc = f"{t:7.2f} s ({ok}/{reps})"
-            else:
-                inc = "not run (capped)"
-            t, ok = run(builder, "focused", n, reps, max_time, name=name, rows=rows)
-            focused_at[n] = t
-            print(f"{name:<16} {n:>5}  {inc:>16}  {t:7.2f} s ({ok}/{reps})", flush=True)
+            line = f"{name:<16} {n:>5}  "
+            for algorithm in ("incremental", "focused"):
+                cell = cells.get((algorithm, n))
+                if cell is None:
+                    line += f"{'not run (capped)':>16}  "
+                else:
+                    t = statistics.median(r.time_s for r in cell)
+                    line += f"{t:7.2f} s ({sum(r.solved for r in cell)}/{len(cell)})  "
+            print(line.rstrip(), flush=True)
             before = baseline.get(("toy", name, "focused", n))
             if before:
-                b = statistics.median(before)
+                t, b = statistics.median(r.time_s for r in cells[("focused", n)]), statistics.median(before)
                 print(f"  baseline focused: {b:.3f} s; now / baseline = {t / b if b > 0 else float('nan'):.2f}")
-        if sizes[0] in focused_at and sizes[-1] in focused_at and focused_at[sizes[0]] > 0:
-            ratio = focused_at[sizes[-1]] / focused_at[sizes[0]]
-            print(f"{name:<16} focused({sizes[-1]}) / focused({sizes[0]}) = {ratio:.2f}")
-            print(target_line(f"{name} focused({sizes[-1]}) / focused({sizes[0]})", ratio, RATIO_TARGET, unit="x"))
+        if len(sizes) > 1:
+            for line in ratio_lines(name, cells[("focused", sizes[0])], cells[("focused", sizes[-1])]):
+                print(line)
     print(f"incremental is not run above {incremental_max} extra objects: its stream instances "
           "and the facts it hands Fast Downward grow quadratically with them.")
 
@@ -332,6 +386,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--max-time", type=float, default=15.0)
     parser.add_argument("--incremental-max", type=int, default=10)
     parser.add_argument("--problems", default=",".join(PROBLEMS))
+    parser.add_argument("--toy-order", choices=("interleaved", "blocked"), default="interleaved",
+                        help="interleaved: each seed at every size in turn (default); blocked: all seeds of "
+                        "one size, then the next (the order before 2026-12-21)")
     args = parser.parse_args(argv)
     for name in ("baseline", "report"):
         path = getattr(args, name)
@@ -349,7 +406,8 @@ def main(argv: list[str] | None = None) -> None:
                         baseline=baseline)  # fmt: skip
         if not args.skip_toys:
             bench_toys(args.problems.split(","), [int(s) for s in args.sizes.split(",")], args.reps,
-                       args.max_time, args.incremental_max, rows=rows, baseline=baseline)  # fmt: skip
+                       args.max_time, args.incremental_max, rows=rows, baseline=baseline,
+                       order=args.toy_order)  # fmt: skip
     finally:
         if args.csv is not None:
             write_rows(args.csv, rows)

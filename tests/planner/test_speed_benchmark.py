@@ -56,3 +56,35 @@ def test_baseline_line_gives_the_ratio_of_cpu_medians_where_both_have_them():
     line = baseline_line(summarize([1.0]), base[key], 0.2, base[("cpu", *key)])
     assert "cpu 0.400s, now / baseline = 0.50" in line
     assert "cpu" not in baseline_line(summarize([1.0]), base[key])
+
+
+def test_interleaved_toy_schedule_runs_each_seed_at_every_size_in_alternating_order():
+    from afford.benchmarks.planner import toy_schedule
+
+    assert toy_schedule([0, 100], 3, "interleaved") == [(0, 0), (0, 100), (1, 100), (1, 0), (2, 0), (2, 100)]
+    assert toy_schedule([0, 100], 2, "blocked") == [(0, 0), (1, 0), (0, 100), (1, 100)]
+
+
+def _toy(extra, times, searches):
+    return [Row("toy", "afford holding", "focused", extra, s, t, True, k, t / 2) for s, (t, k) in
+            enumerate(zip(times, searches, strict=True))]  # fmt: skip
+
+
+def test_toy_ratio_lines_give_the_target_on_medians_and_the_per_seed_ratios():
+    from afford.benchmarks.planner import ratio_lines
+
+    small = _toy(0, [0.10, 0.20, 0.40], [2, 2, 7])
+    large = _toy(100, [0.12, 0.50, 0.44], [2, 5, 7])
+    out = "\n".join(ratio_lines("afford holding", small, large))
+    assert "focused(100) / focused(0) = 2.20" in out  # medians 0.44 / 0.20
+    assert "<= 1.5x: 2.2x -> NOT met" in out
+    assert "per seed: median 1.20 (q1-q3 1.15-1.85, n=3)" in out  # 1.2, 2.5, 1.1
+    assert "seeds with equal searches: 1.15 (2 of 3)" in out  # seeds 0 and 2: 1.2 and 1.1
+    assert "cpu medians 2.20" in out
+
+
+def test_report_prints_the_toy_ratio_lines_from_recorded_rows(capsys):
+    report(_toy(0, [0.1, 0.1], [2, 2]) + _toy(100, [0.12, 0.13], [2, 2]), {})
+    out = capsys.readouterr().out
+    assert "afford holding focused(100) / focused(0) <= 1.5x: 1.25x -> met" in out
+    assert "per seed: median 1.25" in out
