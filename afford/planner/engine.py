@@ -8,6 +8,7 @@ import re
 import time
 from collections.abc import Iterable
 from dataclasses import dataclass
+from operator import itemgetter
 from typing import Any
 
 from afford.planner.analysis import relevant_domain
@@ -17,7 +18,7 @@ from afford.planner.evaluate import Evaluator, FactIndex, FactView, _unify, norm
 from afford.planner.logic import And, Atom, Fact, Formula, to_pddl
 from afford.planner.problem import Task
 from afford.planner.solution import Stats, StreamStats
-from afford.planner.streams import StreamInstance, StreamSpec
+from afford.planner.streams import StreamInstance, StreamKind, StreamSpec
 from afford.planner.writer import PLACEHOLDER, REAL, domain_text, search_domain
 
 log = logging.getLogger("afford.planner")
@@ -62,12 +63,156 @@ class Budget:
     max_stream_calls: int | None = None
 
 
+_TEST = StreamKind.TEST
+
+
+def _picker(sources: list[int | str]):
+    """A function of an argument tuple giving ``sources``' tuple: each an index into it or a
+    constant. A C-level ``itemgetter`` when every source is an index (a slice when they run
+    in order: what a test's inputs and domain facts mostly are), so no Python call a use."""
+    if all(type(x) is int for x in sources):
+        lo = sources[0] if sources else 0
+        if sources == list(range(lo, lo + len(sources))):
+            return itemgetter(slice(lo, lo + len(sources)))
+        return itemgetter(*sources)  # two or more, out of order
+    return lambda args: tuple([args[x] if type(x) is int else x for x in sources])
+
+
+class PlainTest:
+    """A test stream's certified atom, prepared to answer :meth:`Engine.test_oracle` about one
+    fact with few Python calls: a plan check asks once per object for each move it checks
+    (``UnsafeTraj`` ranges over every ``AtPose`` fact), and the general path (match, domain
+    facts, :meth:`Engine.instance`, :meth:`Engine.call`, ``StreamInstance.call``) cost about as
+    much as the afford toy's test itself. Only for a test without fluents whose function is a
+    ``from_test`` one (what ``StreamInstance.call`` calls directly); it makes the same instance,
+    calls it under the same conditions, counts the same stats and adds the same facts, in the
+    same order, as the general path (tests/planner/test_speed_same_answers.py)."""
+
+    __slots__ = ("spec", "atom", "arity", "consts", "repeats", "inputs", "domain", "certified", "what", "inline")
+
+    @classmethod
+    def of(cls, task: Task, spec: StreamSpec, atom: Atom) -> PlainTest | None:
+        if spec.fluents or spec.outputs or task.stream_fns[spec.name].kind is not StreamKind.TEST:
+            return None
+        first: dict[str, int] = {}
+        consts, repeats = [], []
+        for i, var in enumerate(atom.args):
+            if not var.startswith("?"):
+                consts.append((i, var))
+            elif var in first:
+                repeats.append((i, first[var]))
+            else:
+                first[var] = i
+        if not all(v in first for v in spec.inputs):
+            return None  # an input the atom does not bind: never called from here (general path)
+        row = cls()
+        row.spec, row.atom, row.arity = spec, atom, len(atom.args)
+        row.consts, row.repeats = tuple(consts), tuple(repeats)
+        row.inputs = _picker([first[v] for v in spec.inputs])
+        # binding.get(x, x) over the atom's binding (domain facts) and over the inputs' (what
+        # Engine.call certifies: a later input of the same name wins, as in a dict)
+        row.domain = tuple((a.predicate, _picker([first.get(x, x) for x in a.args])) for a in spec.domain)
+        at = {v: i for i, v in enumerate(spec.inputs)}
+        row.certified = tuple((a.predicate, _picker([at.get(x, x) for x in a.args])) for a in spec.certified)
+        row.what = f"output of stream {spec.name}"
+        # Task.add_fact inline when it only makes every argument an object (an untyped domain,
+        # the arity right); else add_fact itself (its type checks and errors)
+        row.inline = not task.domain.typed and all(
+            len(a.args) == len(task.predicates[a.predicate].params) for a in spec.certified)  # fmt: skip
+        return row
+
+    def ask(self, engine: Engine, fact: Fact) -> bool:
+        """Call this test on the inputs ``fact`` binds (once per instance) if its domain facts
+        are real, the deadline has not passed and the stream budget is not spent; whether
+        ``fact`` is real after."""
+        args = fact.args
+        if len(args) != self.arity:  # zip(strict=True)'s error, from the general path
+            engine._test_instance(self.spec, self.atom, fact)
+            return fact in engine.real
+        real = engine.real
+        if self.consts or self.repeats:
+            for i, c in self.consts:
+                if args[i] != c:
+                    return fact in real
+            for i, j in self.repeats:
+                if args[i] != args[j]:
+                    return fact in real
+        for pred, pick in self.domain:
+            if not real.has(pred, pick(args)):
+                return fact in real
+        spec = self.spec
+        inputs = self.inputs(args)
+        key = (spec.name, inputs)
+        inst = engine.instances.get(key)
+        if inst is None:  # Engine.instance's, from the domain facts
+            fn = engine.task.stream_fns[spec.name]
+            known = engine.real_complexities()
+            cs = []
+            for pred, pick in self.domain:
+                key_d = (pred, pick(args))
+                c = known.get(key_d)
+                if c is None:
+                    c = known[key_d] = engine.complexity.get(Fact(*key_d), 0)
+                cs.append(c)
+            base = max(cs, default=0)
+            values = tuple(map(engine.task.table.value_of, inputs))
+            inst = engine.instances[key] = StreamInstance(spec, inputs, values, fn, base, None)
+        if inst.calls:
+            return fact in real
+        if inst.fn.kind is not _TEST:  # its function replaced since: the general call
+            if engine.remaining() > 0 and engine.streams_left():
+                engine.call(inst)
+            return fact in real
+        # Engine.call and StreamInstance.call's test path, inline: one clock for the deadline
+        # and the call's time (the deadline was checked twice, microseconds apart)
+        now = time.monotonic()
+        limit = engine.budget.max_stream_calls  # Engine.streams_left, inline
+        if engine.deadline - now <= 0 or (limit is not None and engine.stream_calls >= limit):
+            return fact in real
+        engine.stream_calls += 1
+        stats = engine.stats
+        st = stats.streams[spec.name]
+        inst._iterator = iter(())  # as StreamInstance.call leaves it, should the test raise
+        inst.calls += 1
+        try:
+            holds = inst.fn.fn(*inst.values)
+        finally:
+            dt = time.monotonic() - now
+            st.calls += 1
+            st.time += dt
+            stats.sampling_time += dt
+        inst.exhausted = True
+        if not holds:
+            return fact in real
+        st.successes += 1
+        inst.results.append(())
+        level = inst.base_complexity + inst.calls
+        complexity, log_, task = engine.complexity, engine.log, engine.task
+        inputs = inst.inputs
+        for pred, pick in self.certified:
+            names = pick(inputs)
+            if not self.inline:
+                f = task.add_fact(pred, names, self.what)
+            else:
+                types = task.object_types
+                for name in names:
+                    types.setdefault(name, "object")
+                # the fact asked about, when this is it (most tests certify one fact)
+                f = fact if names == args and pred == fact.predicate else Fact(pred, names)
+            if real.add(f):
+                complexity[f] = level
+                log_.append(f)
+        return fact in real
+
+
 class Engine:
     # set by solve(): action costs and skeleton constraints (compilation.SearchCompiler)
     compiler = None
     # a bounded optimal search that provably finds nothing is answered without Fast Downward
     # (_proved_unsolvable); False: every search is made (the behaviour before)
     prove = True
+    _oracle_rows: dict[str, list] | None = None  # test_oracle's rows per predicate, made on first use
+    _complexity_memo: tuple[FactIndex, dict, dict] | None = None  # real_complexity's
 
     def __init__(
         self, task: Task, backend: SearchBackend, deadline: float, stats: Stats, budget: Budget = Budget()
@@ -130,6 +275,17 @@ class Engine:
     def streams_left(self) -> bool:
         limit = self.budget.max_stream_calls
         return limit is None or self.stream_calls < limit
+
+    def real_complexities(self) -> dict[tuple[str, tuple[str, ...]], int]:
+        """Remembered ``self.complexity.get(Fact(predicate, args), 0)`` of real facts, by
+        (predicate, args): a real fact's complexity is written once, when it became real
+        (``self.real`` only grows), so it holds while ``self.real`` and ``self.complexity`` are
+        the same objects. A plan check's tests look up their domain facts' (a traj's, each
+        pose's) once per object, and a Fact has a Python-level hash."""
+        memo = self._complexity_memo
+        if memo is None or memo[0] is not self.real or memo[1] is not self.complexity:
+            memo = self._complexity_memo = (self.real, self.complexity, {})
+        return memo[2]
 
     # -- streams ----------------------------------------------------------------------------
     def instance(
@@ -217,35 +373,57 @@ class Engine:
                     self.log.append(fact)
         return out_names
 
-    def test_oracle(self, fact: Fact) -> None:
-        """Lazily evaluate the test instances that could certify ``fact`` (for plan checks).
+    def test_oracle(self, fact: Fact) -> bool:
+        """Lazily evaluate the test instances that could certify ``fact`` (for plan checks);
+        whether ``fact`` is real after.
 
         A plan check asks this once per object for each checked move (``UnsafeTraj`` ranges
-        over every ``AtPose`` fact), so it is written for few Python calls: the domain facts are
-        built once and handed to :meth:`instance`, which makes the instance from them."""
+        over every ``AtPose`` fact), so a plain test (a :class:`PlainTest`: no fluents, a
+        ``from_test`` function) is matched, made and called by one prepared row per (stream,
+        certified atom), made once per engine; any other test takes :meth:`_test_instance`'s
+        general path. Both make the same instances and calls, in the same order."""
+        rows = self._oracle_rows
+        if rows is None:
+            rows = self._oracle_rows = {}
+        pred = fact.predicate
+        specs = rows.get(pred)
+        if specs is None:
+            specs = rows[pred] = [PlainTest.of(self.task, spec, atom) or (spec, atom)
+                                  for spec, atom in self._tests_by_predicate.get(pred, ())]  # fmt: skip
         real = self.real
-        for spec, atom in self._tests_by_predicate.get(fact.predicate, ()):
-            binding: dict[str, str] = {}
-            ok = True
-            for var, val in zip(atom.args, fact.args, strict=True):
-                if var.startswith("?"):
-                    if binding.setdefault(var, val) != val:
-                        ok = False
-                elif var != val:
+        for row in specs:
+            if type(row) is PlainTest:
+                if row.ask(self, fact):
+                    return True
+            else:
+                self._test_instance(*row, fact)
+                if fact in real:
+                    return True
+        return False
+
+    def _test_instance(self, spec: StreamSpec, atom: Atom, fact: Fact) -> None:
+        """:meth:`test_oracle`'s general path for one test stream's certified ``atom``: call its
+        instance on the inputs ``fact`` binds if its domain facts are real (once)."""
+        real = self.real
+        binding: dict[str, str] = {}
+        ok = True
+        for var, val in zip(atom.args, fact.args, strict=True):
+            if var.startswith("?"):
+                if binding.setdefault(var, val) != val:
                     ok = False
-            if not ok:
-                continue
-            inputs = tuple([binding.get(i) for i in spec.inputs])
-            if None in inputs:
-                continue
-            dom = [Fact(a.predicate, tuple([binding.get(x, x) for x in a.args])) for a in spec.domain]
-            if not all([f in real for f in dom]):
-                continue
-            inst = self.instance(spec, inputs, dom=dom)
-            if inst.calls == 0 and self.remaining() > 0 and self.streams_left():
-                self.call(inst)
-            if fact in real:
-                return
+            elif var != val:
+                ok = False
+        if not ok:
+            return
+        inputs = tuple([binding.get(i) for i in spec.inputs])
+        if None in inputs:
+            return
+        dom = [Fact(a.predicate, tuple([binding.get(x, x) for x in a.args])) for a in spec.domain]
+        if not all([f in real for f in dom]):
+            return
+        inst = self.instance(spec, inputs, dom=dom)
+        if inst.calls == 0 and self.remaining() > 0 and self.streams_left():
+            self.call(inst)
 
     # -- checking plans ---------------------------------------------------------------------
     def check_plan(
@@ -263,10 +441,14 @@ class Engine:
         state = FactIndex(Fact(p, args) for p in facts.predicates() if p in self.fluents for args in facts.rows(p))
         support: dict[Fact, None] = {}
 
-        def oracle(fact: Fact) -> None:
-            self.test_oracle(fact)
-            if fact in self.real and fact not in static:
+        def oracle(fact: Fact) -> bool:
+            # whether a layer holds ``fact`` now (the evaluator asks only about facts none
+            # held; the oracle adds to the real facts, which ``static`` may show, and to tested)
+            if not self.test_oracle(fact):
+                return False
+            if not static.has(fact.predicate, fact.args):
                 tested.add(fact)
+            return True
 
         def evaluator() -> Evaluator:
             return Evaluator(domain, [static, tested, state], self.task.object_types,

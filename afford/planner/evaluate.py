@@ -237,7 +237,8 @@ class Evaluator:
 
     ``relaxed``: negations count as true and ``optimistic`` predicates hold for any bound
     arguments (delete relaxation, with tests assumed to pass). ``oracle(fact)`` is asked about
-    absent ground facts of its ``oracle_predicates`` (lazy test evaluation); it may add facts.
+    absent ground facts of its ``oracle_predicates`` (lazy test evaluation); it may add facts,
+    and may return whether a layer holds ``fact`` after (None: the layers are looked in).
     """
 
     def __init__(
@@ -248,7 +249,7 @@ class Evaluator:
         *,
         relaxed: bool = False,
         optimistic: frozenset[str] = frozenset(),
-        oracle: Callable[[Fact], None] | None = None,
+        oracle: Callable[[Fact], bool | None] | None = None,
         oracle_predicates: frozenset[str] = frozenset(),
         optimistic_args: Callable[[str], bool] | None = None,
     ):
@@ -261,7 +262,7 @@ class Evaluator:
         self.oracle = oracle
         self.oracle_predicates = oracle_predicates
         self._memo: dict[tuple[str, tuple[str, ...]], Support | None] = {}  # derived atoms
-        self._asked: set[Fact] = set()
+        self._asked: set[tuple[str, tuple[str, ...]]] = set()  # (predicate, args) asked of the oracle
 
     # -- public -----------------------------------------------------------------------------
     def solutions(self, formula: Formula, binding: Binding | None = None) -> Iterator[tuple[Binding, Support]]:
@@ -419,11 +420,14 @@ class Evaluator:
         ):
             return ()
         if self.oracle is not None and pred in self.oracle_predicates:
-            fact = Fact(pred, args)
-            if fact in self._asked:
+            asked, key = self._asked, (pred, args)  # not a Fact: a tuple hashes in C
+            if key in asked:
                 return None
-            self._asked.add(fact)
-            self.oracle(fact)
+            asked.add(key)
+            fact = Fact(pred, args)
+            held = self.oracle(fact)
+            if held is not None:  # the oracle says whether a layer holds the fact now
+                return (fact,) if held else None
             for layer in self.layers:  # self.contains, without a generator (once per test)
                 if layer.has(pred, args):
                     return (fact,)

@@ -40,6 +40,7 @@ from afford.planner.evaluate import (
 from afford.planner.logic import And, Atom, Fact, Not
 from afford.planner.problem import compile_problem
 from afford.planner.solution import Stats
+from afford.planner.streams import StreamKind, from_test
 
 
 class BeforeEvaluator(Evaluator):
@@ -337,6 +338,21 @@ def test_the_evaluator_finds_the_same_solutions_and_supports_as_before(n, seed, 
                 )
 
 
+def record_tests(engine: Engine) -> list[tuple[str, tuple[str, ...]]]:
+    """The (stream, input names) of each call of the engine's test functions, in order (each
+    still a ``from_test`` function)."""
+    calls: list = []
+    name_of = engine.task.table.name_of
+    for name, fn in list(engine.task.stream_fns.items()):
+        if fn.kind is StreamKind.TEST:
+            def test(*values, name=name, f=fn.fn):
+                calls.append((name, tuple(map(name_of, values))))
+                return f(*values)
+
+            engine.task.stream_fns[name] = from_test(test)
+    return calls
+
+
 @pytest.mark.parametrize("n,seed,goal", CASES)
 def test_a_plan_check_asks_the_same_tests_in_the_same_order_as_before(n, seed, goal, monkeypatch):
     """Two engines solved alike; the plan checked with lazy tests by each evaluator (each
@@ -350,13 +366,8 @@ def test_a_plan_check_asks_the_same_tests_in_the_same_order_as_before(n, seed, g
             k: v for k, v in engine.instances.items() if not v.spec.is_test
         }  # tests not called yet
         engine.real = FactIndex(f for f in engine.real if f.predicate not in engine.test_predicates)
-        calls: list = []
-        original = engine.call
-        monkeypatch.setattr(
-            engine,
-            "call",
-            lambda inst, original=original, calls=calls: calls.append(inst.key) or original(inst),
-        )
+        calls = record_tests(engine)  # at the user's test functions (a plain test is not
+        # called through Engine.call)
         monkeypatch.setattr(engine_module, "Evaluator", cls)
         check = engine.check_plan(plan, engine.real, lazy_tests=True)
         results.append((check, calls, list(engine.real)))
