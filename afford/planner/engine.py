@@ -86,7 +86,7 @@ class PlainTest:
     much as the afford toy's test itself. Only for a test without fluents whose function is a
     ``from_test`` one (what ``StreamInstance.call`` calls directly); it makes the same instance,
     calls it under the same conditions, counts the same stats and adds the same facts, in the
-    same order, as the general path (tests/planner/test_speed_same_answers.py)."""
+    same order, as the general path (tests/planner/test_speed_plain_tests.py)."""
 
     __slots__ = ("spec", "atom", "arity", "consts", "repeats", "inputs", "domain", "certified", "what", "inline")
 
@@ -189,6 +189,7 @@ class PlainTest:
         level = inst.base_complexity + inst.calls
         complexity, log_, task = engine.complexity, engine.log, engine.task
         inputs = inst.inputs
+        made = False  # whether ``fact`` is among the certified facts (then it is real now)
         for pred, pick in self.certified:
             names = pick(inputs)
             if not self.inline:
@@ -197,12 +198,14 @@ class PlainTest:
                 types = task.object_types
                 for name in names:
                     types.setdefault(name, "object")
-                # the fact asked about, when this is it (most tests certify one fact)
-                f = fact if names == args and pred == fact.predicate else Fact(pred, names)
+                if names == args and pred == fact.predicate:  # most tests certify one fact:
+                    f, made = fact, True  # the one asked about
+                else:
+                    f = Fact(pred, names)
             if real.add(f):
                 complexity[f] = level
                 log_.append(f)
-        return fact in real
+        return made or fact in real
 
 
 class Engine:
@@ -212,7 +215,7 @@ class Engine:
     # (_proved_unsolvable); False: every search is made (the behaviour before)
     prove = True
     _oracle_rows: dict[str, list] | None = None  # test_oracle's rows per predicate, made on first use
-    _complexity_memo: tuple[FactIndex, dict, dict] | None = None  # real_complexity's
+    _complexity_memo: tuple[FactIndex, dict, dict] | None = None  # real_complexities'
 
     def __init__(
         self, task: Task, backend: SearchBackend, deadline: float, stats: Stats, budget: Budget = Budget()
