@@ -147,14 +147,16 @@ class PlainTest:
         if inst is None:  # Engine.instance's, from the domain facts
             fn = engine.task.stream_fns[spec.name]
             known = engine.real_complexities()
-            cs = []
+            base = None  # max([...], default=0), without a list and a keyword call
             for pred, pick in self.domain:
                 key_d = (pred, pick(args))
                 c = known.get(key_d)
                 if c is None:
                     c = known[key_d] = engine.complexity.get(Fact(*key_d), 0)
-                cs.append(c)
-            base = max(cs, default=0)
+                if base is None or c > base:
+                    base = c
+            if base is None:
+                base = 0
             values = tuple(map(engine.task.table.value_of, inputs))
             inst = engine.instances[key] = StreamInstance(spec, inputs, values, fn, base, None)
         if inst.calls:
