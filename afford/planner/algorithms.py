@@ -912,21 +912,26 @@ def seed_focus(engine: Engine) -> set[str]:
 
 
 def _seed_focus(engine: Engine) -> frozenset[str]:
-    neighbours: dict[str, set[str]] = {}
+    """The goal's values, every value that shares an init fact with one, and every value that
+    shares none with another (what a value-to-neighbours map would give, without one: the
+    facts of 100 extra objects name about 500 values)."""
+    goal = engine.task.goal_names
+    focus = set(goal)
+    values: set[str] = set()  # every value of an init fact
+    linked: set[str] = set()  # the values that share a fact with another value
     for fact in engine.task.init:
         args = fact.args
-        for a in args:
-            near = neighbours.get(a)
-            if near is None:
-                near = neighbours[a] = set()
-            for x in args:
-                if x != a:
-                    near.add(x)
-    focus = set(engine.task.goal_names)
-    for g in engine.task.goal_names:
-        focus |= neighbours.get(g, set())
-    focus |= {v for v, n in neighbours.items() if not n}
-    return frozenset({r for v in focus for r in engine.roots.get(v, frozenset((v,)))})
+        if len(args) == 1:
+            values.add(args[0])
+            continue
+        values.update(args)
+        if len(set(args)) > 1:
+            linked.update(args)
+            if not goal.isdisjoint(args):
+                focus.update(args)
+    focus |= values - linked
+    roots = engine.roots
+    return frozenset({r for v in focus for r in roots.get(v, frozenset((v,)))})
 
 
 def value_groups(engine: Engine) -> list[frozenset[str]]:
@@ -936,24 +941,37 @@ def value_groups(engine: Engine) -> list[frozenset[str]]:
 
 
 def _value_groups(engine: Engine) -> tuple[frozenset[str], ...]:
-    parent: dict[str, str] = {}
-
-    def find(x: str) -> str:
-        while parent.setdefault(x, x) != x:
-            parent[x] = parent[parent[x]]
-            x = parent[x]
-        return x
-
+    """The init values but constants, grouped by sharing a fact, the groups in the order of
+    their first value's first appearance. Each value maps to its group's list of members (the
+    smaller of two groups a fact links is moved into the larger), with no call per fact: a
+    union-find's calls were most of this with 100 extra objects."""
+    constants = engine.task.table.constants
+    group: dict[str, list[str]] = {}  # value -> its group's members (one list per group), in first-appearance order
     for fact in engine.task.init:
-        names = [a for a in fact.args if a not in engine.task.table.constants]
-        for a in names[1:]:
-            parent[find(a)] = find(names[0])
-        for a in names[:1]:
-            find(a)
-    groups: dict[str, set[str]] = {}
-    for v in parent:
-        groups.setdefault(find(v), set()).add(v)
-    return tuple(frozenset(g) for g in groups.values())
+        g = None
+        for a in fact.args:
+            if a in constants:
+                continue
+            h = group.get(a)
+            if h is None:
+                if g is None:
+                    g = [a]
+                else:
+                    g.append(a)
+                group[a] = g
+            elif g is None:
+                g = h
+            elif h is not g:
+                if len(h) > len(g):
+                    g, h = h, g
+                for v in h:
+                    group[v] = g
+                g.extend(h)
+    groups: dict[int, frozenset[str]] = {}
+    for g in group.values():
+        if id(g) not in groups:
+            groups[id(g)] = frozenset(g)
+    return tuple(groups.values())
 
 
 _PER_ENGINE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
@@ -976,9 +994,66 @@ def _per_engine(engine: Engine, what: str, make):
 
 def real_within(engine: Engine, focus: set[str] | frozenset[str]) -> FactIndex:
     """The real facts whose values all descend from values in ``focus`` (their roots), in the
-    engine's order: what a focused search sees."""
-    roots, none = engine.roots, frozenset()
-    return real_where(engine, lambda a: roots.get(a, none) <= focus)
+    engine's order: what a focused search sees.
+
+    Kept per engine and focus (:class:`_WithinView`) and brought up to date with the facts
+    found since (``engine.log``): a focused run asks for the same focus at every level and
+    iteration (the afford toy's mid-air problem: 12 times a solve), and walking every real fact
+    each time grew with the number of irrelevant objects. Where the real facts are not exactly
+    those of the log (nothing in the planner does that), every fact is walked as before."""
+    real, facts = engine.real, engine.log
+    if len(real) != len(facts):
+        roots, none = engine.roots, frozenset()
+        return real_where(engine, lambda a: roots.get(a, none) <= focus)
+    views = _per_engine(engine, "real_within", lambda _: {})
+    key = frozenset(focus)
+    view = views.get(key)
+    if view is None or view.facts is not facts or not view.current(engine.roots):
+        view = views[key] = _WithinView(key, facts)
+    view.update(engine.roots)
+    rows = view.rows
+    return FactIndex.of_rows({p: dict(rows[p]) for p in real.predicates() if p in rows})
+
+
+class _WithinView:
+    """The rows of ``facts[:done]`` whose values all descend from ``focus``, per predicate.
+
+    A value's roots are set once (when it is made), so whether it is in focus is remembered;
+    a value with no roots yet counts as in focus, as in :func:`real_within`, and is looked up
+    again: if one gets roots later the view is made anew (:meth:`current`)."""
+
+    __slots__ = ("focus", "facts", "done", "rows", "inside", "rootless")
+
+    def __init__(self, focus: frozenset[str], facts: list[Fact]):
+        self.focus, self.facts, self.done = focus, facts, 0
+        self.rows: dict[str, dict[tuple[str, ...], None]] = {}
+        self.inside: dict[str, bool] = {}
+        self.rootless: set[str] = set()
+
+    def current(self, roots: dict[str, frozenset[str]]) -> bool:
+        return not self.rootless or all(v not in roots for v in self.rootless)
+
+    def update(self, roots: dict[str, frozenset[str]]) -> None:
+        facts, inside, rows, focus = self.facts, self.inside, self.rows, self.focus
+        for i in range(self.done, len(facts)):
+            fact = facts[i]
+            args = fact.args
+            for a in args:
+                ok = inside.get(a)
+                if ok is None:
+                    r = roots.get(a)
+                    if r is None:
+                        self.rootless.add(a)
+                        continue
+                    ok = inside[a] = r <= focus
+                if not ok:
+                    break
+            else:
+                kept = rows.get(fact.predicate)
+                if kept is None:
+                    kept = rows[fact.predicate] = {}
+                kept[args] = None
+        self.done = len(facts)
 
 
 def real_where(engine: Engine, keep) -> FactIndex:

@@ -79,14 +79,13 @@ class Engine:
         self.deadline = deadline
         self.stats = stats
         self.real = FactIndex(task.init)
-        self.complexity: dict[Fact, int] = {f: 0 for f in task.init}
+        self.complexity: dict[Fact, int] = {}  # a stream-made fact's level (an init fact's, 0, is left out)
         self.instances: dict[tuple[str, tuple[str, ...]], StreamInstance] = {}
         self.roots: dict[str, frozenset[str]] = {}
-        roots, constants = self.roots, task.table.constants
-        for fact in task.init:  # a value's roots made once, not once per fact naming it
-            for a in fact.args:
-                if a not in roots:
-                    roots[a] = frozenset() if a in constants else frozenset((a,))
+        roots, constants, none = self.roots, task.table.constants, frozenset()
+        # a value's roots made once, not once per fact naming it, in the order values appear
+        for a in dict.fromkeys([a for fact in task.init for a in fact.args]):
+            roots[a] = none if a in constants else frozenset((a,))
         for a in task.goal_names:
             self.roots.setdefault(a, frozenset() if a in task.table.constants else frozenset((a,)))
         self.fluents = task.domain.fluents

@@ -104,8 +104,10 @@ class Task:
             for name in names:
                 self.object_types.setdefault(name, "object")
         else:
+            types = self.object_types
             for name, (_, typ) in zip(names, pred.params, strict=True):
-                self.assign_type(name, typ, what)
+                if types.get(name) != typ:  # a type it has already needs no check
+                    self.assign_type(name, typ, what)
         return Fact(predicate, names)
 
     def display(self, fact: Fact) -> tuple:
@@ -190,16 +192,8 @@ def compile_problem(problem: PDDLProblem) -> Task:
     task.function_fns = function_fns
     for name, typ in domain.constants.items():
         task.object_types[name] = typ if domain.typed else "object"
-    seen: set[Fact] = set()
-    for item in problem.init:
-        if isinstance(item, tuple | list) and item and item[0] == "=":
-            _function_value(task, item)
-            continue
-        fact = _fact(task, item, "init")
-        known = len(seen)
-        seen.add(fact)  # one hash of the fact, not two
-        if len(seen) > known:
-            task.init.append(fact)
+    _read_init(task, problem.init)
+    seen = set(task.init) if rules else set()
     for fact in task.init if rules else ():  # grows while it is read: (:rule ...) consequences
         for pred, names in rule_consequences(rules, fact.predicate, fact.args):
             new = task.add_fact(pred, names, f"a (:rule ...) consequence of init fact {fact.pddl()}")
@@ -208,6 +202,59 @@ def compile_problem(problem: PDDLProblem) -> Task:
                 task.init.append(new)
     task.goal = _goal(task, problem.goal, {})
     return task
+
+
+def _read_init(task: Task, init: Any) -> None:
+    """Add the init facts to ``task.init``, each once, in order.
+
+    Written for few Python calls per fact (a problem with 100 irrelevant objects has about 400
+    init facts): a fact whose head was read before, with the right number of arguments, takes
+    the checks its first fact passed as passed; each value object is named once (a pose is
+    named by its ``Pose`` and its ``AtPose`` fact); a type that an object already has is not
+    checked again; and a repeated fact is found by its arguments, before a Fact is made. Any
+    other fact goes through :func:`_fact`, which raises the errors."""
+    rows: dict[str, set[tuple[str, ...]]] = {}  # predicate -> the arguments of its facts so far
+    heads: dict[str, Predicate] = {}  # a head as spelled -> its predicate, once one fact of it passed
+    named: dict[int, str] = {}  # id of a value -> its name
+    alive: list[Any] = []  # the values ``named`` knows, kept alive while their ids are keys
+    name_of = task.table.name_of
+    typed = task.domain.typed
+    types = task.object_types
+    out = task.init
+    for item in init:
+        kind = type(item)
+        pred = heads.get(item[0]) if (kind is tuple or kind is list) and item and type(item[0]) is str else None
+        if pred is None or len(item) - 1 != len(pred.params):
+            if isinstance(item, tuple | list) and item and item[0] == "=":
+                _function_value(task, item)
+                continue
+            fact = _fact(task, item, "init")
+            heads[item[0]] = task.predicates[fact.predicate]
+            predicate, args = fact.predicate, fact.args
+        else:
+            names = []
+            for v in item[1:]:
+                name = named.get(id(v))
+                if name is None:
+                    name = named[id(v)] = name_of(v)
+                    alive.append(v)
+                    if not typed:  # every value an object: typed once, when first named here
+                        types.setdefault(name, "object")
+                names.append(name)
+            args = tuple(names)
+            if typed:
+                for name, (_, typ) in zip(args, pred.params, strict=True):
+                    if types.get(name) != typ:
+                        task.assign_type(name, typ, _Described("init", item))
+            predicate = pred.name
+            fact = None
+        known = rows.get(predicate)
+        if known is None:
+            known = rows[predicate] = set()
+        size = len(known)
+        known.add(args)  # one hash of the arguments, not two
+        if len(known) > size:
+            out.append(Fact(predicate, args) if fact is None else fact)
 
 
 def _function_fns(domain: Domain, functions: dict[str, FunctionSpec], stream_map: dict[str, Any]) -> dict:
