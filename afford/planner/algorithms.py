@@ -917,19 +917,21 @@ def _seed_focus(engine: Engine) -> frozenset[str]:
     facts of 100 extra objects name about 500 values)."""
     goal = engine.task.goal_names
     focus = set(goal)
-    values: set[str] = set()  # every value of an init fact
+    alone: set[str] = set()  # values of facts with no other value (those in ``linked`` are not alone)
     linked: set[str] = set()  # the values that share a fact with another value
     for fact in engine.task.init:
         args = fact.args
         if len(args) == 1:
-            values.add(args[0])
-            continue
-        values.update(args)
-        if len(set(args)) > 1:
+            alone.add(args[0])
+        elif len(args) == 2 and args[0] == args[1]:
+            alone.add(args[0])
+        elif len(args) == 2 or len(set(args)) > 1:
             linked.update(args)
             if not goal.isdisjoint(args):
                 focus.update(args)
-    focus |= values - linked
+        else:
+            alone.update(args)
+    focus |= alone - linked
     roots = engine.roots
     return frozenset({r for v in focus for r in roots.get(v, frozenset((v,)))})
 

@@ -91,7 +91,7 @@ TYPED = """
   (:types block - object heavy - block place - object)
   (:constants table - place)
   (:predicates (Block ?b - block) (Heavy ?b - heavy) (On ?b - block ?p - place) (Near ?a - object ?b - object)
-    (Clear ?p - place) (Done))
+    (Clear ?p - place) (Tri ?a ?b ?c) (Done))
   (:action finish :parameters (?b - block) :precondition (On ?b table) :effect (Done)))
 """
 
@@ -108,8 +108,10 @@ def _problems():
     init = [("Block", "b1"), ("Heavy", "b1"), ("Block", "b1"), ("On", "b1", "table"), ("Clear", "table"),
             ["Near", "b1", "B2"], ("Near", "b2", "table"), ("Heavy", "b2"), ("On", "b2", "table"),
             ("Near", pose, pose.copy()), ("Near", "b1", "b1"), ("Done",), ("Near", 3, (1, 2)),
-            ("Near", "Table", "b3"), ("Block", "b3")]  # fmt: skip
+            ("Near", "Table", "b3"), ("Block", "b3"), ("Tri", "x", "x", "x"), ("Tri", "y", "y", "z"),
+            ("Tri", "w", "w", "w"), ("Near", "w", "u")]  # fmt: skip
     out.append(PDDLProblem(TYPED, {}, None, {}, init, ("Done",)))
+    out.append(PDDLProblem(TYPED, {}, None, {}, init, ("and", ("Near", "b3", "y"), ("Clear", "table"))))
     return out
 
 
